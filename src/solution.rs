@@ -1,0 +1,155 @@
+//! What a solve returns: the solver report and, when it converged, the
+//! operating point with per-track resultants and optional per-node profiles
+//! (MODEL.md §10, "Outputs").
+//!
+//! A point that did not converge carries no numbers (`point` is `None`), so
+//! nothing downstream can plot or print a stale or non-finite value as if it
+//! were a result.
+
+use crate::params::Closure;
+use serde::Serialize;
+
+/// Why the solver stopped (after argmin's termination reasons).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Termination {
+    /// Scaled residual max-norm below tolerance.
+    Converged,
+    /// The iteration limit was reached before convergence.
+    IterationLimit,
+    /// The line search could not reduce ½Σf² any further (a local minimum of
+    /// the merit function that is not a root, or a non-smooth point).
+    StepTooSmall,
+    /// The Jacobian was singular to working precision.
+    SingularJacobian,
+    /// The requested point lies outside the model's domain (MODEL.md K3 and
+    /// §2); the message says which condition failed.
+    OutsideDomain(String),
+    /// A residual or unknown became non-finite.
+    NonFinite,
+}
+
+impl Termination {
+    /// Short machine-friendly name: `converged`, `iteration_limit`, …
+    pub fn code(&self) -> &'static str {
+        match self {
+            Termination::Converged => "converged",
+            Termination::IterationLimit => "iteration_limit",
+            Termination::StepTooSmall => "step_too_small",
+            Termination::SingularJacobian => "singular_jacobian",
+            Termination::OutsideDomain(_) => "outside_domain",
+            Termination::NonFinite => "non_finite",
+        }
+    }
+}
+
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Termination::Converged => f.write_str("converged"),
+            Termination::IterationLimit => f.write_str("iteration limit reached"),
+            Termination::StepTooSmall => f.write_str("line search step too small"),
+            Termination::SingularJacobian => f.write_str("singular Jacobian"),
+            Termination::OutsideDomain(why) => write!(f, "outside the model's domain: {why}"),
+            Termination::NonFinite => f.write_str("non-finite value"),
+        }
+    }
+}
+
+/// The solver's account of one solve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolveReport {
+    pub termination: Termination,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Max-norm of the six scaled residuals at the last iterate (NaN if none
+    /// could be evaluated).
+    pub residual_norm: f64,
+    /// The six scaled residuals at the last iterate (eqs. 1–5 and the
+    /// closure), for the classroom's "numbers" view.
+    pub residuals: [f64; 6],
+    /// Pitch-moment residual, eq. 6b, N·cm (nonzero under the `paper` closure).
+    pub pitch_residual_ncm: f64,
+}
+
+impl SolveReport {
+    pub fn converged(&self) -> bool {
+        self.termination == Termination::Converged
+    }
+}
+
+/// Per-node profiles along one track, front (x = +D/2) to rear.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Profile {
+    pub x_cm: Vec<f64>,
+    /// Total sinkage `S(x)` of the track bottom (G3/G4).
+    pub sinkage_cm: Vec<f64>,
+    pub pressure_n_per_cm2: Vec<f64>,
+    /// Accumulated slip sinkage `S_sl` (P2).
+    pub slip_sinkage_cm: Vec<f64>,
+    /// Resultant shear displacement `|j|` (J1).
+    pub shear_displacement_cm: Vec<f64>,
+    pub shear_x_n_per_cm2: Vec<f64>,
+    pub shear_y_n_per_cm2: Vec<f64>,
+}
+
+/// Resultants of one track (MODEL.md R1–R4).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackResult {
+    pub slip: f64,
+    pub sinkage_front_cm: f64,
+    pub sinkage_rear_cm: f64,
+    /// `P`, N.
+    pub normal_force_n: f64,
+    /// `T3`, N.
+    pub thrust_n: f64,
+    /// `T2`, N.
+    pub compaction_resistance_n: f64,
+    /// `F`, N, positive toward the turning centre.
+    pub lateral_force_n: f64,
+    /// `e`, fraction of D, positive rearward.
+    pub eccentricity: f64,
+    /// Span deflections `δ_j`, cm, front to rear (G4).
+    pub span_deflection_cm: Vec<f64>,
+    pub profile: Option<Profile>,
+}
+
+/// A converged operating point (MODEL.md §10, "Outputs").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OperatingPoint {
+    pub outer_slip: f64,
+    pub inner_slip: f64,
+    pub drawbar_pull_n: f64,
+    /// Centreline turning radius `R`, cm; infinite for straight running.
+    pub turning_radius_cm: f64,
+    /// `x_p`, cm.
+    pub pole_x_cm: f64,
+    /// `M`, N·cm.
+    pub turning_moment_ncm: f64,
+    /// `θt`, rad, nose-up positive.
+    pub pitch_rad: f64,
+    /// `θlat`, rad, outer track lower positive.
+    pub roll_rad: f64,
+    /// `ω/V_to`, yaw rate per unit theoretical outer-track speed, 1/cm.
+    pub yaw_rate_per_cm: f64,
+    pub outer: TrackResult,
+    pub inner: TrackResult,
+    /// Physical-sanity findings (MODEL.md §10); empty when the point is sane.
+    pub warnings: Vec<String>,
+}
+
+/// The result of one solve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Solution {
+    pub closure: Closure,
+    pub steering_ratio: f64,
+    pub traction_angle_rad: f64,
+    pub report: SolveReport,
+    /// `Some` only when the solve converged.
+    pub point: Option<OperatingPoint>,
+}
+
+impl Solution {
+    pub fn converged(&self) -> bool {
+        self.report.converged() && self.point.is_some()
+    }
+}
