@@ -1,19 +1,187 @@
-//! Newton–Raphson with backtracking line search (MODEL.md §10).
+//! Newton–Raphson with a backtracking line search on ½Σf² of the scaled
+//! residuals (MODEL.md §10, after Numerical Recipes' `newt`), with the exact
+//! Jacobian from forward-mode dual numbers ([`crate::model::Jet`]).
+//!
+//! [`solve`] is a cold solve of one operating point; [`newton`] is the
+//! building block the sweeps reuse with warm starts.
 
-use crate::params::Params;
-use crate::solution::Solution;
+use crate::dual::Dual;
+use crate::model::{Detail, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, kinematics, soil, w_from_slip};
+use crate::params::{Mode, Params};
+use crate::solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
+use nalgebra::{SMatrix, SVector};
 
 /// Options of one solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolveOptions {
     /// Fill the per-node profiles of each track.
     pub profiles: bool,
+    /// Convergence tolerance on the max-norm of the scaled residuals.
+    pub tolerance: f64,
+    /// Newton iteration limit.
+    pub max_iterations: usize,
 }
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        SolveOptions { profiles: false }
+        SolveOptions { profiles: false, tolerance: 1e-10, max_iterations: 60 }
     }
+}
+
+pub type Vector = SVector<f64, N_UNKNOWNS>;
+pub type Matrix = SMatrix<f64, N_UNKNOWNS, N_UNKNOWNS>;
+
+/// Residuals with their Jacobian at one point.
+#[derive(Debug, Clone)]
+pub struct Linearised {
+    pub f: Vector,
+    /// `∂f/∂u`.
+    pub jac: Matrix,
+    /// `∂f/∂λ`.
+    pub dlambda: Vector,
+    pub pitch_residual_ncm: f64,
+}
+
+/// Evaluate residuals and Jacobian in one dual-number pass.
+pub fn linearise(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace) -> Result<Linearised, String> {
+    let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
+    let ev = model.residuals(&uj, Dual::var(lambda, LAMBDA), ws, None)?;
+    let mut f = Vector::zeros();
+    let mut jac = Matrix::zeros();
+    let mut dl = Vector::zeros();
+    for (r, res) in ev.residuals.iter().enumerate() {
+        f[r] = res.re;
+        for c in 0..N_UNKNOWNS {
+            jac[(r, c)] = res.eps[c];
+        }
+        dl[r] = res.eps[LAMBDA];
+    }
+    Ok(Linearised { f, jac, dlambda: dl, pitch_residual_ncm: ev.pitch_residual_ncm.re })
+}
+
+/// Residuals only (real arithmetic).
+pub fn residuals(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace) -> Result<(Vector, f64), String> {
+    let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
+    let ev = model.residuals(&ua, lambda, ws, None)?;
+    Ok((Vector::from_column_slice(&ev.residuals), ev.pitch_residual_ncm))
+}
+
+/// Largest allowed change of each unknown in one Newton step.
+pub fn step_caps(model: &Model) -> Vector {
+    let d = model.params.vehicle.contact_length_cm;
+    Vector::from_column_slice(&[0.25 * d, 0.25 * d, 0.2, 1.0, 0.5, 0.5 * d])
+}
+
+/// Result of a Newton run.
+#[derive(Debug, Clone)]
+pub struct NewtonOutcome {
+    pub u: Vector,
+    pub termination: Termination,
+    pub iterations: usize,
+    /// Linearisation at the last accepted iterate (if any could be evaluated).
+    pub last: Option<Linearised>,
+}
+
+impl NewtonOutcome {
+    pub fn converged(&self) -> bool {
+        self.termination == Termination::Converged
+    }
+    pub fn residual_norm(&self) -> f64 {
+        self.last.as_ref().map_or(f64::NAN, |l| l.f.amax())
+    }
+}
+
+/// Damped Newton at fixed λ from `u0` (MODEL.md §10).
+pub fn newton(model: &Model, u0: Vector, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> NewtonOutcome {
+    let caps = step_caps(model);
+    let mut u = u0;
+    let mut lin = match linearise(model, &u, lambda, ws) {
+        Ok(l) => l,
+        Err(why) => return NewtonOutcome { u, termination: Termination::OutsideDomain(why), iterations: 0, last: None },
+    };
+    for it in 0..=opts.max_iterations {
+        if !lin.f.iter().all(|v| v.is_finite()) {
+            return NewtonOutcome { u, termination: Termination::NonFinite, iterations: it, last: Some(lin) };
+        }
+        if lin.f.amax() <= opts.tolerance {
+            return NewtonOutcome { u, termination: Termination::Converged, iterations: it, last: Some(lin) };
+        }
+        if it == opts.max_iterations {
+            break;
+        }
+        let Some(mut du) = lin.jac.lu().solve(&(-lin.f)) else {
+            return NewtonOutcome { u, termination: Termination::SingularJacobian, iterations: it, last: Some(lin) };
+        };
+        if !du.iter().all(|v| v.is_finite()) {
+            return NewtonOutcome { u, termination: Termination::SingularJacobian, iterations: it, last: Some(lin) };
+        }
+        let over = du.component_div(&caps).amax();
+        if over > 1.0 {
+            du /= over;
+        }
+        // Backtracking line search on ½Σf²; along a Newton direction the
+        // directional derivative is −Σf².
+        let f0 = 0.5 * lin.f.norm_squared();
+        let mut t = 1.0;
+        let accepted = loop {
+            let trial = u + du * t;
+            match linearise(model, &trial, lambda, ws) {
+                Ok(l) if l.f.iter().all(|v| v.is_finite()) => {
+                    let f1 = 0.5 * l.f.norm_squared();
+                    if f1 <= f0 * (1.0 - 2e-4 * t) {
+                        break Some((trial, l));
+                    }
+                    // Quadratic model of the merit along the step.
+                    let tq = t * t * f0 / (f1 - f0 + 2.0 * t * f0);
+                    t = tq.clamp(0.1 * t, 0.5 * t);
+                }
+                _ => t *= 0.25,
+            }
+            if t < 1e-10 {
+                break None;
+            }
+        };
+        match accepted {
+            Some((nu, nl)) => {
+                u = nu;
+                lin = nl;
+            }
+            None => {
+                return NewtonOutcome { u, termination: Termination::StepTooSmall, iterations: it + 1, last: Some(lin) };
+            }
+        }
+    }
+    NewtonOutcome { u, termination: Termination::IterationLimit, iterations: opts.max_iterations, last: Some(lin) }
+}
+
+/// Initial guess from the static sinkage (C4) and the kinematics at a
+/// turning radius 1.3 × the zero-slip one (C1).
+pub fn initial_guess(model: &Model, lambda: f64) -> Vector {
+    let p = &model.params;
+    let (v, soil, op) = (&p.vehicle, &p.soil, &p.operation);
+    let d = v.contact_length_cm;
+    let s0 = soil::uniform_static_sinkage_cm(soil, v.weight_n, v.track_width_cm, d);
+    let io = match op.mode {
+        Mode::OuterSlip(_) => lambda,
+        Mode::DrawbarPull(_) => 0.15,
+    };
+    let p0 = v.weight_n / (2.0 * v.track_width_cm * d);
+    let sl = &soil.slip_sinkage_long;
+    let ssl = sl.c0 * p0.powf(sl.c1) * (io.abs() * d).powf(sl.c2);
+    let k = op.steering_ratio;
+    let c = v.track_gauge_cm;
+    let ii = if k > 1.0 {
+        let r = 1.3 * kinematics::zero_slip_radius_cm(k, c);
+        1.0 - k * (1.0 - io) * (r - 0.5 * c) / (r + 0.5 * c)
+    } else {
+        io
+    };
+    let c2l = sl.c2;
+    let q = match op.mode {
+        Mode::OuterSlip(_) => 0.0,
+        Mode::DrawbarPull(_) => w_from_slip(io, c2l),
+    };
+    Vector::from_column_slice(&[s0 + 0.2 * ssl, s0 + 0.9 * ssl, 0.0, q, w_from_slip(ii, c2l), 0.0])
 }
 
 /// Solve the operating point of `params` from a cold start.
@@ -23,6 +191,204 @@ pub fn solve(params: &Params) -> Solution {
 
 /// Solve with options.
 pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
-    let _ = (params, opts);
-    todo!("solver")
+    let model = Model::new(params);
+    let (_, lambda) = crate::model::Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    let out = solve_cold(&model, lambda, &mut ws, opts);
+    finish(&model, lambda, out, &mut ws, opts)
+}
+
+/// A cold solve: Newton from [`initial_guess`]; if that fails, a homotopy
+/// in the steering ratio from straight running (K = 1, MODEL.md §9, which
+/// converges from the static guess) up to the requested K, each step warm
+/// started from the last with a secant predictor.
+pub fn solve_cold(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> NewtonOutcome {
+    let first = newton(model, initial_guess(model, lambda), lambda, ws, opts);
+    let k_target = model.params.operation.steering_ratio;
+    if (first.converged() && plausible(model, &first.u)) || k_target <= 1.0 {
+        return first;
+    }
+    let second = k_homotopy(model, lambda, ws, opts);
+    match second {
+        Some(h) if h.converged() => h,
+        _ => first,
+    }
+}
+
+/// Quick physical-sanity test of an iterate (MODEL.md §10): pole within the
+/// contact, |roll| ≤ 10°, no track above the surface at idler or sprocket.
+pub fn plausible(model: &Model, u: &Vector) -> bool {
+    let v = &model.params.vehicle;
+    let d = v.contact_length_cm;
+    let lim = 10f64.to_radians();
+    let so = u[2].sin() * v.track_gauge_cm;
+    u[5].abs() <= 0.5 * d
+        && u[2].abs() <= lim
+        && ((u[1] - u[0]) / d).atan().abs() <= lim
+        && [u[0], u[1], u[0] + so, u[1] + so].iter().all(|s| *s >= 0.0)
+}
+
+/// Homotopy in K from straight running to the model's K (see [`solve_cold`]).
+fn k_homotopy(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> Option<NewtonOutcome> {
+    let k_target = model.params.operation.steering_ratio;
+    let at_k = |k: f64| {
+        let mut p = model.params.clone();
+        p.operation.steering_ratio = k;
+        Model::new(&p)
+    };
+    let m1 = at_k(1.0);
+    let mut w1 = m1.workspace();
+    let base = newton(&m1, initial_guess(&m1, lambda), lambda, &mut w1, opts);
+    if !base.converged() {
+        return None;
+    }
+    let mut ws_h = w1;
+    let (mut s_prev, mut u_prev) = (0.0, base.u);
+    let mut back: Option<(f64, Vector)> = None;
+    let mut h: f64 = 0.1;
+    let mut iterations = base.iterations;
+    while s_prev < 1.0 {
+        let s = (s_prev + h).min(1.0);
+        let k = 1.0 + (k_target - 1.0) * s;
+        let mk = at_k(k);
+        let guess = match back {
+            Some((sb, ub)) if s_prev > sb => u_prev + (u_prev - ub) * ((s - s_prev) / (s_prev - sb)),
+            _ => u_prev,
+        };
+        let out = newton(&mk, guess, lambda, &mut ws_h, &SolveOptions { max_iterations: 12, ..*opts });
+        iterations += out.iterations;
+        if out.converged() && plausible(&mk, &out.u) {
+            back = Some((s_prev, u_prev));
+            s_prev = s;
+            u_prev = out.u;
+            h = (h * 1.5).min(0.25);
+            if s >= 1.0 {
+                *ws = ws_h;
+                let mut fin = newton(model, u_prev, lambda, ws, opts);
+                fin.iterations += iterations;
+                return Some(fin);
+            }
+        } else {
+            h *= 0.5;
+            if h < 1e-3 {
+                return None;
+            }
+        }
+    }
+    None
+}
+
+/// Turn a Newton outcome into a [`Solution`] (with the sanity check).
+pub fn finish(model: &Model, lambda: f64, out: NewtonOutcome, ws: &mut Workspace, opts: &SolveOptions) -> Solution {
+    let p = &model.params;
+    let residual_norm = out.residual_norm();
+    let residuals: [f64; N_UNKNOWNS] = out.last.as_ref().map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
+    let pitch = out.last.as_ref().map_or(f64::NAN, |l| l.pitch_residual_ncm);
+    let mut report = SolveReport {
+        termination: out.termination.clone(),
+        iterations: out.iterations,
+        residual_norm,
+        residuals,
+        pitch_residual_ncm: pitch,
+    };
+    let point = if out.converged() { operating_point(model, &out.u, lambda, ws, opts.profiles) } else { None };
+    if out.converged() && point.is_none() {
+        report.termination = Termination::NonFinite;
+    }
+    Solution {
+        closure: p.operation.closure,
+        steering_ratio: p.operation.steering_ratio,
+        traction_angle_rad: p.operation.traction_angle_rad,
+        report,
+        point,
+    }
+}
+
+/// Outputs of a converged point (MODEL.md §10), `None` if any is non-finite.
+pub fn operating_point(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace, profiles: bool) -> Option<OperatingPoint> {
+    let p = &model.params;
+    let v = &p.vehicle;
+    let d = v.contact_length_cm;
+    let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
+    let mut det = Detail::empty();
+    model.residuals(&ua, lambda, ws, Some(&mut det)).ok()?;
+    let dec = det.decoded;
+    let track = |f: &crate::model::track::TrackForces<f64>, slip: f64, front: f64, rear: f64, defl: &[f64], prof: &crate::solution::Profile| TrackResult {
+        slip,
+        sinkage_front_cm: front,
+        sinkage_rear_cm: rear,
+        normal_force_n: f.normal_n,
+        thrust_n: f.thrust_n,
+        compaction_resistance_n: f.compaction_n,
+        lateral_force_n: f.lateral_n,
+        eccentricity: if f.normal_n > 0.0 { -f.first_moment_ncm / (d * f.normal_n) } else { 0.0 },
+        span_deflection_cm: defl.to_vec(),
+        profile: profiles.then(|| prof.clone()),
+    };
+    let outer = track(&det.outer, dec.outer_slip, det.outer_front_cm, det.outer_rear_cm, &det.deflection_outer_cm, &det.profile_outer);
+    let inner = track(&det.inner, dec.inner_slip, dec.front_inner_cm, dec.rear_inner_cm, &det.deflection_inner_cm, &det.profile_inner);
+    let k = p.operation.steering_ratio;
+    let radius = kinematics::turning_radius_cm(k, v.track_gauge_cm, dec.outer_slip, dec.inner_slip);
+    let mut point = OperatingPoint {
+        outer_slip: dec.outer_slip,
+        inner_slip: dec.inner_slip,
+        drawbar_pull_n: dec.drawbar_pull_n,
+        turning_radius_cm: radius,
+        pole_x_cm: dec.pole_x_cm,
+        turning_moment_ncm: det.turning_moment_ncm,
+        pitch_rad: det.pitch_rad,
+        roll_rad: dec.roll_rad,
+        yaw_rate_per_cm: det.omega_outer_per_cm,
+        outer,
+        inner,
+        warnings: vec![],
+    };
+    let scalars = [
+        point.outer_slip,
+        point.inner_slip,
+        point.drawbar_pull_n,
+        point.pole_x_cm,
+        point.turning_moment_ncm,
+        point.pitch_rad,
+        point.roll_rad,
+        point.outer.normal_force_n,
+        point.inner.normal_force_n,
+        point.outer.thrust_n,
+        point.inner.thrust_n,
+    ];
+    if !scalars.iter().all(|x| x.is_finite()) || (k > 1.0 && !radius.is_finite()) {
+        return None;
+    }
+    point.warnings = sanity_warnings(model, &point);
+    Some(point)
+}
+
+/// The physical-sanity check of MODEL.md §10: pole within the contact,
+/// sinkage ≥ 0, roll and pitch of a few degrees (here: ≤ 10°), both tracks
+/// loaded. A point that fails is reported with these messages, never hidden.
+pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
+    let d = model.params.vehicle.contact_length_cm;
+    let mut w = vec![];
+    if pt.pole_x_cm.abs() > 0.5 * d {
+        w.push(format!("pole x_p = {:.2} cm lies outside the contact (|x_p| ≤ D/2 = {:.2} cm)", pt.pole_x_cm, 0.5 * d));
+    }
+    for (name, t) in [("outer", &pt.outer), ("inner", &pt.inner)] {
+        if t.sinkage_front_cm < 0.0 || t.sinkage_rear_cm < 0.0 {
+            w.push(format!(
+                "{name} track above the soil surface (sinkage front {:.3} cm, rear {:.3} cm)",
+                t.sinkage_front_cm, t.sinkage_rear_cm
+            ));
+        }
+        if t.normal_force_n <= 0.0 {
+            w.push(format!("{name} track carries no load"));
+        }
+    }
+    let limit = 10f64.to_radians();
+    if pt.roll_rad.abs() > limit {
+        w.push(format!("roll {:.2}° exceeds ±10°", pt.roll_rad.to_degrees()));
+    }
+    if pt.pitch_rad.abs() > limit {
+        w.push(format!("pitch {:.2}° exceeds ±10°", pt.pitch_rad.to_degrees()));
+    }
+    w
 }

@@ -1,8 +1,23 @@
 //! Sweeps over outer slip or drawbar pull for several steering ratios, by
-//! pseudo-arclength continuation (MODEL.md §10).
+//! pseudo-arclength continuation (Keller) in the swept quantity λ
+//! (MODEL.md §10).
+//!
+//! A [`Tracer`] follows one curve (one K) and yields one [`SweepPoint`] per
+//! call of [`Tracer::next_point`], so a GUI can spread a sweep over frames.
+//! Points are emitted at the requested grid values of λ, in the order the
+//! curve passes them: where the curve folds (λ turns back), the grid values
+//! it passes again are emitted again, so a fold shows as a fold. Between
+//! grid values the tracer steps along the curve: as a natural-parameter
+//! step (predictor along the tangent, corrector at fixed λ) while the curve
+//! advances in λ, and as a pseudo-arclength step (corrector on the plane
+//! normal to the tangent) where it turns. Grid values that no traced branch
+//! reaches are emitted as failed points, never as numbers.
 
-use crate::params::Params;
-use crate::solution::Solution;
+use crate::model::{Given, LAMBDA, Model, N_UNKNOWNS, Workspace};
+use crate::params::{Mode, Params};
+use crate::solution::{Solution, Termination};
+use crate::solver::{self, Linearised, NewtonOutcome, SolveOptions, Vector};
+use nalgebra::{SMatrix, SVector};
 
 /// The swept (given) quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -13,11 +28,20 @@ pub enum SweepVariable {
     DrawbarPull,
 }
 
+impl SweepVariable {
+    pub fn mode(self, value: f64) -> Mode {
+        match self {
+            SweepVariable::OuterSlip => Mode::OuterSlip(value),
+            SweepVariable::DrawbarPull => Mode::DrawbarPull(value),
+        }
+    }
+}
+
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepSpec {
     pub variable: SweepVariable,
-    /// Grid of the swept quantity, ascending.
+    /// Grid of the swept quantity (sorted ascending by the tracer).
     pub values: Vec<f64>,
     /// One curve per steering ratio.
     pub steering_ratios: Vec<f64>,
@@ -38,8 +62,339 @@ pub struct SweepCurve {
     pub points: Vec<SweepPoint>,
 }
 
-/// Run a whole sweep (all steering ratios).
+/// Run a whole sweep (all steering ratios), one [`Tracer`] per K.
 pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
-    let _ = (base, spec);
-    todo!("continuation")
+    spec.steering_ratios
+        .iter()
+        .map(|&k| {
+            let mut tr = Tracer::new(base, k, spec.variable, &spec.values);
+            let mut points = vec![];
+            while let Some(p) = tr.next_point() {
+                points.push(p);
+            }
+            SweepCurve { steering_ratio: k, points }
+        })
+        .collect()
+}
+
+type Vec7 = SVector<f64, 7>;
+type Mat7 = SMatrix<f64, 7, 7>;
+
+/// A point on the curve with its linearisation.
+#[derive(Debug, Clone)]
+struct OnCurve {
+    u: Vector,
+    lambda: f64,
+    lin: Linearised,
+}
+
+/// Follows one solution curve `F(u, λ) = 0` over a grid of λ values.
+pub struct Tracer {
+    model: Model,
+    ws: Workspace,
+    opts: SolveOptions,
+    /// Sorted grid of λ.
+    grid: Vec<f64>,
+    /// Scale of each of (u, λ) for the arclength norm.
+    scale: Vec7,
+    /// Emitted points waiting to be returned.
+    queue: std::collections::VecDeque<SweepPoint>,
+    state: Option<(OnCurve, Vec7)>,
+    /// Highest λ emitted so far (restarts begin above it).
+    highest: f64,
+    started: bool,
+    /// Arclength step (scaled units).
+    h: f64,
+    steps: usize,
+    done: bool,
+}
+
+const MAX_STEPS: usize = 2000;
+
+impl Tracer {
+    /// A tracer for steering ratio `k` over `values` of `variable`, other
+    /// parameters from `base`.
+    pub fn new(base: &Params, k: f64, variable: SweepVariable, values: &[f64]) -> Tracer {
+        let mut grid: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        grid.sort_by(f64::total_cmp);
+        grid.dedup();
+        let mut p = base.clone();
+        p.operation.steering_ratio = k;
+        p.operation.mode = variable.mode(grid.first().copied().unwrap_or(0.0));
+        let model = Model::new(&p);
+        let d = p.vehicle.contact_length_cm;
+        let span = match (grid.first(), grid.last()) {
+            (Some(a), Some(b)) if b > a => b - a,
+            _ => 1.0,
+        };
+        let scale = Vec7::from_column_slice(&[d / 20.0, d / 20.0, 0.01, 0.1, 0.1, d / 20.0, span / 10.0]);
+        let ws = model.workspace();
+        Tracer {
+            model,
+            ws,
+            opts: SolveOptions { max_iterations: 25, ..SolveOptions::default() },
+            grid,
+            scale,
+            queue: Default::default(),
+            state: None,
+            highest: f64::NEG_INFINITY,
+            started: false,
+            h: 0.5,
+            steps: 0,
+            done: false,
+        }
+    }
+
+    /// The steering ratio of this curve.
+    pub fn steering_ratio(&self) -> f64 {
+        self.model.params.operation.steering_ratio
+    }
+
+    fn solution_at(&mut self, lambda: f64, out: NewtonOutcome) -> SweepPoint {
+        let mut p = self.model.params.clone();
+        p.operation.mode = match self.model.given {
+            Given::OuterSlip => Mode::OuterSlip(lambda),
+            Given::DrawbarPull => Mode::DrawbarPull(lambda),
+        };
+        let solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
+        SweepPoint { given: lambda, solution }
+    }
+
+    fn failed(&self, lambda: f64, why: Termination) -> SweepPoint {
+        let out = NewtonOutcome { u: Vector::zeros(), termination: why, iterations: 0, last: None };
+        let solution = Solution {
+            closure: self.model.params.operation.closure,
+            steering_ratio: self.steering_ratio(),
+            traction_angle_rad: self.model.params.operation.traction_angle_rad,
+            report: crate::solution::SolveReport {
+                termination: out.termination,
+                iterations: 0,
+                residual_norm: f64::NAN,
+                residuals: [f64::NAN; N_UNKNOWNS],
+                pitch_residual_ncm: f64::NAN,
+            },
+            point: None,
+        };
+        SweepPoint { given: lambda, solution }
+    }
+
+    /// Unit tangent of the curve at `pt` (scaled space), oriented along
+    /// `prev` (or toward increasing λ).
+    fn tangent(&self, pt: &OnCurve, prev: Option<&Vec7>) -> Option<Vec7> {
+        let mut a = Mat7::zeros();
+        for r in 0..N_UNKNOWNS {
+            for c in 0..N_UNKNOWNS {
+                a[(r, c)] = pt.lin.jac[(r, c)] * self.scale[c];
+            }
+            a[(r, LAMBDA)] = pt.lin.dlambda[r] * self.scale[LAMBDA];
+        }
+        let last_row = match prev {
+            Some(t) => *t,
+            None => {
+                let mut e = Vec7::zeros();
+                e[LAMBDA] = 1.0;
+                e
+            }
+        };
+        for c in 0..7 {
+            a[(6, c)] = last_row[c];
+        }
+        let mut rhs = Vec7::zeros();
+        rhs[6] = 1.0;
+        let t = a.lu().solve(&rhs)?;
+        let n = t.norm();
+        if !n.is_finite() || n == 0.0 {
+            return None;
+        }
+        Some(t / n)
+    }
+
+    fn unscale(&self, y: &Vec7) -> (Vector, f64) {
+        let u = Vector::from_fn(|k, _| y[k] * self.scale[k]);
+        (u, y[LAMBDA] * self.scale[LAMBDA])
+    }
+
+    fn scaled(&self, u: &Vector, lambda: f64) -> Vec7 {
+        let mut y = Vec7::zeros();
+        for k in 0..N_UNKNOWNS {
+            y[k] = u[k] / self.scale[k];
+        }
+        y[LAMBDA] = lambda / self.scale[LAMBDA];
+        y
+    }
+
+    /// Newton on the augmented system `F(u, λ) = 0`, `t·(y − y_pred) = 0`.
+    fn arclength_corrector(&mut self, y_pred: Vec7, t: &Vec7) -> Option<OnCurve> {
+        let mut y = y_pred;
+        for _ in 0..12 {
+            let (u, lambda) = self.unscale(&y);
+            let lin = solver::linearise(&self.model, &u, lambda, &mut self.ws).ok()?;
+            let g = t.dot(&(y - y_pred));
+            if lin.f.amax() <= self.opts.tolerance && g.abs() <= 1e-10 {
+                return Some(OnCurve { u, lambda, lin });
+            }
+            let mut a = Mat7::zeros();
+            let mut rhs = Vec7::zeros();
+            for r in 0..N_UNKNOWNS {
+                for c in 0..N_UNKNOWNS {
+                    a[(r, c)] = lin.jac[(r, c)] * self.scale[c];
+                }
+                a[(r, LAMBDA)] = lin.dlambda[r] * self.scale[LAMBDA];
+                rhs[r] = -lin.f[r];
+            }
+            for c in 0..7 {
+                a[(6, c)] = t[c];
+            }
+            rhs[6] = -g;
+            let dy = a.lu().solve(&rhs)?;
+            if !dy.iter().all(|v| v.is_finite()) || dy.norm() > 2.0 * self.h.max(0.05) {
+                return None;
+            }
+            y += dy;
+        }
+        None
+    }
+
+    /// Natural-parameter Newton at fixed λ from a guess.
+    fn natural(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
+    }
+
+    fn on_curve(out: &NewtonOutcome, lambda: f64) -> Option<OnCurve> {
+        if out.converged() {
+            Some(OnCurve { u: out.u, lambda, lin: out.last.clone()? })
+        } else {
+            None
+        }
+    }
+
+    /// Queue a point and remember the highest λ reached.
+    fn emit(&mut self, point: SweepPoint) {
+        self.highest = self.highest.max(point.given);
+        self.queue.push_back(point);
+    }
+
+    /// Start (or restart after a gap) at the next grid value above the
+    /// highest λ reached that converges; every value tried is emitted.
+    fn start(&mut self) {
+        let mut idx = if self.highest.is_finite() {
+            let eps = 1e-12 * (1.0 + self.highest.abs());
+            self.grid.iter().position(|&g| g > self.highest + eps).unwrap_or(self.grid.len())
+        } else {
+            0
+        };
+        while idx < self.grid.len() {
+            let lambda = self.grid[idx];
+            idx += 1;
+            let out = match &self.state {
+                // After a gap, first try from the last good point.
+                Some((pt, _)) => {
+                    let guess = pt.u;
+                    let o = self.natural(guess, lambda);
+                    if o.converged() { o } else { solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts) }
+                }
+                None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
+            };
+            let on = Self::on_curve(&out, lambda);
+            let point = self.solution_at(lambda, out);
+            self.emit(point);
+            if let Some(pt) = on {
+                if let Some(t) = self.tangent(&pt, None) {
+                    self.state = Some((pt, t));
+                    return;
+                }
+            }
+        }
+        self.done = true;
+        self.state = None;
+    }
+
+    /// Advance along the curve until at least one point is queued.
+    fn advance(&mut self) {
+        let Some((pt, t)) = self.state.clone().filter(|_| self.started) else {
+            self.started = true;
+            self.start();
+            return;
+        };
+        self.steps += 1;
+        if self.steps > MAX_STEPS {
+            self.done = true;
+            return;
+        }
+        let dir = t[LAMBDA].signum();
+        // Next grid value strictly beyond λ in the direction of travel.
+        let eps = 1e-12 * (1.0 + pt.lambda.abs());
+        let target = if dir > 0.0 {
+            self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
+        } else {
+            self.grid.iter().rev().copied().find(|&g| g < pt.lambda - eps)
+        };
+        let Some(target) = target else {
+            // The curve leaves the grid range; values above the highest one
+            // reached (beyond a fold) are tried afresh.
+            self.start();
+            return;
+        };
+        let y = self.scaled(&pt.u, pt.lambda);
+        let dl_scaled = (target - pt.lambda) / self.scale[LAMBDA];
+        if t[LAMBDA].abs() >= 0.2 && dl_scaled.abs() / t[LAMBDA].abs() <= 2.0 * self.h.max(0.25) {
+            // Natural step to the grid value.
+            let guess = self.unscale(&(y + t * (dl_scaled / t[LAMBDA]))).0;
+            let out = self.natural(guess, target);
+            if let Some(next) = Self::on_curve(&out, target) {
+                // Accept only if it stays on this branch (tangents agree).
+                if let Some(tn) = self.tangent(&next, Some(&t)) {
+                    if tn.dot(&t) > 0.5 {
+                        let point = self.solution_at(target, out);
+                        self.emit(point);
+                        self.h = (self.h * 1.3).min(2.0);
+                        self.state = Some((next, tn));
+                        return;
+                    }
+                }
+            }
+        }
+        // Pseudo-arclength step.
+        let mut h = self.h.min((dl_scaled.abs() / t[LAMBDA].abs().max(1e-3)).max(0.02));
+        while h >= 1e-3 {
+            if let Some(next) = self.arclength_corrector(y + t * h, &t) {
+                if let Some(tn) = self.tangent(&next, Some(&t)) {
+                    if tn.dot(&t) > 0.7 {
+                        // Emit the grid values crossed between pt and next.
+                        let (a, b) = (pt.lambda, next.lambda);
+                        let crossed: Vec<f64> = if b > a {
+                            self.grid.iter().copied().filter(|&g| g > a + eps && g <= b + eps).collect()
+                        } else {
+                            self.grid.iter().rev().copied().filter(|&g| g < a - eps && g >= b - eps).collect()
+                        };
+                        for g in crossed {
+                            let s = (g - a) / (b - a);
+                            let guess = pt.u + (next.u - pt.u) * s;
+                            let out = self.natural(guess, g);
+                            let point = self.solution_at(g, out);
+                            self.emit(point);
+                        }
+                        self.h = (h * 1.5).min(2.0);
+                        self.state = Some((next, tn));
+                        return;
+                    }
+                }
+            }
+            h *= 0.5;
+        }
+        // Lost the curve: report the value we could not reach, restart past it.
+        if dir > 0.0 {
+            let p = self.failed(target, Termination::StepTooSmall);
+            self.emit(p);
+        }
+        self.start();
+    }
+
+    /// The next point of the curve, or `None` when the curve is finished.
+    pub fn next_point(&mut self) -> Option<SweepPoint> {
+        while self.queue.is_empty() && !self.done {
+            self.advance();
+        }
+        self.queue.pop_front()
+    }
 }

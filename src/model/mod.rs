@@ -1,1 +1,347 @@
-//! placeholder
+//! The steady-turning model of MODEL.md §3–§9: kinematics, sinkage geometry,
+//! the pressure march, stresses, resultants and the six equilibrium
+//! equations, as a residual function of the solver's unknowns.
+//!
+//! Everything here is generic over [`Scalar`], so the same code gives the
+//! residuals (`f64`) and their exact Jacobian ([`Jet`]).
+
+pub mod geometry;
+pub mod kinematics;
+pub mod soil;
+pub mod track;
+
+use crate::dual::{Dual, Scalar};
+use crate::params::{Closure, Mode, Params};
+use crate::solution::Profile;
+use track::{TrackContext, TrackForces, TrackState, evaluate_track};
+
+/// Number of unknowns of the equilibrium system (MODEL.md §8).
+pub const N_UNKNOWNS: usize = 6;
+
+/// Dual number with one direction per unknown, one for the sweep parameter
+/// λ, and one auxiliary direction for the span deflection roots.
+pub type Jet = Dual<8>;
+
+/// Index of the sweep-parameter direction in a [`Jet`].
+pub const LAMBDA: usize = 6;
+
+/// Which quantity is given (the sweep parameter λ); the other is unknown 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Given {
+    /// λ = `i_o`; unknown 3 is `T4/W`.
+    OuterSlip,
+    /// λ = `T4`, N; unknown 3 is `w_o = sgn(i_o)|i_o|^c2L`.
+    DrawbarPull,
+}
+
+impl Given {
+    pub fn of(mode: Mode) -> (Given, f64) {
+        match mode {
+            Mode::OuterSlip(i) => (Given::OuterSlip, i),
+            Mode::DrawbarPull(t) => (Given::DrawbarPull, t),
+        }
+    }
+}
+
+/// The solver's unknowns, decoded into physical quantities.
+///
+/// Unknown vector `u = (S_fi, S_ri, θlat, q, w_i, x_p)` (MODEL.md §8) with
+/// two transformations (MODEL.md §10, numerics): slips enter as
+/// `w = sgn(i)|i|^c2L`, and the drawbar pull as `T4/W`.
+#[derive(Debug, Clone, Copy)]
+pub struct Decoded<T> {
+    pub front_inner_cm: T,
+    pub rear_inner_cm: T,
+    pub roll_rad: T,
+    pub drawbar_pull_n: T,
+    pub outer_slip: T,
+    pub inner_slip: T,
+    pub outer_slip_pow: T,
+    pub inner_slip_pow: T,
+    pub pole_x_cm: T,
+}
+
+/// `sgn(w)|w|^(1/c)`: slip from the transformed unknown.
+fn slip_from_w<T: Scalar>(w: T, c2l: f64) -> T {
+    let m = w.abs().powf(1.0 / c2l);
+    if w.re() < 0.0 { -m } else { m }
+}
+
+/// `sgn(i)|i|^c`: transformed unknown from slip.
+pub fn w_from_slip(i: f64, c2l: f64) -> f64 {
+    i.signum() * i.abs().powf(c2l)
+}
+
+/// Residuals and by-products of one evaluation.
+#[derive(Debug, Clone)]
+pub struct Evaluation<T> {
+    /// Scaled residuals (eqs. 1–3 by W, 4–6b by W·D, 6a by D).
+    pub residuals: [T; N_UNKNOWNS],
+    /// Pitch-moment residual, eq. 6b, N·cm (unscaled).
+    pub pitch_residual_ncm: T,
+}
+
+/// Everything a converged point reports beyond the residuals.
+#[derive(Debug, Clone)]
+pub struct Detail {
+    pub decoded: Decoded<f64>,
+    pub pitch_rad: f64,
+    pub outer: TrackForces<f64>,
+    pub inner: TrackForces<f64>,
+    pub outer_front_cm: f64,
+    pub outer_rear_cm: f64,
+    pub turning_moment_ncm: f64,
+    pub omega_outer_per_cm: f64,
+    pub deflection_outer_cm: Vec<f64>,
+    pub deflection_inner_cm: Vec<f64>,
+    pub profile_outer: Profile,
+    pub profile_inner: Profile,
+}
+
+/// Warm-start state of the span deflection roots, one per span per track.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    pub deflection_outer_cm: Vec<f64>,
+    pub deflection_inner_cm: Vec<f64>,
+}
+
+/// The model for one parameter set: all that does not change between
+/// residual evaluations.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub params: Params,
+    pub given: Given,
+    pub track: TrackContext,
+}
+
+impl Model {
+    pub fn new(params: &Params) -> Model {
+        let (given, _) = Given::of(params.operation.mode);
+        Model {
+            params: params.clone(),
+            given,
+            track: TrackContext::new(&params.vehicle, &params.soil, params.operation.sections),
+        }
+    }
+
+    pub fn workspace(&self) -> Workspace {
+        let n = self.track.grid.spans.len();
+        let d = self.params.vehicle.max_track_deflection_cm;
+        Workspace { deflection_outer_cm: vec![d; n], deflection_inner_cm: vec![d; n] }
+    }
+
+    /// Straight running (MODEL.md §9, K7).
+    pub fn straight(&self) -> bool {
+        self.params.operation.steering_ratio == 1.0
+    }
+
+    /// Decode the unknowns (see [`Decoded`]).
+    pub fn decode<T: Scalar>(&self, u: &[T; N_UNKNOWNS], lambda: T) -> Decoded<T> {
+        let c2l = self.params.soil.slip_sinkage_long.c2;
+        let w = self.params.vehicle.weight_n;
+        let (t4, io, io_pow) = match self.given {
+            Given::OuterSlip => (u[3] * w, lambda, lambda.abs().powf(c2l)),
+            Given::DrawbarPull => (lambda, slip_from_w(u[3], c2l), u[3].abs()),
+        };
+        Decoded {
+            front_inner_cm: u[0],
+            rear_inner_cm: u[1],
+            roll_rad: u[2],
+            drawbar_pull_n: t4,
+            outer_slip: io,
+            inner_slip: slip_from_w(u[4], c2l),
+            outer_slip_pow: io_pow,
+            inner_slip_pow: u[4].abs(),
+            pole_x_cm: u[5],
+        }
+    }
+
+    /// The six scaled residuals at `(u, λ)` (MODEL.md §8, §9).
+    ///
+    /// Returns `Err` with the violated condition when `(u, λ)` lies outside
+    /// the kinematic domain (MODEL.md K3).
+    pub fn residuals<T: Scalar>(
+        &self,
+        u: &[T; N_UNKNOWNS],
+        lambda: T,
+        ws: &mut Workspace,
+        detail: Option<&mut Detail>,
+    ) -> Result<Evaluation<T>, String> {
+        let v = &self.params.vehicle;
+        let op = &self.params.operation;
+        let k = op.steering_ratio;
+        let dec = self.decode(u, lambda);
+        kinematics::check_domain(k, dec.outer_slip.re(), dec.inner_slip.re())?;
+        let (wt, d, c) = (v.weight_n, v.contact_length_cm, v.track_gauge_cm);
+        let (sin_a, cos_a) = op.traction_angle_rad.sin_cos();
+        let (s_t, c_t) = geometry::pitch_sin_cos(dec.front_inner_cm, dec.rear_inner_cm, d);
+        let (s_l, c_l) = (dec.roll_rad.sin(), dec.roll_rad.cos());
+        let front_o = geometry::outer_sinkage(dec.front_inner_cm, s_l, c);
+        let rear_o = geometry::outer_sinkage(dec.rear_inner_cm, s_l, c);
+        let (om_o, om_i) = kinematics::yaw_rates(k, c, dec.outer_slip, dec.inner_slip);
+        let xp = dec.pole_x_cm;
+
+        let want_profiles = detail.is_some();
+        let mut prof_o = Profile::default();
+        let mut prof_i = Profile::default();
+        let outer = evaluate_track(
+            &self.track,
+            &TrackState {
+                front_cm: front_o,
+                rear_cm: rear_o,
+                slip: dec.outer_slip,
+                slip_pow_c2l: dec.outer_slip_pow,
+                omega_per_cm: om_o,
+                pole_x_cm: xp,
+            },
+            &mut ws.deflection_outer_cm,
+            want_profiles.then_some(&mut prof_o),
+        );
+        let inner = evaluate_track(
+            &self.track,
+            &TrackState {
+                front_cm: dec.front_inner_cm,
+                rear_cm: dec.rear_inner_cm,
+                slip: dec.inner_slip,
+                slip_pow_c2l: dec.inner_slip_pow,
+                omega_per_cm: om_i,
+                pole_x_cm: xp,
+            },
+            &mut ws.deflection_inner_cm,
+            want_profiles.then_some(&mut prof_i),
+        );
+
+        let t4 = dec.drawbar_pull_n;
+        let p_sum = outer.normal_n + inner.normal_n;
+        let t3_sum = outer.thrust_n + inner.thrust_n;
+        let t2_sum = outer.compaction_n + inner.compaction_n;
+        let f_sum = outer.lateral_n + inner.lateral_n;
+        let m = outer.moment_ncm + inner.moment_ncm;
+        let half_c = 0.5 * c;
+
+        // Eq. 1: longitudinal force.
+        let e1 = t3_sum * c_t - t2_sum - p_sum * s_t - t4 * cos_a;
+        // Eq. 2: vertical force.
+        let e2 = -((p_sum * c_t + t3_sum * s_t) * c_l) - f_sum * s_l + wt;
+        // Eq. 3: lateral force.
+        let e3 = t4 * sin_a + f_sum * c_l - p_sum * c_t * s_l;
+        // Eq. 4: roll moment.
+        let e4 = ((outer.normal_n - inner.normal_n) + (outer.compaction_n - inner.compaction_n) * s_t) * half_c
+            - s_l * c_t * (wt * v.cg_height_cm)
+            + t4 * (v.hitch_height_cm * sin_a) * c_l;
+        // Eq. 5: yaw moment about the pole. Σ(x_ck − x_p)·P_k = Σ(B∫p·x dx − x_p·P_k).
+        let yaw_tilt = (outer.first_moment_ncm + inner.first_moment_ncm - xp * p_sum) * c_t * s_l;
+        let e5 = m + (outer.compaction_n + outer.normal_n * s_t - outer.thrust_n * c_t) * half_c * c_l
+            - (inner.compaction_n + inner.normal_n * s_t - inner.thrust_n * c_t) * half_c * c_l
+            + t4 * sin_a * c_t * (xp + (v.hitch_distance_cm - v.cg_offset_cm))
+            + t4 * cos_a * v.hitch_height_cm * s_l
+            + yaw_tilt;
+        // Eq. 6b: pitch moment about mid-contact; −D·e_k·P_k = B∫p·x dx.
+        let e6b = -((c_t * v.cg_offset_cm - s_t * v.cg_height_cm) * wt)
+            + t4 * cos_a * ((s_t * (v.cg_offset_cm - v.hitch_distance_cm)) + c_t * v.hitch_height_cm)
+            + outer.compaction_n * ((s_t * d + front_o) * 0.5)
+            + inner.compaction_n * ((s_t * d + dec.front_inner_cm) * 0.5)
+            + outer.first_moment_ncm
+            + inner.first_moment_ncm;
+        let wd = wt * d;
+        let residuals = if self.straight() {
+            // MODEL.md §9: θlat = 0, i_i = i_o, no lateral slide; eqs. 1, 2, 6b.
+            let c2l = self.params.soil.slip_sinkage_long.c2;
+            let w_o = match self.given {
+                Given::OuterSlip => {
+                    let io = lambda;
+                    let m = io.abs().powf(c2l);
+                    if io.re() < 0.0 { -m } else { m }
+                }
+                Given::DrawbarPull => u[3],
+            };
+            [e1 / wt, e2 / wt, s_l, e6b / wd, u[4] - w_o, xp / d]
+        } else {
+            let e6 = match op.closure {
+                Closure::Full => e6b / wd,
+                Closure::Paper => {
+                    // 6a: x_p + D(e_o + e_i)/2 = 0, with e_k = −∫p·x/(D∫p).
+                    let ecc = |f: &TrackForces<T>| {
+                        if f.normal_n.re() > 0.0 { -(f.first_moment_ncm / (f.normal_n * d)) } else { T::cst(0.0) }
+                    };
+                    (xp + (ecc(&outer) + ecc(&inner)) * (0.5 * d)) / d
+                }
+            };
+            [e1 / wt, e2 / wt, e3 / wt, e4 / wd, e5 / wd, e6]
+        };
+        if let Some(det) = detail {
+            let re = |x: T| x.re();
+            let tf = |f: &TrackForces<T>| TrackForces {
+                normal_n: f.normal_n.re(),
+                thrust_n: f.thrust_n.re(),
+                lateral_n: f.lateral_n.re(),
+                moment_ncm: f.moment_ncm.re(),
+                first_moment_ncm: f.first_moment_ncm.re(),
+                compaction_n: f.compaction_n.re(),
+            };
+            *det = Detail {
+                decoded: Decoded {
+                    front_inner_cm: re(dec.front_inner_cm),
+                    rear_inner_cm: re(dec.rear_inner_cm),
+                    roll_rad: re(dec.roll_rad),
+                    drawbar_pull_n: re(dec.drawbar_pull_n),
+                    outer_slip: re(dec.outer_slip),
+                    inner_slip: re(dec.inner_slip),
+                    outer_slip_pow: re(dec.outer_slip_pow),
+                    inner_slip_pow: re(dec.inner_slip_pow),
+                    pole_x_cm: re(dec.pole_x_cm),
+                },
+                pitch_rad: re(s_t).atan2(re(c_t)),
+                outer: tf(&outer),
+                inner: tf(&inner),
+                outer_front_cm: re(front_o),
+                outer_rear_cm: re(rear_o),
+                turning_moment_ncm: re(m),
+                omega_outer_per_cm: re(om_o),
+                deflection_outer_cm: ws.deflection_outer_cm.clone(),
+                deflection_inner_cm: ws.deflection_inner_cm.clone(),
+                profile_outer: prof_o,
+                profile_inner: prof_i,
+            };
+        }
+        Ok(Evaluation { residuals, pitch_residual_ncm: e6b })
+    }
+}
+
+impl Detail {
+    /// An empty detail to be filled by [`Model::residuals`].
+    pub fn empty() -> Detail {
+        let zf = TrackForces {
+            normal_n: 0.0,
+            thrust_n: 0.0,
+            lateral_n: 0.0,
+            moment_ncm: 0.0,
+            first_moment_ncm: 0.0,
+            compaction_n: 0.0,
+        };
+        Detail {
+            decoded: Decoded {
+                front_inner_cm: 0.0,
+                rear_inner_cm: 0.0,
+                roll_rad: 0.0,
+                drawbar_pull_n: 0.0,
+                outer_slip: 0.0,
+                inner_slip: 0.0,
+                outer_slip_pow: 0.0,
+                inner_slip_pow: 0.0,
+                pole_x_cm: 0.0,
+            },
+            pitch_rad: 0.0,
+            outer: zf,
+            inner: zf,
+            outer_front_cm: 0.0,
+            outer_rear_cm: 0.0,
+            turning_moment_ncm: 0.0,
+            omega_outer_per_cm: 0.0,
+            deflection_outer_cm: vec![],
+            deflection_inner_cm: vec![],
+            profile_outer: Profile::default(),
+            profile_inner: Profile::default(),
+        }
+    }
+}

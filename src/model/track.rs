@@ -1,0 +1,444 @@
+//! One track: slip paths (MODEL.md §5), the pressure march with
+//! unloading–reloading, slip sinkage and span deflection (§4 G4, §6), and
+//! stresses and resultants (§7).
+
+use super::geometry::{Grid, Span, line_sinkage};
+use super::soil::{LoadHistory, pressure_at, pressure_slope, shear_strength_mobilised};
+use crate::dual::Scalar;
+use crate::params::{Soil, Vehicle};
+use crate::solution::Profile;
+
+/// What the march of one track needs that does not change between
+/// residual evaluations.
+#[derive(Debug, Clone)]
+pub struct TrackContext {
+    pub soil: Soil,
+    pub width_cm: f64,
+    pub length_cm: f64,
+    pub max_deflection_cm: f64,
+    pub grid: Grid,
+    /// `(x_f − x_m)^c2L`, so that `J_L^c2L = |i|^c2L·(x_f − x_m)^c2L` (J2).
+    pub travel_pow_c2l: Vec<f64>,
+    /// Bulldozing coefficients `(½γN_φ, 2c√N_φ)` (T2).
+    pub bulldozing: (f64, f64),
+}
+
+impl TrackContext {
+    pub fn new(vehicle: &Vehicle, soil: &Soil, sections: usize) -> Self {
+        let grid = Grid::new(vehicle, sections);
+        let travel_pow_c2l = grid.travel_cm.iter().map(|t| t.powf(soil.slip_sinkage_long.c2)).collect();
+        TrackContext {
+            soil: *soil,
+            width_cm: vehicle.track_width_cm,
+            length_cm: vehicle.contact_length_cm,
+            max_deflection_cm: vehicle.max_track_deflection_cm,
+            bulldozing: super::soil::bulldozing_coefficients(soil),
+            grid,
+            travel_pow_c2l,
+        }
+    }
+}
+
+/// The state of one track that the equilibrium unknowns fix.
+#[derive(Debug, Clone, Copy)]
+pub struct TrackState<T> {
+    /// `S_f`, sinkage at the front idler, cm.
+    pub front_cm: T,
+    /// `S_r`, sinkage at the rear sprocket, cm.
+    pub rear_cm: T,
+    /// `i_k`.
+    pub slip: T,
+    /// `|i_k|^c2L` (passed in so the solver can use it as its unknown).
+    pub slip_pow_c2l: T,
+    /// `Ω_k = ω/V_tk`, 1/cm (K5).
+    pub omega_per_cm: T,
+    /// `x_p`, cm.
+    pub pole_x_cm: T,
+}
+
+/// Resultants of one track (MODEL.md R1–R4).
+#[derive(Debug, Clone, Copy)]
+pub struct TrackForces<T> {
+    /// `P = B∫p dx`, N.
+    pub normal_n: T,
+    /// `T3 = B∫τ_x dx`, N.
+    pub thrust_n: T,
+    /// `F = B∫τ_y dx + ∫q_b,y dx`, N.
+    pub lateral_n: T,
+    /// This track's part of `M` (R2), N·cm.
+    pub moment_ncm: T,
+    /// `B∫p·x dx`, N·cm (so `e = −first_moment/(D·P)`, R3).
+    pub first_moment_ncm: T,
+    /// `T2`, N (R4).
+    pub compaction_n: T,
+}
+
+/// Soil state carried along the march.
+#[derive(Debug, Clone, Copy)]
+struct March<T> {
+    history: LoadHistory<T>,
+    p_prev: T,
+    ssl_prev: T,
+    /// Last slip-sinkage increment (real), for the next node's first guess.
+    last_increment: f64,
+}
+
+impl<T: Scalar> March<T> {
+    fn re(&self) -> March<f64> {
+        March {
+            history: self.history.re(),
+            p_prev: self.p_prev.re(),
+            ssl_prev: self.ssl_prev.re(),
+            last_increment: self.last_increment,
+        }
+    }
+    fn eliminate_aux(&mut self, d: T) {
+        self.history.s_max_cm = self.history.s_max_cm.eliminate_aux(d);
+        self.history.p_max_n_per_cm2 = self.history.p_max_n_per_cm2.eliminate_aux(d);
+        self.history.s_e_cm = self.history.s_e_cm.eliminate_aux(d);
+        self.p_prev = self.p_prev.eliminate_aux(d);
+        self.ssl_prev = self.ssl_prev.eliminate_aux(d);
+    }
+}
+
+/// Slip-sinkage increment of one section (MODEL.md P2) for mean pressure
+/// `p̄`: `dL·p̄^c1L + dT·p̄^c1T`, with `dL = c0L·Δ(J_L^c2L)`, `dT = c0T·Δ(J_T^c2T)`.
+#[inline]
+fn slip_increment<T: Scalar>(soil: &Soil, pbar: T, dl: T, dt: T) -> T {
+    dl * pbar.powf(soil.slip_sinkage_long.c1) + dt * pbar.powf(soil.slip_sinkage_lat.c1)
+}
+
+/// MODEL.md P3 at one node: solve `S(x_m) = s(p_m) + S_sl,m` for the static
+/// sinkage `z` (equivalently `p_m`), with lift-off `p_m = 0` when even zero
+/// pressure leaves the soil above the track. Iterates on real parts with a
+/// bracketed Newton method, then takes one Newton step in `T` so that the
+/// derivatives follow by the implicit function theorem.
+///
+/// Returns `(p_m, S_sl,m)` and advances the march.
+#[inline]
+fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) -> (T, T) {
+    let h = st.history.re();
+    let (s, p_prev, ssl_prev, dl_r, dt_r) = (sinkage_cm.re(), st.p_prev.re(), st.ssl_prev.re(), dl.re(), dt.re());
+    let (c1l, c1t) = (soil.slip_sinkage_long.c1, soil.slip_sinkage_lat.c1);
+    // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z.
+    let eval = |z: f64| -> (f64, f64) {
+        let p = pressure_at(soil, &h, z);
+        let pbar = 0.5 * (p + p_prev);
+        let (inc, dinc) = if pbar > 0.0 {
+            let a = pbar.powf(c1l);
+            let b = pbar.powf(c1t);
+            (dl_r * a + dt_r * b, (dl_r * c1l * a + dt_r * c1t * b) / pbar)
+        } else {
+            (0.0, 0.0)
+        };
+        let dp = pressure_slope(soil, &h, z, p);
+        (z + ssl_prev + inc - s, 1.0 + 0.5 * dinc * dp)
+    };
+    let lo0 = h.s_e_cm;
+    let (f_lo, _) = eval(lo0);
+    if f_lo >= 0.0 {
+        // Lift-off: the track is above the (rebounded) soil here.
+        let p = T::cst(0.0);
+        let ssl = st.ssl_prev + slip_increment(soil, st.p_prev * 0.5, dl, dt);
+        st.last_increment = ssl.re() - ssl_prev;
+        st.p_prev = p;
+        st.ssl_prev = ssl;
+        return (p, ssl);
+    }
+    let (mut lo, mut hi) = (lo0, s - ssl_prev);
+    let mut z = (s - ssl_prev - st.last_increment).clamp(lo, hi);
+    let mut df = 1.0;
+    for _ in 0..100 {
+        let (f, d) = eval(z);
+        df = d;
+        if f < 0.0 {
+            lo = z;
+        } else {
+            hi = z;
+        }
+        if f.abs() <= 1e-15 * (1.0 + s.abs()) {
+            break;
+        }
+        let mut next = z - f / d;
+        if !(next > lo && next < hi) || !next.is_finite() {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - z).abs() <= 1e-16 * (1.0 + z.abs()) || hi - lo <= 1e-15 * (1.0 + z.abs()) {
+            z = next;
+            break;
+        }
+        z = next;
+    }
+    // One Newton step in T at the converged z (implicit derivatives).
+    let zc = T::cst(z);
+    let p0 = pressure_at(soil, &st.history, zc);
+    let f_t = zc + st.ssl_prev + slip_increment(soil, (p0 + st.p_prev) * 0.5, dl, dt) - sinkage_cm;
+    let z_t = zc - f_t / df;
+    let p = pressure_at(soil, &st.history, z_t);
+    let ssl = st.ssl_prev + slip_increment(soil, (p + st.p_prev) * 0.5, dl, dt);
+    if z_t.re() > h.s_max_cm {
+        st.history = LoadHistory::loaded_to(soil, z_t);
+    }
+    st.last_increment = ssl.re() - ssl_prev;
+    st.p_prev = p;
+    st.ssl_prev = ssl;
+    (p, ssl)
+}
+
+/// March span `j` with deflection `δ` (MODEL.md G4, P1–P3), writing node
+/// pressures, sinkages and slip sinkages; returns `∫p dx` over the span.
+#[allow(clippy::too_many_arguments)]
+fn march_span<T: Scalar>(
+    ctx: &TrackContext,
+    span: &Span,
+    s_line: &[T],
+    dl: &[T],
+    dt: &[T],
+    delta: T,
+    st: &mut March<T>,
+    p: &mut [T],
+    s: &mut [T],
+    ssl: &mut [T],
+) -> T {
+    let g = &ctx.grid;
+    let mut integral = T::cst(0.0);
+    for m in span.first + 1..=span.last {
+        let sm = s_line[m] - delta * g.bow[m];
+        let p_before = st.p_prev;
+        let (pm, sslm) = node(&ctx.soil, sm, dl[m], dt[m], st);
+        integral += (pm + p_before) * (0.5 * (g.x_cm[m - 1] - g.x_cm[m]));
+        p[m] = pm;
+        s[m] = sm;
+        ssl[m] = sslm;
+    }
+    integral
+}
+
+/// `g(u) = u·|u|/2` of MODEL.md J2.
+#[inline]
+fn half_signed_square<T: Scalar>(u: T) -> T {
+    u * u.abs() * 0.5
+}
+
+/// `(sin φ/φ, 1 − sin φ/φ, 1 − cos φ, (1 − cos φ)/φ)`, accurate for small φ.
+#[inline]
+fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
+    if phi.re().abs() < 1e-2 {
+        let p2 = phi * phi;
+        // Taylor series; truncation below 1e-20 for |φ| < 0.01.
+        let omsinc = p2 * (-(p2 * (-(p2 / 5040.0) + 1.0 / 120.0)) + 1.0 / 6.0);
+        let vers = p2 * (-(p2 * (-(p2 / 720.0) + 1.0 / 24.0)) + 0.5);
+        let vers_over = phi * (-(p2 * (-(p2 / 720.0) + 1.0 / 24.0)) + 0.5);
+        (-omsinc + 1.0, omsinc, vers, vers_over)
+    } else {
+        let sinc = phi.sin() / phi;
+        let half = (phi * 0.5).sin();
+        let vers = half * half * 2.0;
+        (sinc, -sinc + 1.0, vers, vers / phi)
+    }
+}
+
+/// Evaluate one track: march, stresses, resultants.
+///
+/// `deflections` holds one `δ_j` per span: read as the warm start of the
+/// span root and overwritten with the solution. `profile`, if given, is
+/// filled with the per-node values (real parts).
+pub fn evaluate_track<T: Scalar>(
+    ctx: &TrackContext,
+    state: &TrackState<T>,
+    deflections: &mut [f64],
+    profile: Option<&mut Profile>,
+) -> TrackForces<T> {
+    let g = &ctx.grid;
+    let soil = &ctx.soil;
+    let n = g.len();
+    let d = ctx.length_cm;
+    let xf = 0.5 * d;
+    let zero = T::cst(0.0);
+
+    // Track line (G3) and slip-path increments (J2, P2).
+    let mut s_line = Vec::with_capacity(n);
+    let mut dl = Vec::with_capacity(n);
+    let mut dt = Vec::with_capacity(n);
+    let g_front = half_signed_square(-state.pole_x_cm + xf);
+    let (c0l, c0t, c2t) = (soil.slip_sinkage_long.c0, soil.slip_sinkage_lat.c0, soil.slip_sinkage_lat.c2);
+    let (mut jl_prev, mut jt_prev) = (zero, zero);
+    for m in 0..n {
+        s_line.push(line_sinkage(state.front_cm, state.rear_cm, g.travel_cm[m], d));
+        let jl = state.slip_pow_c2l * ctx.travel_pow_c2l[m];
+        let jt_path = state.omega_per_cm * (g_front - half_signed_square(-state.pole_x_cm + g.x_cm[m]));
+        let jt = jt_path.powf(c2t);
+        dl.push((jl - jl_prev) * c0l);
+        dt.push((jt - jt_prev) * c0t);
+        jl_prev = jl;
+        jt_prev = jt;
+    }
+    let s_line_re: Vec<f64> = s_line.iter().map(|v| v.re()).collect();
+    let dl_re: Vec<f64> = dl.iter().map(|v| v.re()).collect();
+    let dt_re: Vec<f64> = dt.iter().map(|v| v.re()).collect();
+
+    // Node 0 (P4).
+    let mut p = vec![zero; n];
+    let mut s = vec![zero; n];
+    let mut ssl = vec![zero; n];
+    let sf = state.front_cm;
+    let history = LoadHistory::loaded_to(soil, sf);
+    p[0] = history.p_max_n_per_cm2;
+    s[0] = sf;
+    let mut st = March { history, p_prev: p[0], ssl_prev: zero, last_increment: 0.0 };
+    let mut scratch = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+
+    for (j, span) in g.spans.iter().enumerate() {
+        let dmax = ctx.max_deflection_cm;
+        let c = span.compliance_cm_per_n_per_cm2 / span.length_cm;
+        // Real-valued span march at deflection δ: h(δ) = δ − min(δmax, c·∫p).
+        let st_re = st.re();
+        let mut h_of = |delta: f64| -> f64 {
+            let mut st1 = st_re;
+            let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
+            let int = march_span(ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc);
+            delta - c * int
+        };
+        let delta_root = if dmax <= 0.0 {
+            None
+        } else if h_of(dmax) <= 0.0 {
+            None // capped at δmax
+        } else {
+            Some(deflection_root(&mut h_of, dmax, deflections[j]))
+        };
+        let delta = match delta_root {
+            None => T::cst(if dmax <= 0.0 { 0.0 } else { dmax }),
+            Some(r) => T::aux_var(r),
+        };
+        let int = march_span(ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl);
+        let delta = if delta_root.is_some() {
+            let dd = T::implicit_aux(int * c);
+            for m in span.first + 1..=span.last {
+                p[m] = p[m].eliminate_aux(dd);
+                s[m] = s[m].eliminate_aux(dd);
+                ssl[m] = ssl[m].eliminate_aux(dd);
+            }
+            st.eliminate_aux(dd);
+            dd
+        } else {
+            delta
+        };
+        deflections[j] = delta.re();
+    }
+
+    // Stresses (J1, K6, T1, T2) and resultants (R1–R3).
+    let b = ctx.width_cm;
+    let (a2, a1) = ctx.bulldozing;
+    let xp = state.pole_x_cm;
+    let u = -xp + xf;
+    let one_minus_i = -state.slip + 1.0;
+    let mut out = TrackForces {
+        normal_n: zero,
+        thrust_n: zero,
+        lateral_n: zero,
+        moment_ncm: zero,
+        first_moment_ncm: zero,
+        compaction_n: super::soil::compaction_resistance_n(soil, b, sf),
+    };
+    let mut prof = profile;
+    if let Some(pr) = prof.as_deref_mut() {
+        *pr = Profile::default();
+    }
+    for m in 0..n {
+        let x = g.x_cm[m];
+        let travel = g.travel_cm[m];
+        let w = g.weight_cm[m];
+        let pm = p[m];
+        // J1, rewritten with ρ_k·φ = (1 − i_k)(x_f − x) so it stays exact as Ω → 0.
+        let phi = state.omega_per_cm * travel;
+        let (sinc, omsinc, vers, vers_over) = rotation_terms(phi);
+        let jx = -((state.slip * sinc + omsinc) * travel) + u * vers;
+        let jy = -(one_minus_i * vers_over * travel) + u * (sinc * phi);
+        let j2 = jx * jx + jy * jy;
+        let j = if j2.re() > 0.0 { j2.sqrt() } else { zero };
+        let (vx, vy) = super::kinematics::sliding_velocity(state.slip, state.omega_per_cm, x, xp);
+        let v2 = vx * vx + vy * vy;
+        let (tx, ty, qb) = if v2.re() > 0.0 {
+            let v = v2.sqrt();
+            let (cx, sy) = (vx / v, vy / v);
+            let (tx, ty) = if pm.re() > 0.0 {
+                // Choice: no shear where the track has lifted off (p = 0), even
+                // with cohesion mc > 0: there is no contact to carry it.
+                (
+                    -(shear_strength_mobilised(&soil.shear_long, pm, j) * cx),
+                    -(shear_strength_mobilised(&soil.shear_lat, pm, j) * sy),
+                )
+            } else {
+                (zero, zero)
+            };
+            let sm = s[m];
+            let qb = if sm.re() > 0.0 && (a1 > 0.0 || a2 > 0.0) {
+                let mob = -((j * (-soil.shear_lat.modulus_per_cm)).exp()) + 1.0;
+                -((sm * a2 + a1) * sm * mob * sy)
+            } else {
+                zero
+            };
+            (tx, ty, qb)
+        } else {
+            (zero, zero, zero)
+        };
+        let lat = ty * b + qb;
+        out.normal_n += pm * (b * w);
+        out.thrust_n += tx * (b * w);
+        out.lateral_n += lat * w;
+        out.moment_ncm -= lat * (-xp + x) * w;
+        out.first_moment_ncm += pm * (b * w * x);
+        if let Some(pr) = prof.as_deref_mut() {
+            pr.x_cm.push(x);
+            pr.sinkage_cm.push(s[m].re());
+            pr.pressure_n_per_cm2.push(pm.re());
+            pr.slip_sinkage_cm.push(ssl[m].re());
+            pr.shear_displacement_cm.push(j.re());
+            pr.shear_x_n_per_cm2.push(tx.re());
+            pr.shear_y_n_per_cm2.push(ty.re());
+        }
+    }
+    out
+}
+
+/// Root of `h(δ) = 0` on `(0, δmax)` with `h(δmax) > 0` and `h(0) ≤ 0`
+/// (MODEL.md G4): secant from the warm start, kept inside a bracket, with
+/// bisection as the fallback. `h` is increasing when the span's mean pressure
+/// falls as the track is pushed up, so the root is unique; if it were not,
+/// the bracket kept from 0 makes this return a root, not necessarily the
+/// smallest (a warm start may sit near another): noted as a deviation.
+fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64, warm: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, dmax);
+    let mut x0 = if warm > 0.0 && warm < dmax { warm } else { 0.5 * dmax };
+    let mut f0 = h(x0);
+    if f0 == 0.0 {
+        return x0;
+    }
+    if f0 < 0.0 { lo = x0 } else { hi = x0 }
+    let mut x1 = (x0 * (1.0 + 1e-3) + 1e-9).min(dmax);
+    if x1 >= hi || x1 <= lo {
+        x1 = 0.5 * (lo + hi);
+    }
+    let tol = 1e-14 * (1.0 + dmax);
+    for _ in 0..60 {
+        let f1 = h(x1);
+        if f1 == 0.0 {
+            return x1;
+        }
+        if f1 < 0.0 { lo = x1 } else { hi = x1 }
+        if hi - lo <= tol || f1.abs() <= 1e-15 {
+            return x1;
+        }
+        let mut x2 = if f1 != f0 { x1 - f1 * (x1 - x0) / (f1 - f0) } else { 0.5 * (lo + hi) };
+        if !(x2 > lo && x2 < hi) {
+            x2 = 0.5 * (lo + hi);
+        }
+        if (x2 - x1).abs() <= tol {
+            return x2;
+        }
+        x0 = x1;
+        f0 = f1;
+        x1 = x2;
+    }
+    x1
+}
