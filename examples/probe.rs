@@ -23,6 +23,10 @@ fn main() {
     let (k, io) = (args.first().copied().unwrap_or(1.6), args.get(1).copied().unwrap_or(0.2));
     let p = table1(k, io);
     if std::env::var("BENCH").is_ok() { bench_evals(&p); }
+    if std::env::var("WS").is_ok() { wscheck(&p, io); return; }
+    if std::env::var("JAC").is_ok() { jaccheck(&p, io); return; }
+    if let Ok(v) = std::env::var("SCAN") { scan(&p, io, v.parse().unwrap()); return; }
+    if std::env::var("DESC").is_ok() { descend(&p); return; }
     if std::env::var("SWEEP").is_ok() { sweep_table(&p); return; }
     let t = std::time::Instant::now();
     let s = trackturn::solve(&p);
@@ -65,5 +69,88 @@ pub fn sweep_table(p: &Params) {
                 None => println!("  io {:.2} FAILED {}", r.given, r.solution.report.termination),
             }
         }
+    }
+}
+#[allow(dead_code)]
+pub fn descend(p: &Params) {
+    use trackturn::model::*;
+    use trackturn::solver::*;
+    let m = Model::new(p);
+    let mut ws = m.workspace();
+    let opts = SolveOptions::default();
+    let (_, l0) = Given::of(p.operation.mode);
+    let mut out = solve_cold(&m, l0, &mut ws, &opts);
+    let mut lam = l0;
+    let step: f64 = std::env::var("STEP").ok().and_then(|v| v.parse().ok()).unwrap_or(-0.01);
+    while lam > 0.011 && lam < 0.95 && out.converged() {
+        let u = out.u;
+        println!("io {:.3} T4/W {:.4} ii {:.4} roll {:.3} xp {:.2} Sfi {:.3} Sri {:.3} it {} norm {:.1e}", lam, u[3], u[4].signum()*u[4].abs().powf(1.0/0.601), u[2].to_degrees(), u[5], u[0], u[1], out.iterations, out.residual_norm());
+        lam += step;
+        out = newton(&m, u, lam, &mut ws, &opts);
+    }
+    println!("{:?} at {lam}", out.termination);
+}
+#[allow(dead_code)]
+pub fn scan(p: &Params, lam_from: f64, lam_to: f64) {
+    use trackturn::model::*;
+    use trackturn::solver::*;
+    let m = Model::new(p);
+    let mut ws = m.workspace();
+    let opts = SolveOptions::default();
+    let out = solve_cold(&m, lam_from, &mut ws, &opts);
+    let u0 = out.u;
+    let lin = linearise(&m, &u0, lam_to, &mut ws).unwrap();
+    let du = lin.jac.lu().solve(&(-lin.f)).unwrap();
+    println!("du = {:?}", du.as_slice());
+    for k in 0..=40 {
+        let s = k as f64 / 40.0;
+        let u = u0 + du * s;
+        let (f, _) = residuals(&m, &u, lam_to, &mut ws).unwrap();
+        let mut det = Detail::empty();
+        let ua: [f64; 6] = std::array::from_fn(|i| u[i]);
+        m.residuals(&ua, lam_to, &mut ws, Some(&mut det)).unwrap();
+        println!("s {:.3} |f| {:.3e} f {:?} do {:?} di {:?}", s, f.norm(), f.iter().map(|x| format!("{:.2e}", x)).collect::<Vec<_>>(), det.deflection_outer_cm.iter().map(|x| format!("{:.4}", x)).collect::<Vec<_>>(), det.deflection_inner_cm.iter().map(|x| format!("{:.4}", x)).collect::<Vec<_>>());
+    }
+}
+#[allow(dead_code)]
+pub fn jaccheck(p: &Params, lam: f64) {
+    use trackturn::model::*;
+    use trackturn::solver::*;
+    let m = Model::new(p);
+    let mut ws = m.workspace();
+    let opts = SolveOptions::default();
+    let out = solve_cold(&m, lam, &mut ws, &opts);
+    let u0 = out.u + Vector::from_column_slice(&[0.01, -0.01, 0.001, 0.01, 0.01, 0.1]);
+    let lin = linearise(&m, &u0, lam, &mut ws).unwrap();
+    for c in 0..7 {
+        let h = 1e-6;
+        let (mut up, mut um) = (u0, u0);
+        let (mut lp, mut lm) = (lam, lam);
+        if c < 6 { up[c] += h; um[c] -= h; } else { lp += h; lm -= h; }
+        let (fp, _) = residuals(&m, &up, lp, &mut ws).unwrap();
+        let (fm, _) = residuals(&m, &um, lm, &mut ws).unwrap();
+        let fd = (fp - fm) / (2.0 * h);
+        let an = if c < 6 { lin.jac.column(c).into_owned() } else { lin.dlambda };
+        println!("col {c}: fd {:?}\n       ad {:?}", fd.iter().map(|x| format!("{:.5e}", x)).collect::<Vec<_>>(), an.iter().map(|x| format!("{:.5e}", x)).collect::<Vec<_>>());
+    }
+}
+#[allow(dead_code)]
+pub fn wscheck(p: &Params, lam: f64) {
+    use trackturn::model::*;
+    use trackturn::solver::*;
+    let m = Model::new(p);
+    let mut ws = m.workspace();
+    let opts = SolveOptions::default();
+    let out = solve_cold(&m, lam, &mut ws, &opts);
+    let lin = linearise(&m, &out.u, lam + 0.01, &mut ws).unwrap();
+    let du = lin.jac.lu().solve(&(-lin.f)).unwrap();
+    for k in 0..=10 {
+        let u = out.u + du * (k as f64 / 10.0);
+        let mut a = m.workspace();
+        for v in a.deflection_outer_cm.iter_mut().chain(a.deflection_inner_cm.iter_mut()) { *v = 0.05; }
+        let mut b = m.workspace();
+        let (fa, _) = residuals(&m, &u, lam + 0.01, &mut a).unwrap();
+        let (fb, _) = residuals(&m, &u, lam + 0.01, &mut b).unwrap();
+        println!("{k}: diff {:.3e}  da {:?} db {:?}", (fa - fb).amax(), a.deflection_outer_cm, b.deflection_outer_cm);
     }
 }

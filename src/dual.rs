@@ -27,6 +27,9 @@ pub trait Scalar:
     + SubAssign
     + MulAssign<f64>
 {
+    /// True for plain reals (no derivative part): lets inner solvers skip
+    /// the final derivative-carrying step.
+    const REAL: bool;
     /// A constant (zero derivative).
     fn cst(v: f64) -> Self;
     /// The real part.
@@ -60,6 +63,7 @@ pub trait Scalar:
 }
 
 impl Scalar for f64 {
+    const REAL: bool = true;
     #[inline]
     fn cst(v: f64) -> Self {
         v
@@ -254,6 +258,7 @@ impl<const N: usize> MulAssign<f64> for Dual<N> {
 }
 
 impl<const N: usize> Scalar for Dual<N> {
+    const REAL: bool = false;
     #[inline]
     fn cst(v: f64) -> Self {
         Dual { re: v, eps: [0.0; N] }

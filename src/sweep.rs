@@ -80,6 +80,13 @@ pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
 type Vec7 = SVector<f64, 7>;
 type Mat7 = SMatrix<f64, 7, 7>;
 
+/// Outcome of one continuation step.
+enum Step {
+    Moved(Vec<SweepPoint>, (OnCurve, Vec7)),
+    Exit,
+    Lost(f64),
+}
+
 /// A point on the curve with its linearisation.
 #[derive(Debug, Clone)]
 struct OnCurve {
@@ -309,20 +316,96 @@ impl Tracer {
         self.state = None;
     }
 
-    /// Advance along the curve until at least one point is queued.
-    fn advance(&mut self) {
-        let Some((pt, t)) = self.state.clone().filter(|_| self.started) else {
-            self.started = true;
-            self.start();
-            return;
-        };
-        self.steps += 1;
-        if self.steps > MAX_STEPS {
+    /// Find a physically plausible starting point (cold solves at grid values
+    /// nearest the middle of the range first, MODEL.md §10: "continuation
+    /// from a good point"), trace the curve down from it to the low end of
+    /// the grid, and queue that part reversed, so the emitted order is one
+    /// traced path from low λ upward.
+    fn initialise(&mut self) {
+        let n = self.grid.len();
+        if n == 0 {
             self.done = true;
             return;
         }
+        let mid = 0.5 * (self.grid[0] + self.grid[n - 1]);
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| (self.grid[a] - mid).abs().total_cmp(&(self.grid[b] - mid).abs()));
+        let mut fallback: Option<(usize, NewtonOutcome)> = None;
+        let mut chosen: Option<(usize, NewtonOutcome)> = None;
+        for &idx in order.iter().take(8) {
+            let lambda = self.grid[idx];
+            let out = solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts);
+            if out.converged() && solver::plausible(&self.model, &out.u) {
+                chosen = Some((idx, out));
+                break;
+            }
+            if out.converged() && fallback.is_none() {
+                fallback = Some((idx, out));
+            }
+        }
+        let Some((idx, out)) = chosen.or(fallback) else {
+            // Nothing converged near the middle: try every value in order.
+            self.highest = f64::NEG_INFINITY;
+            self.start();
+            return;
+        };
+        let lambda = self.grid[idx];
+        let Some(pt0) = Self::on_curve(&out, lambda) else {
+            self.done = true;
+            return;
+        };
+        let mut down_dir = Vec7::zeros();
+        down_dir[LAMBDA] = -1.0;
+        let (Some(t_down), Some(t_up)) = (self.tangent(&pt0, Some(&down_dir)), self.tangent(&pt0, None)) else {
+            self.done = true;
+            return;
+        };
+        let first = self.solution_at(lambda, out);
+        // Downward trace, collected then reversed.
+        let mut down: Vec<SweepPoint> = vec![];
+        let mut state = (pt0.clone(), t_down);
+        let mut lowest = lambda;
+        loop {
+            self.steps += 1;
+            if self.steps > MAX_STEPS {
+                break;
+            }
+            match self.step(&state.0, &state.1) {
+                Step::Moved(points, next) => {
+                    for p in points {
+                        lowest = lowest.min(p.given);
+                        down.push(p);
+                    }
+                    state = next;
+                }
+                Step::Exit => break,
+                Step::Lost(_) => break,
+            }
+        }
+        // Values below the lowest reached: tried afresh, each reported.
+        let eps = 1e-12 * (1.0 + lowest.abs());
+        let below: Vec<f64> = self.grid.iter().copied().filter(|&g| g < lowest - eps).collect();
+        let mut guess = state.0.u;
+        for g in below.into_iter().rev() {
+            let o = self.natural(guess, g);
+            let o = if o.converged() { o } else { solver::solve_cold(&self.model, g, &mut self.ws, &self.opts) };
+            if o.converged() {
+                guess = o.u;
+            }
+            let p = self.solution_at(g, o);
+            down.push(p);
+        }
+        for p in down.into_iter().rev() {
+            self.queue.push_back(p);
+        }
+        self.emit(first);
+        self.state = Some((pt0, t_up));
+    }
+
+    /// One continuation step from `pt` along `t`: the grid points passed
+    /// and the new state, or why not.
+    fn step(&mut self, pt: &OnCurve, t: &Vec7) -> Step {
         let dir = t[LAMBDA].signum();
-        // Next grid value strictly beyond λ in the direction of travel.
         let eps = 1e-12 * (1.0 + pt.lambda.abs());
         let target = if dir > 0.0 {
             self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
@@ -330,10 +413,7 @@ impl Tracer {
             self.grid.iter().rev().copied().find(|&g| g < pt.lambda - eps)
         };
         let Some(target) = target else {
-            // The curve leaves the grid range; values above the highest one
-            // reached (beyond a fold) are tried afresh.
-            self.start();
-            return;
+            return Step::Exit;
         };
         let y = self.scaled(&pt.u, pt.lambda);
         let dl_scaled = (target - pt.lambda) / self.scale[LAMBDA];
@@ -343,13 +423,11 @@ impl Tracer {
             let out = self.natural(guess, target);
             if let Some(next) = Self::on_curve(&out, target) {
                 // Accept only if it stays on this branch (tangents agree).
-                if let Some(tn) = self.tangent(&next, Some(&t)) {
-                    if tn.dot(&t) > 0.5 {
+                if let Some(tn) = self.tangent(&next, Some(t)) {
+                    if tn.dot(t) > 0.5 {
                         let point = self.solution_at(target, out);
-                        self.emit(point);
                         self.h = (self.h * 1.3).min(2.0);
-                        self.state = Some((next, tn));
-                        return;
+                        return Step::Moved(vec![point], (next, tn));
                     }
                 }
             }
@@ -357,37 +435,68 @@ impl Tracer {
         // Pseudo-arclength step.
         let mut h = self.h.min((dl_scaled.abs() / t[LAMBDA].abs().max(1e-3)).max(0.02));
         while h >= 1e-3 {
-            if let Some(next) = self.arclength_corrector(y + t * h, &t) {
-                if let Some(tn) = self.tangent(&next, Some(&t)) {
-                    if tn.dot(&t) > 0.7 {
-                        // Emit the grid values crossed between pt and next.
+            if let Some(next) = self.arclength_corrector(y + t * h, t) {
+                if let Some(tn) = self.tangent(&next, Some(t)) {
+                    if tn.dot(t) > 0.7 {
+                        // The grid values crossed between pt and next.
                         let (a, b) = (pt.lambda, next.lambda);
                         let crossed: Vec<f64> = if b > a {
                             self.grid.iter().copied().filter(|&g| g > a + eps && g <= b + eps).collect()
                         } else {
                             self.grid.iter().rev().copied().filter(|&g| g < a - eps && g >= b - eps).collect()
                         };
+                        let mut points = vec![];
                         for g in crossed {
                             let s = (g - a) / (b - a);
                             let guess = pt.u + (next.u - pt.u) * s;
                             let out = self.natural(guess, g);
-                            let point = self.solution_at(g, out);
-                            self.emit(point);
+                            points.push(self.solution_at(g, out));
                         }
                         self.h = (h * 1.5).min(2.0);
-                        self.state = Some((next, tn));
-                        return;
+                        return Step::Moved(points, (next, tn));
                     }
                 }
             }
             h *= 0.5;
         }
-        // Lost the curve: report the value we could not reach, restart past it.
-        if dir > 0.0 {
-            let p = self.failed(target, Termination::StepTooSmall);
-            self.emit(p);
+        Step::Lost(target)
+    }
+
+    /// Advance along the curve until at least one point is queued.
+    fn advance(&mut self) {
+        if !self.started {
+            self.started = true;
+            self.initialise();
+            return;
         }
-        self.start();
+        let Some((pt, t)) = self.state.clone() else {
+            self.start();
+            return;
+        };
+        self.steps += 1;
+        if self.steps > MAX_STEPS {
+            self.done = true;
+            return;
+        }
+        match self.step(&pt, &t) {
+            Step::Moved(points, next) => {
+                for p in points {
+                    self.emit(p);
+                }
+                self.state = Some(next);
+            }
+            // The curve leaves the grid range; values above the highest one
+            // reached (beyond a fold) are tried afresh.
+            Step::Exit => self.start(),
+            Step::Lost(target) => {
+                // Report the value we could not reach, restart past it.
+                if t[LAMBDA] > 0.0 {
+                    let p = self.failed(target, Termination::StepTooSmall);
+                    self.emit(p);
+                }
+                self.start();
+            }
+        }
     }
 
     /// The next point of the curve, or `None` when the curve is finished.

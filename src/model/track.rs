@@ -3,7 +3,7 @@
 //! stresses and resultants (§7).
 
 use super::geometry::{Grid, Span, line_sinkage};
-use super::soil::{LoadHistory, pressure_at, pressure_slope, shear_strength_mobilised};
+use super::soil::{LoadHistory, pressure_at, shear_strength_mobilised};
 use crate::dual::Scalar;
 use crate::params::{Soil, Vehicle};
 use crate::solution::Profile;
@@ -121,22 +121,40 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
     let (s, p_prev, ssl_prev, dl_r, dt_r) = (sinkage_cm.re(), st.p_prev.re(), st.ssl_prev.re(), dl.re(), dt.re());
     let (c1l, c1t) = (soil.slip_sinkage_long.c1, soil.slip_sinkage_lat.c1);
     // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z.
-    let eval = |z: f64| -> (f64, f64) {
-        let p = pressure_at(soil, &h, z);
+    // Returns (f, f', p, ΔS_sl); powers as exp/ln so p̄^c1L, p̄^c1T share ln p̄.
+    let eval = |z: f64| -> (f64, f64, f64, f64) {
+        let (p, dp) = if z >= h.s_max_cm {
+            if z > 0.0 {
+                let p = soil.k1 * (soil.n1 * z.ln()).exp();
+                (p, soil.n1 * p / z)
+            } else {
+                (0.0, 0.0)
+            }
+        } else if z <= h.s_e_cm {
+            (0.0, 0.0)
+        } else {
+            let r = z - h.s_e_cm;
+            let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
+            (p, soil.n2 * p / r)
+        };
         let pbar = 0.5 * (p + p_prev);
         let (inc, dinc) = if pbar > 0.0 {
-            let a = pbar.powf(c1l);
-            let b = pbar.powf(c1t);
+            let l = pbar.ln();
+            let a = (c1l * l).exp();
+            let b = (c1t * l).exp();
             (dl_r * a + dt_r * b, (dl_r * c1l * a + dt_r * c1t * b) / pbar)
         } else {
             (0.0, 0.0)
         };
-        let dp = pressure_slope(soil, &h, z, p);
-        (z + ssl_prev + inc - s, 1.0 + 0.5 * dinc * dp)
+        (z + ssl_prev + inc - s, 1.0 + 0.5 * dinc * dp, p, inc)
     };
     let lo0 = h.s_e_cm;
-    let (f_lo, _) = eval(lo0);
-    if f_lo >= 0.0 {
+    let hi0 = s - ssl_prev;
+    let z0 = (s - ssl_prev - st.last_increment).clamp(lo0, hi0.max(lo0));
+    let first = eval(z0);
+    // Lift-off test (f at z = s_e, where p = 0) only when the first guess
+    // does not already lie below the root.
+    if first.0 >= 0.0 && (z0 <= lo0 || eval(lo0).0 >= 0.0) {
         // Lift-off: the track is above the (rebounded) soil here.
         let p = T::cst(0.0);
         let ssl = st.ssl_prev + slip_increment(soil, st.p_prev * 0.5, dl, dt);
@@ -145,12 +163,10 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         st.ssl_prev = ssl;
         return (p, ssl);
     }
-    let (mut lo, mut hi) = (lo0, s - ssl_prev);
-    let mut z = (s - ssl_prev - st.last_increment).clamp(lo, hi);
-    let mut df = 1.0;
+    let (mut lo, mut hi) = (lo0, hi0);
+    let mut z = z0;
+    let (mut f, mut df, mut p_z, mut inc_z) = first;
     for _ in 0..100 {
-        let (f, d) = eval(z);
-        df = d;
         if f < 0.0 {
             lo = z;
         } else {
@@ -159,15 +175,32 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         if f.abs() <= 1e-15 * (1.0 + s.abs()) {
             break;
         }
-        let mut next = z - f / d;
-        if !(next > lo && next < hi) || !next.is_finite() {
-            next = 0.5 * (lo + hi);
-        }
-        if (next - z).abs() <= 1e-16 * (1.0 + z.abs()) || hi - lo <= 1e-15 * (1.0 + z.abs()) {
+        let dz = -f / df;
+        let next = z + dz;
+        if next > lo && next < hi && next.is_finite() && dz.abs() <= 1e-9 * (1.0 + z.abs()) {
+            // Quadratic convergence: after this step the error is O(dz²).
             z = next;
+            (_, df, p_z, inc_z) = eval(z);
+            break;
+        }
+        let next = if next > lo && next < hi && next.is_finite() { next } else { 0.5 * (lo + hi) };
+        if hi - lo <= 1e-15 * (1.0 + z.abs()) {
             break;
         }
         z = next;
+        (f, df, p_z, inc_z) = eval(z);
+    }
+    if T::REAL {
+        // Plain reals: the converged values are the answer.
+        let p = T::cst(p_z);
+        let ssl = T::cst(ssl_prev + inc_z);
+        if z > h.s_max_cm {
+            st.history = LoadHistory::loaded_to(soil, T::cst(z));
+        }
+        st.last_increment = inc_z;
+        st.p_prev = p;
+        st.ssl_prev = ssl;
+        return (p, ssl);
     }
     // One Newton step in T at the converged z (implicit derivatives).
     let zc = T::cst(z);
