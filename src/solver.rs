@@ -7,7 +7,7 @@
 
 use crate::dual::Dual;
 use crate::model::{Detail, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, kinematics, soil, w_from_slip};
-use crate::params::{Mode, Params};
+use crate::params::{Closure, Mode, Params};
 use crate::solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
 use nalgebra::{SMatrix, SVector};
 
@@ -204,6 +204,22 @@ pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
 /// started from the last with a secant predictor.
 pub fn solve_cold(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> NewtonOutcome {
     let first = newton(model, initial_guess(model, lambda), lambda, ws, opts);
+    if model.params.operation.closure == Closure::Paper && !(first.converged() && plausible(model, &first.u)) {
+        // The paper closure (6a) is ill-conditioned (MODEL.md §8): start it
+        // from the full-closure solution of the same point.
+        let mut p = model.params.clone();
+        p.operation.closure = Closure::Full;
+        let full = Model::new(&p);
+        let mut wf = full.workspace();
+        let f = solve_cold(&full, lambda, &mut wf, opts);
+        if f.converged() {
+            let out = newton(model, f.u, lambda, ws, opts);
+            if out.converged() || !first.converged() {
+                return out;
+            }
+        }
+        return first;
+    }
     let k_target = model.params.operation.steering_ratio;
     if (first.converged() && plausible(model, &first.u)) || k_target <= 1.0 {
         return first;
@@ -328,7 +344,7 @@ pub fn operating_point(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspac
     let outer = track(&det.outer, dec.outer_slip, det.outer_front_cm, det.outer_rear_cm, &det.deflection_outer_cm, &det.profile_outer);
     let inner = track(&det.inner, dec.inner_slip, dec.front_inner_cm, dec.rear_inner_cm, &det.deflection_inner_cm, &det.profile_inner);
     let k = p.operation.steering_ratio;
-    let radius = kinematics::turning_radius_cm(k, v.track_gauge_cm, dec.outer_slip, dec.inner_slip);
+    let radius = if model.straight() { f64::INFINITY } else { kinematics::turning_radius_cm(k, v.track_gauge_cm, dec.outer_slip, dec.inner_slip) };
     let mut point = OperatingPoint {
         outer_slip: dec.outer_slip,
         inner_slip: dec.inner_slip,
