@@ -1,1 +1,821 @@
-fn main() {}
+//! `trackturn`: the command-line front end of the steady-turning model.
+//!
+//! ```text
+//! trackturn solve   [--preset FILE|NAME] [--steering-ratio K] [--outer-slip I | --drawbar-pull N] ...
+//! trackturn sweep   [--preset FILE|NAME] [--steering-ratio LIST] (--outer-slip RANGE | --drawbar-pull RANGE) ...
+//! trackturn presets
+//! ```
+//!
+//! Errors are one line, `trackturn: <message>`, on stderr. Exit codes: 0
+//! success (a sweep succeeds even if some points failed: they are printed
+//! with `converged=false` and the reason); 1 a `solve` that did not converge
+//! (its record is still printed); 2 bad input (unknown preset, preset parse
+//! error, value out of range, malformed range, bad usage).
+
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{ArgGroup, Args, CommandFactory, Parser, Subcommand, ValueEnum};
+
+use trackturn::output;
+use trackturn::{Closure, Mode, Params, Solution, SolveOptions, SweepSpec, SweepVariable};
+
+// The preset module (`trackturn::preset`) is written in parallel; until it
+// lands this private shim offers the same names. On `git merge main`, delete
+// the shim and replace this line with `use trackturn::preset;`.
+use preset_shim as preset;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(code) => code,
+        Err(err) => {
+            // `{:#}` prints the whole context chain on one line.
+            let msg = format!("{err:#}").replace(['\n', '\r'], " ");
+            eprintln!("trackturn: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Steady turning of a rigid-suspension tracked vehicle on soft soil
+/// (after Thai & Muro 1999).
+#[derive(Debug, Parser)]
+#[command(name = "trackturn", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve one operating point and print it (JSON or a table).
+    Solve(SolveArgs),
+    /// Sweep outer slip or drawbar pull for one or more steering ratios.
+    Sweep(SweepArgs),
+    /// List the built-in presets.
+    Presets,
+}
+
+/// Options shared by `solve` and `sweep`; each overrides the preset's value.
+#[derive(Debug, Args)]
+struct Common {
+    /// Built-in preset id or path to a .ron preset file [default: the default preset]
+    #[arg(long, value_name = "FILE|NAME")]
+    preset: Option<String>,
+    /// Sixth equation: full rigid-body pitch balance, or the paper's pole closure
+    #[arg(long, value_enum, value_name = "full|paper")]
+    closure: Option<ClosureArg>,
+    /// Sections per track, 10 to 4000
+    #[arg(long, value_name = "N")]
+    sections: Option<usize>,
+    /// Traction (drawbar) angle α in degrees, positive toward the turn centre, |α| < 90
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    traction_angle_deg: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ClosureArg {
+    Full,
+    Paper,
+}
+
+impl From<ClosureArg> for Closure {
+    fn from(c: ClosureArg) -> Self {
+        match c {
+            ClosureArg::Full => Closure::Full,
+            ClosureArg::Paper => Closure::Paper,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("given").args(["outer_slip", "drawbar_pull"]).multiple(false)))]
+struct SolveArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Steering ratio K = V_to/V_ti, at least 1 (1 = straight running)
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    steering_ratio: Option<f64>,
+    /// Given outer-track slip i_o in (-1, 1); the drawbar pull is solved for
+    #[arg(long, value_name = "I", allow_negative_numbers = true)]
+    outer_slip: Option<f64>,
+    /// Given drawbar pull T4 in N; the outer slip is solved for
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    drawbar_pull: Option<f64>,
+    /// Include per-node profiles of both tracks (JSON only)
+    #[arg(long)]
+    profiles: bool,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
+    format: SolveFormat,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SolveFormat {
+    Json,
+    Text,
+}
+
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("given").args(["outer_slip", "drawbar_pull"]).required(true)))]
+struct SweepArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Steering ratios, one curve each: a comma list and/or START:STOP:STEP ranges [default: the preset's]
+    #[arg(long, value_name = "LIST", value_parser = parse_values, allow_hyphen_values = true)]
+    steering_ratio: Option<Values>,
+    /// Sweep the outer slip over START:STOP:STEP (stop included) or a comma list
+    #[arg(long, value_name = "RANGE", value_parser = parse_values, allow_hyphen_values = true)]
+    outer_slip: Option<Values>,
+    /// Sweep the drawbar pull (N) over START:STOP:STEP (stop included) or a comma list
+    #[arg(long, value_name = "RANGE", value_parser = parse_values, allow_hyphen_values = true)]
+    drawbar_pull: Option<Values>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
+    format: SweepFormat,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SweepFormat {
+    Csv,
+    Json,
+}
+
+fn run() -> Result<ExitCode> {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                err.kind(),
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion
+            ) {
+                err.print()?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            // clap's message is several paragraphs (message, usage, tip);
+            // keep the first, on one line.
+            let text = err.to_string();
+            let first: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let first = first.join(" ");
+            let first = first.strip_prefix("error: ").unwrap_or(&first);
+            bail!("{first} (see 'trackturn --help')");
+        }
+    };
+    match cli.command {
+        Some(Command::Solve(args)) => cmd_solve(&args),
+        Some(Command::Sweep(args)) => cmd_sweep(&args),
+        Some(Command::Presets) => cmd_presets(),
+        None => {
+            // issue 3: open the GUI here (with the `gui` feature, no
+            // subcommand will open the app). Until then, and always without
+            // the feature, print help and fail.
+            let help = Cli::command().render_help();
+            eprintln!("{help}");
+            Ok(ExitCode::from(2))
+        }
+    }
+}
+
+/// Write to stdout; a closed pipe (`| head`) ends quietly.
+fn emit(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r.context("cannot write to stdout"),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Presets and overrides
+
+/// Load `--preset`: a built-in id, else a path to a RON file; the default
+/// preset when absent.
+fn load_preset(arg: Option<&str>) -> Result<preset::Preset> {
+    let id = arg.unwrap_or(preset::DEFAULT_PRESET);
+    if preset::builtin().iter().any(|b| b.id == id) {
+        return preset::load_builtin(id).map_err(|e| anyhow!("built-in preset `{id}`: {e}"));
+    }
+    let path = Path::new(id);
+    if path.is_file() {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read preset file `{id}`"))?;
+        return preset::parse_preset(&text).map_err(|e| anyhow!("{id}: {e}"));
+    }
+    let ids: Vec<&str> = preset::builtin().iter().map(|b| b.id).collect();
+    if id.ends_with(".ron") || id.contains(['/', '\\']) {
+        bail!("preset file `{id}` not found");
+    }
+    bail!(
+        "unknown preset `{id}` (built-in presets: {}; or give a path to a .ron file)",
+        ids.join(", ")
+    )
+}
+
+fn check_steering_ratio(k: f64) -> Result<()> {
+    if !(k.is_finite() && k >= 1.0) {
+        bail!(
+            "--steering-ratio: the steering ratio K must be at least 1 (1 = straight running), got {k}"
+        );
+    }
+    Ok(())
+}
+
+fn check_outer_slip(i: f64) -> Result<()> {
+    if !(i.is_finite() && i.abs() < 1.0) {
+        bail!("--outer-slip: the outer-track slip must lie strictly between -1 and 1, got {i}");
+    }
+    Ok(())
+}
+
+fn check_drawbar_pull(t: f64) -> Result<()> {
+    if !t.is_finite() {
+        bail!("--drawbar-pull: the drawbar pull must be a finite number of newtons, got {t}");
+    }
+    Ok(())
+}
+
+/// Apply the options shared by `solve` and `sweep` to `params`, checking
+/// each with the same bounds as a preset (`params.rs`).
+fn apply_common(params: &mut Params, c: &Common) -> Result<()> {
+    if let Some(closure) = c.closure {
+        params.operation.closure = closure.into();
+    }
+    if let Some(n) = c.sections {
+        if !(10..=4000).contains(&n) {
+            bail!(
+                "--sections: the number of sections per track must be between 10 and 4000, got {n}"
+            );
+        }
+        params.operation.sections = n;
+    }
+    if let Some(a) = c.traction_angle_deg {
+        if !(a.is_finite() && a.abs() < 90.0) {
+            bail!(
+                "--traction-angle-deg: the traction angle must lie strictly between -90 and 90 degrees, got {a}"
+            );
+        }
+        params.operation.traction_angle_rad = a.to_radians();
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// solve
+
+fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
+    let preset = load_preset(args.common.preset.as_deref())?;
+    let mut params = preset.params.clone();
+    apply_common(&mut params, &args.common)?;
+    if let Some(k) = args.steering_ratio {
+        check_steering_ratio(k)?;
+        params.operation.steering_ratio = k;
+    }
+    if let Some(i) = args.outer_slip {
+        check_outer_slip(i)?;
+        params.operation.mode = Mode::OuterSlip(i);
+    }
+    if let Some(t) = args.drawbar_pull {
+        check_drawbar_pull(t)?;
+        params.operation.mode = Mode::DrawbarPull(t);
+    }
+    if args.profiles && args.format == SolveFormat::Text {
+        bail!("--profiles: per-node profiles are printed only with --format json");
+    }
+
+    let sol = trackturn::solve_with(
+        &params,
+        &SolveOptions {
+            profiles: args.profiles,
+        },
+    );
+    let given = params.operation.mode;
+    let text = match args.format {
+        SolveFormat::Json => {
+            let v = output::solution_json_given(&sol, given, args.profiles);
+            let mut s = serde_json::to_string_pretty(&v)?;
+            s.push('\n');
+            s
+        }
+        SolveFormat::Text => solve_text(&preset, &params, &sol),
+    };
+    emit(&text)?;
+    Ok(if sol.converged() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// A number for the table: fixed point for ordinary magnitudes, else
+/// scientific; "—" for a non-finite value.
+fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        return if x == f64::INFINITY {
+            "∞".into()
+        } else {
+            "—".into()
+        };
+    }
+    let a = x.abs();
+    if a == 0.0 || (1e-3..1e6).contains(&a) {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+fn solve_text(preset: &preset::Preset, params: &Params, sol: &Solution) -> String {
+    use std::fmt::Write as _;
+    let op = &params.operation;
+    let mut s = String::new();
+    let (given_name, given_value, given_unit) = match op.mode {
+        Mode::OuterSlip(i) => ("outer slip i_o", i, ""),
+        Mode::DrawbarPull(t) => ("drawbar pull T4", t, " N"),
+    };
+    let _ = writeln!(s, "preset           {}", preset.name);
+    let _ = writeln!(
+        s,
+        "operation        K = {}, α = {}°, {given_name} = {}{given_unit}, closure {}, {} sections",
+        fmt_num(op.steering_ratio),
+        fmt_num(op.traction_angle_rad.to_degrees()),
+        fmt_num(given_value),
+        op.closure,
+        op.sections
+    );
+    let r = &sol.report;
+    let Some(p) = sol.point.as_ref().filter(|_| sol.converged()) else {
+        let _ = writeln!(
+            s,
+            "NOT CONVERGED    {} after {} iterations (scaled residual norm {})",
+            r.termination,
+            r.iterations,
+            fmt_num(r.residual_norm)
+        );
+        return s;
+    };
+    let _ = writeln!(
+        s,
+        "solver           converged in {} iterations, scaled residual norm {}, pitch residual {} N·cm",
+        r.iterations,
+        fmt_num(r.residual_norm),
+        fmt_num(r.pitch_residual_ncm)
+    );
+    s.push('\n');
+    let row = |s: &mut String, name: &str, unit: &str, x: f64| {
+        let _ = writeln!(s, "{name:<28} {unit:<6} {:>14}", fmt_num(x));
+    };
+    row(&mut s, "outer slip i_o", "-", p.outer_slip);
+    row(&mut s, "inner slip i_i", "-", p.inner_slip);
+    row(&mut s, "drawbar pull T4", "N", p.drawbar_pull_n);
+    row(&mut s, "turning radius R", "cm", p.turning_radius_cm);
+    row(&mut s, "pole x_p", "cm", p.pole_x_cm);
+    row(&mut s, "turning moment M", "N·cm", p.turning_moment_ncm);
+    row(
+        &mut s,
+        "pitch θt (nose up)",
+        "deg",
+        p.pitch_rad.to_degrees(),
+    );
+    row(
+        &mut s,
+        "roll θlat (outer low)",
+        "deg",
+        p.roll_rad.to_degrees(),
+    );
+    row(&mut s, "yaw rate ω/V_to", "1/cm", p.yaw_rate_per_cm);
+    s.push('\n');
+    let _ = writeln!(
+        s,
+        "{:<28} {:<6} {:>14} {:>14}",
+        "track", "", "outer", "inner"
+    );
+    let (o, i) = (&p.outer, &p.inner);
+    let track_rows: [(&str, &str, f64, f64); 8] = [
+        ("slip", "-", o.slip, i.slip),
+        (
+            "sinkage front S_f",
+            "cm",
+            o.sinkage_front_cm,
+            i.sinkage_front_cm,
+        ),
+        (
+            "sinkage rear S_r",
+            "cm",
+            o.sinkage_rear_cm,
+            i.sinkage_rear_cm,
+        ),
+        ("normal force P", "N", o.normal_force_n, i.normal_force_n),
+        ("thrust T3", "N", o.thrust_n, i.thrust_n),
+        (
+            "compaction resistance T2",
+            "N",
+            o.compaction_resistance_n,
+            i.compaction_resistance_n,
+        ),
+        (
+            "lateral force F (inward)",
+            "N",
+            o.lateral_force_n,
+            i.lateral_force_n,
+        ),
+        ("eccentricity e (of D)", "-", o.eccentricity, i.eccentricity),
+    ];
+    for (name, unit, a, b) in track_rows {
+        let _ = writeln!(
+            s,
+            "{name:<28} {unit:<6} {:>14} {:>14}",
+            fmt_num(a),
+            fmt_num(b)
+        );
+    }
+    let spans = |t: &trackturn::TrackResult| {
+        t.span_deflection_cm
+            .iter()
+            .map(|d| format!("{d:.3}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let _ = writeln!(
+        s,
+        "{:<28} {:<6} outer [{}]",
+        "span deflections δ",
+        "cm",
+        spans(o)
+    );
+    let _ = writeln!(s, "{:<28} {:<6} inner [{}]", "", "", spans(i));
+    if !p.warnings.is_empty() {
+        s.push('\n');
+        for w in &p.warnings {
+            let _ = writeln!(s, "warning: {w}");
+        }
+    }
+    s
+}
+
+// ---------------------------------------------------------------------------
+// sweep
+
+/// A list of values from the command line (`1.6,2.2` or `0:1:0.1`, or both).
+#[derive(Debug, Clone, PartialEq)]
+struct Values(Vec<f64>);
+
+/// Most values one option may expand to (a typo like `0:1:1e-9` should be
+/// an error, not an allocation failure).
+const MAX_VALUES: usize = 100_000;
+
+fn parse_number(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{}` is not a number", s.trim()))?;
+    if !x.is_finite() {
+        return Err(format!("`{}` is not a finite number", s.trim()));
+    }
+    Ok(x)
+}
+
+/// Parse a comma list whose items are numbers or `START:STOP:STEP` ranges
+/// (STOP included when reached within STEP·1e-9).
+fn parse_values(s: &str) -> Result<Values, String> {
+    let mut out = Vec::new();
+    for item in s.split(',') {
+        let item = item.trim();
+        if item.is_empty() {
+            return Err("empty item in the list".into());
+        }
+        let parts: Vec<&str> = item.split(':').collect();
+        match parts.as_slice() {
+            [x] => out.push(parse_number(x)?),
+            [a, b, c] => {
+                let (start, stop, step) = (parse_number(a)?, parse_number(b)?, parse_number(c)?);
+                if step <= 0.0 {
+                    return Err(format!("range `{item}`: STEP must be positive"));
+                }
+                if stop < start {
+                    return Err(format!("range `{item}`: STOP is below START"));
+                }
+                let n = ((stop - start) / step + 1e-9).floor();
+                if n >= MAX_VALUES as f64 {
+                    return Err(format!("range `{item}` has more than {MAX_VALUES} values"));
+                }
+                let n = n as usize;
+                for k in 0..=n {
+                    let x = start + k as f64 * step;
+                    // Snap the last value onto STOP when within tolerance.
+                    out.push(if (stop - x).abs() <= step * 1e-9 {
+                        stop
+                    } else {
+                        x
+                    });
+                }
+            }
+            _ => {
+                return Err(format!(
+                    "`{item}` is neither a number nor a START:STOP:STEP range"
+                ));
+            }
+        }
+        if out.len() > MAX_VALUES {
+            return Err(format!("more than {MAX_VALUES} values"));
+        }
+    }
+    Ok(Values(out))
+}
+
+fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
+    let preset = load_preset(args.common.preset.as_deref())?;
+    let mut params = preset.params.clone();
+    apply_common(&mut params, &args.common)?;
+
+    let steering_ratios = match &args.steering_ratio {
+        Some(Values(ks)) => {
+            for &k in ks {
+                check_steering_ratio(k)?;
+            }
+            ks.clone()
+        }
+        None => vec![params.operation.steering_ratio],
+    };
+    let (variable, values, option) = match (&args.outer_slip, &args.drawbar_pull) {
+        (Some(Values(v)), None) => {
+            for &i in v {
+                check_outer_slip(i)?;
+            }
+            (SweepVariable::OuterSlip, v.clone(), "--outer-slip")
+        }
+        (None, Some(Values(v))) => {
+            for &t in v {
+                check_drawbar_pull(t)?;
+            }
+            (SweepVariable::DrawbarPull, v.clone(), "--drawbar-pull")
+        }
+        _ => unreachable!("clap requires exactly one of --outer-slip, --drawbar-pull"),
+    };
+    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
+        bail!(
+            "{option}: the swept values must be strictly increasing ({} is followed by {})",
+            w[0],
+            w[1]
+        );
+    }
+    let mode = |x: f64| match variable {
+        SweepVariable::OuterSlip => Mode::OuterSlip(x),
+        SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
+    };
+    params.operation.mode = mode(values[0]);
+    params.operation.steering_ratio = steering_ratios[0];
+
+    let spec = SweepSpec {
+        variable,
+        values,
+        steering_ratios,
+    };
+    let curves = trackturn::sweep(&params, &spec);
+
+    let text = match args.format {
+        SweepFormat::Csv => {
+            let mut s = output::csv_header();
+            s.push('\n');
+            for curve in &curves {
+                for pt in &curve.points {
+                    s.push_str(&output::csv_row(
+                        curve.steering_ratio,
+                        pt.given,
+                        &pt.solution,
+                    ));
+                    s.push('\n');
+                }
+            }
+            s
+        }
+        SweepFormat::Json => {
+            let given_name = output::given_key(mode(0.0)).0;
+            let v: Vec<serde_json::Value> = curves
+                .iter()
+                .map(|c| {
+                    serde_json::json!({
+                        "steering_ratio": c.steering_ratio,
+                        "given": given_name,
+                        "points": c.points.iter()
+                            .map(|p| output::solution_json_given(&p.solution, mode(p.given), false))
+                            .collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            let mut s = serde_json::to_string_pretty(&v)?;
+            s.push('\n');
+            s
+        }
+    };
+    emit(&text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+// ---------------------------------------------------------------------------
+// presets
+
+fn cmd_presets() -> Result<ExitCode> {
+    use std::fmt::Write as _;
+    let mut rows = Vec::new();
+    for b in preset::builtin() {
+        let p =
+            preset::load_builtin(b.id).map_err(|e| anyhow!("built-in preset `{}`: {e}", b.id))?;
+        let line = p
+            .description
+            .lines()
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_string();
+        rows.push((b.id, p.name, line));
+    }
+    let w_id = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
+    let w_name = rows.iter().map(|r| r.1.chars().count()).max().unwrap_or(0);
+    let mut s = String::new();
+    for (id, name, desc) in rows {
+        let mark = if id == preset::DEFAULT_PRESET {
+            " (default)"
+        } else {
+            ""
+        };
+        let _ = writeln!(s, "{id:<w_id$}  {name:<w_name$}  {desc}{mark}");
+    }
+    emit(&s)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+// ---------------------------------------------------------------------------
+
+/// Stand-in for `trackturn::preset` until it lands (same names and shapes
+/// as announced: `Preset`, `PresetError`, `BuiltinPreset`, `builtin`,
+/// `builtin_ids`, `load_builtin`, `parse_preset`, `DEFAULT_PRESET`). Its RON
+/// format is just `(name, description, params: <Params>)`, unvalidated.
+/// Delete on merging the real module.
+mod preset_shim {
+    use trackturn::Params;
+    use trackturn::params::{Closure, Mode, Operation, ShearSet, SlipSinkageSet, Soil, Vehicle};
+
+    pub const DEFAULT_PRESET: &str = "model_bulldozer";
+
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct Preset {
+        pub name: String,
+        pub description: String,
+        pub params: Params,
+    }
+
+    #[derive(Debug, serde::Deserialize)]
+    struct File {
+        name: String,
+        description: String,
+        params: Params,
+    }
+
+    #[derive(Debug)]
+    pub struct PresetError(String);
+
+    impl std::fmt::Display for PresetError {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(&self.0)
+        }
+    }
+
+    impl std::error::Error for PresetError {}
+
+    pub struct BuiltinPreset {
+        pub id: &'static str,
+        #[allow(dead_code)]
+        pub source: &'static str,
+    }
+
+    static BUILTIN: [BuiltinPreset; 1] = [BuiltinPreset {
+        id: "model_bulldozer",
+        source: "",
+    }];
+
+    pub fn builtin() -> &'static [BuiltinPreset] {
+        &BUILTIN
+    }
+
+    #[allow(dead_code)]
+    pub fn builtin_ids() -> impl Iterator<Item = &'static str> {
+        BUILTIN.iter().map(|b| b.id)
+    }
+
+    pub fn parse_preset(text: &str) -> Result<Preset, PresetError> {
+        let f: File = ron::from_str(text).map_err(|e| PresetError(e.to_string()))?;
+        Ok(Preset {
+            name: f.name,
+            description: f.description,
+            params: f.params,
+        })
+    }
+
+    pub fn load_builtin(id: &str) -> Result<Preset, PresetError> {
+        if id != "model_bulldozer" {
+            return Err(PresetError(format!("no built-in preset `{id}`")));
+        }
+        let long = ShearSet {
+            cohesion_n_per_cm2: 0.0,
+            friction: 0.738,
+            modulus_per_cm: 0.141,
+        };
+        let lat = ShearSet {
+            cohesion_n_per_cm2: 0.0,
+            friction: 0.438,
+            modulus_per_cm: 0.094,
+        };
+        Ok(Preset {
+            name: "Model bulldozer".into(),
+            description: "Thai & Muro (1999) Table 1 model bulldozer on sand (shim)".into(),
+            params: Params {
+                vehicle: Vehicle {
+                    weight_n: 582.0,
+                    contact_length_cm: 33.0,
+                    track_width_cm: 10.0,
+                    track_gauge_cm: 23.0,
+                    cg_height_cm: 15.0,
+                    cg_offset_cm: 0.0,
+                    hitch_height_cm: 15.0,
+                    hitch_distance_cm: 26.0,
+                    road_roller_x_cm: vec![6.0, 0.0, -6.0],
+                    max_track_deflection_cm: 1.0,
+                    track_tension_n: 98.1,
+                    idler_radius_cm: 5.4,
+                    sprocket_radius_cm: 5.4,
+                    road_roller_radius_cm: 1.9,
+                },
+                soil: Soil {
+                    k1: 0.278,
+                    n1: 2.66,
+                    k2: 3.69,
+                    n2: 0.515,
+                    shear_long: long,
+                    shear_lat: lat,
+                    slip_sinkage_long: SlipSinkageSet {
+                        c0: 0.386,
+                        c1: 0.573,
+                        c2: 0.601,
+                    },
+                    slip_sinkage_lat: SlipSinkageSet {
+                        c0: 0.149,
+                        c1: 0.750,
+                        c2: 0.975,
+                    },
+                    unit_weight_n_per_cm3: 0.015,
+                    cohesion_n_per_cm2: 0.0,
+                    friction_angle_rad: 35f64.to_radians(),
+                },
+                operation: Operation {
+                    steering_ratio: 1.6,
+                    traction_angle_rad: 0.0,
+                    mode: Mode::OuterSlip(0.2),
+                    closure: Closure::Full,
+                    sections: 100,
+                },
+            },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_include_stop() {
+        assert_eq!(
+            parse_values("0:1:0.25").unwrap().0,
+            vec![0.0, 0.25, 0.5, 0.75, 1.0]
+        );
+        let v = parse_values("0.02:0.9:0.02").unwrap().0;
+        assert_eq!(v.len(), 45);
+        assert_eq!(*v.last().unwrap(), 0.9);
+        assert_eq!(parse_values("0:200:10").unwrap().0.len(), 21);
+        assert_eq!(parse_values("0:1:0.3").unwrap().0.len(), 4);
+        assert_eq!(parse_values("1.6, 2.2,3.2").unwrap().0, vec![1.6, 2.2, 3.2]);
+        assert_eq!(parse_values("-0.2:0:0.1,0.5").unwrap().0.len(), 4);
+        assert_eq!(parse_values("3:3:1").unwrap().0, vec![3.0]);
+    }
+
+    #[test]
+    fn malformed_ranges_are_rejected() {
+        for bad in [
+            "", "a", "1:2", "1:2:0", "1:2:-1", "2:1:0.5", "1,,2", "0:1:1e-9", "nan", "inf",
+        ] {
+            assert!(parse_values(bad).is_err(), "{bad:?} accepted");
+        }
+    }
+
+    #[test]
+    fn cli_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+}

@@ -1,0 +1,347 @@
+//! End-to-end tests of the `trackturn` binary: exit codes, one-line error
+//! messages, and the shape of the JSON / CSV it prints.
+
+use std::process::{Command, Output};
+
+fn trackturn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_trackturn"))
+        .args(args)
+        .output()
+        .expect("run trackturn")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("stdout is UTF-8")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
+}
+
+/// Assert exit code 2 and a single `trackturn: …` line on stderr that
+/// contains every one of `needles` (case-insensitive); return the message.
+fn assert_bad_input(args: &[&str], needles: &[&str]) -> String {
+    let o = trackturn(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(o.stdout.is_empty(), "{args:?}: printed to stdout on error");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert!(lines[0].starts_with("trackturn: "), "{err}");
+    let lower = lines[0].to_lowercase();
+    for n in needles {
+        assert!(
+            lower.contains(&n.to_lowercase()),
+            "{args:?}: {err:?} lacks {n:?}"
+        );
+    }
+    lines[0].to_string()
+}
+
+/// Split one CSV line, honouring double quotes.
+fn split_csv(line: &str) -> Vec<String> {
+    let mut cells = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                chars.next();
+                cells.last_mut().unwrap().push('"');
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(String::new()),
+            c => cells.last_mut().unwrap().push(c),
+        }
+    }
+    cells
+}
+
+// --- no solver needed ------------------------------------------------------
+
+#[test]
+fn presets_lists_the_model_bulldozer() {
+    let o = trackturn(&["presets"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).lines().any(|l| l.starts_with("model_bulldozer")));
+}
+
+#[test]
+fn no_subcommand_prints_help_and_exits_2() {
+    let o = trackturn(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("Usage"), "{}", stderr(&o));
+}
+
+#[test]
+fn help_exits_0() {
+    let o = trackturn(&["--help"]);
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("sweep"));
+}
+
+#[test]
+fn malformed_range_is_bad_input() {
+    assert_bad_input(
+        &["sweep", "--outer-slip", "0:0.9:0"],
+        &["--outer-slip", "step"],
+    );
+    assert_bad_input(&["sweep", "--outer-slip", "0.9:0:0.1"], &["--outer-slip"]);
+    assert_bad_input(
+        &["sweep", "--drawbar-pull", "0:200"],
+        &["--drawbar-pull", "0:200"],
+    );
+    assert_bad_input(
+        &["sweep", "--drawbar-pull", "0,x"],
+        &["--drawbar-pull", "`x`"],
+    );
+    assert_bad_input(
+        &["sweep", "--steering-ratio", "1.6,,2", "--outer-slip", "0.1"],
+        &["--steering-ratio"],
+    );
+}
+
+#[test]
+fn unknown_preset_is_bad_input() {
+    assert_bad_input(
+        &["solve", "--preset", "no_such_preset", "--outer-slip", "0.2"],
+        &["no_such_preset", "model_bulldozer"],
+    );
+    assert_bad_input(
+        &[
+            "sweep",
+            "--preset",
+            "missing/file.ron",
+            "--outer-slip",
+            "0.2",
+        ],
+        &["missing/file.ron"],
+    );
+}
+
+#[test]
+fn preset_parse_error_names_file_and_position() {
+    let path = std::env::temp_dir().join(format!("trackturn-cli-{}.ron", std::process::id()));
+    std::fs::write(&path, "(\n  name: \"broken\",\n  oops oops\n").unwrap();
+    let p = path.to_str().unwrap();
+    let msg = assert_bad_input(&["solve", "--preset", p], &[p]);
+    std::fs::remove_file(&path).ok();
+    // line:column somewhere in the message
+    let has_pos = msg
+        .as_bytes()
+        .windows(3)
+        .any(|w| w[0].is_ascii_digit() && w[1] == b':' && w[2].is_ascii_digit());
+    assert!(has_pos, "no line:column in {msg:?}");
+}
+
+#[test]
+fn out_of_range_values_are_bad_input() {
+    assert_bad_input(
+        &["solve", "--steering-ratio", "0.5", "--outer-slip", "0.2"],
+        &["steering ratio", "0.5"],
+    );
+    assert_bad_input(
+        &[
+            "sweep",
+            "--steering-ratio",
+            "1.6,0.5",
+            "--outer-slip",
+            "0.2",
+        ],
+        &["steering ratio", "0.5"],
+    );
+    assert_bad_input(&["solve", "--outer-slip", "1"], &["--outer-slip"]);
+    assert_bad_input(&["sweep", "--outer-slip", "0.5:1.1:0.1"], &["--outer-slip"]);
+    assert_bad_input(&["solve", "--sections", "5"], &["--sections", "4000"]);
+    assert_bad_input(&["solve", "--sections", "4001"], &["--sections"]);
+    assert_bad_input(
+        &["solve", "--traction-angle-deg", "90"],
+        &["--traction-angle-deg"],
+    );
+    assert_bad_input(&["solve", "--drawbar-pull", "inf"], &["--drawbar-pull"]);
+    assert_bad_input(&["solve", "--closure", "half"], &["--closure"]);
+}
+
+#[test]
+fn given_quantities_are_mutually_exclusive() {
+    assert_bad_input(
+        &["solve", "--outer-slip", "0.2", "--drawbar-pull", "98.1"],
+        &["--outer-slip", "--drawbar-pull"],
+    );
+    assert_bad_input(
+        &[
+            "sweep",
+            "--outer-slip",
+            "0:0.5:0.1",
+            "--drawbar-pull",
+            "0:100:10",
+        ],
+        &["--outer-slip", "--drawbar-pull"],
+    );
+    // A sweep needs one of them.
+    assert_bad_input(&["sweep", "--steering-ratio", "1.6"], &["--outer-slip"]);
+}
+
+// --- these need the solver (src/solver.rs, src/sweep.rs) --------------------
+
+const REQUIRED_KEYS: &[&str] = &[
+    "converged",
+    "reason",
+    "iterations",
+    "residual_norm",
+    "pitch_residual_ncm",
+    "closure",
+    "steering_ratio",
+    "traction_angle_deg",
+    "outer_slip",
+    "inner_slip",
+    "drawbar_pull_n",
+    "turning_radius_cm",
+    "pole_x_cm",
+    "turning_moment_ncm",
+    "pitch_deg",
+    "roll_deg",
+    "yaw_rate_per_cm",
+    "warnings",
+    "residuals",
+    "outer",
+    "inner",
+];
+
+const TRACK_KEYS: &[&str] = &[
+    "slip",
+    "sinkage_front_cm",
+    "sinkage_rear_cm",
+    "normal_force_n",
+    "thrust_n",
+    "compaction_resistance_n",
+    "lateral_force_n",
+    "eccentricity",
+    "span_deflection_cm",
+];
+
+const PROFILE_KEYS: &[&str] = &[
+    "x_cm",
+    "sinkage_cm",
+    "pressure_n_per_cm2",
+    "slip_sinkage_cm",
+    "shear_displacement_cm",
+    "shear_x_n_per_cm2",
+    "shear_y_n_per_cm2",
+];
+
+fn solve_json(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "solve",
+        "--preset",
+        "model_bulldozer",
+        "--steering-ratio",
+        "1.6",
+        "--outer-slip",
+        "0.2",
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    let o = trackturn(&args);
+    assert!(o.status.success(), "exit {:?}: {}", o.status, stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("solve prints valid JSON")
+}
+
+#[test]
+fn solve_json_has_every_key_and_converges() {
+    let v = solve_json(&[]);
+    for k in REQUIRED_KEYS {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    for side in ["outer", "inner"] {
+        for k in TRACK_KEYS {
+            assert!(v[side].get(k).is_some(), "missing {side}.{k}");
+        }
+    }
+    assert_eq!(v["converged"], true, "{v}");
+    assert_eq!(v["reason"], "converged");
+    assert_eq!(v["closure"], "full");
+    assert_eq!(v["steering_ratio"], 1.6);
+    assert_eq!(v["outer_slip"], 0.2);
+    let r = v["turning_radius_cm"]
+        .as_f64()
+        .expect("finite turning radius");
+    assert!(r.is_finite() && r > 23.0 / 2.0, "R = {r}");
+    assert_eq!(v["residuals"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn solve_profiles_are_arrays_of_equal_length() {
+    let v = solve_json(&["--profiles"]);
+    for side in ["outer", "inner"] {
+        let n = v[side]["x_cm"].as_array().expect("x_cm array").len();
+        assert!(n >= 100, "{side}: {n} nodes");
+        for k in PROFILE_KEYS {
+            let a = v[side][k]
+                .as_array()
+                .unwrap_or_else(|| panic!("{side}.{k}"));
+            assert_eq!(a.len(), n, "{side}.{k}");
+            assert!(a.iter().all(|x| x.is_number()), "{side}.{k} has nulls");
+        }
+    }
+}
+
+#[test]
+fn solve_text_is_a_table_with_units() {
+    let o = trackturn(&["solve", "--steering-ratio", "1.6", "--outer-slip", "0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("turning radius"), "{out}");
+    assert!(out.contains("N·cm"), "{out}");
+}
+
+#[test]
+fn sweep_csv_has_one_row_per_point() {
+    let o = trackturn(&[
+        "sweep",
+        "--preset",
+        "model_bulldozer",
+        "--steering-ratio",
+        "1.6,2.2",
+        "--outer-slip",
+        "0.1:0.3:0.05",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    let header = split_csv(lines[0]);
+    assert_eq!(header[0], "steering_ratio");
+    assert_eq!(lines.len(), 1 + 2 * 5, "{out}");
+    for l in &lines[1..] {
+        assert_eq!(split_csv(l).len(), header.len(), "{l}");
+    }
+    assert!(lines[1].starts_with("1.6,0.1,"), "{}", lines[1]);
+    assert!(lines[6].starts_with("2.2,0.1,"), "{}", lines[6]);
+}
+
+#[test]
+fn sweep_json_is_an_array_of_curves() {
+    let o = trackturn(&[
+        "sweep",
+        "--steering-ratio",
+        "1.6",
+        "--drawbar-pull",
+        "0:98.1:49.05",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let curves = v.as_array().unwrap();
+    assert_eq!(curves.len(), 1);
+    assert_eq!(curves[0]["steering_ratio"], 1.6);
+    let points = curves[0]["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    for p in points {
+        assert!(p["drawbar_pull_n"].is_number(), "{p}");
+        assert!(p["converged"].is_boolean());
+    }
+}
