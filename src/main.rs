@@ -22,10 +22,7 @@ use clap::{ArgGroup, Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use trackturn::output;
 use trackturn::{Closure, Mode, Params, Solution, SolveOptions, SweepSpec, SweepVariable};
 
-// The preset module (`trackturn::preset`) is written in parallel; until it
-// lands this private shim offers the same names. On `git merge main`, delete
-// the shim and replace this line with `use trackturn::preset;`.
-use preset_shim as preset;
+use trackturn::preset::{self, PresetError, RawOperation};
 
 fn main() -> ExitCode {
     match run() {
@@ -218,52 +215,47 @@ fn load_preset(arg: Option<&str>) -> Result<preset::Preset> {
     )
 }
 
-fn check_steering_ratio(k: f64) -> Result<()> {
-    if !(k.is_finite() && k >= 1.0) {
-        bail!(
-            "--steering-ratio: the steering ratio K must be at least 1 (1 = straight running), got {k}"
-        );
-    }
-    Ok(())
+/// The command-line option that overrides a preset field, for messages.
+fn option_for(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "operation.steering_ratio" => "--steering-ratio",
+        "operation.traction_angle_deg" => "--traction-angle-deg",
+        "operation.mode.OuterSlip" => "--outer-slip",
+        "operation.mode.DrawbarPull" => "--drawbar-pull",
+        "operation.sections" => "--sections",
+        _ => return None,
+    })
 }
 
-fn check_outer_slip(i: f64) -> Result<()> {
-    if !(i.is_finite() && i.abs() < 1.0) {
-        bail!("--outer-slip: the outer-track slip must lie strictly between -1 and 1, got {i}");
-    }
-    Ok(())
+/// Validate an overridden operating point with the preset's own rules
+/// ([`RawOperation::validate`]), so an option and a preset field get the
+/// same bounds and message; the message names the option.
+fn validate_operation(params: &Params, raw: &RawOperation) -> Result<trackturn::Operation> {
+    raw.validate(params.vehicle.weight_n).map_err(|e| match &e {
+        PresetError::Invalid {
+            field,
+            value,
+            allowed,
+        } => match option_for(field) {
+            Some(option) => anyhow!("{option} {value} is out of range: {allowed}"),
+            None => anyhow!("{e}"),
+        },
+        _ => anyhow!("{e}"),
+    })
 }
 
-fn check_drawbar_pull(t: f64) -> Result<()> {
-    if !t.is_finite() {
-        bail!("--drawbar-pull: the drawbar pull must be a finite number of newtons, got {t}");
-    }
-    Ok(())
-}
-
-/// Apply the options shared by `solve` and `sweep` to `params`, checking
-/// each with the same bounds as a preset (`params.rs`).
-fn apply_common(params: &mut Params, c: &Common) -> Result<()> {
+/// Apply the options shared by `solve` and `sweep` to the raw operating
+/// point (checked later, together, by [`validate_operation`]).
+fn apply_common(raw: &mut RawOperation, c: &Common) {
     if let Some(closure) = c.closure {
-        params.operation.closure = closure.into();
+        raw.closure = closure.into();
     }
     if let Some(n) = c.sections {
-        if !(10..=4000).contains(&n) {
-            bail!(
-                "--sections: the number of sections per track must be between 10 and 4000, got {n}"
-            );
-        }
-        params.operation.sections = n;
+        raw.sections = n;
     }
     if let Some(a) = c.traction_angle_deg {
-        if !(a.is_finite() && a.abs() < 90.0) {
-            bail!(
-                "--traction-angle-deg: the traction angle must lie strictly between -90 and 90 degrees, got {a}"
-            );
-        }
-        params.operation.traction_angle_rad = a.to_radians();
+        raw.traction_angle_deg = a;
     }
-    Ok(())
 }
 
 // ---------------------------------------------------------------------------
@@ -272,19 +264,18 @@ fn apply_common(params: &mut Params, c: &Common) -> Result<()> {
 fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
     let preset = load_preset(args.common.preset.as_deref())?;
     let mut params = preset.params.clone();
-    apply_common(&mut params, &args.common)?;
+    let mut raw = RawOperation::from(&params.operation);
+    apply_common(&mut raw, &args.common);
     if let Some(k) = args.steering_ratio {
-        check_steering_ratio(k)?;
-        params.operation.steering_ratio = k;
+        raw.steering_ratio = k;
     }
     if let Some(i) = args.outer_slip {
-        check_outer_slip(i)?;
-        params.operation.mode = Mode::OuterSlip(i);
+        raw.mode = Mode::OuterSlip(i);
     }
     if let Some(t) = args.drawbar_pull {
-        check_drawbar_pull(t)?;
-        params.operation.mode = Mode::DrawbarPull(t);
+        raw.mode = Mode::DrawbarPull(t);
     }
+    params.operation = validate_operation(&params, &raw)?;
     if args.profiles && args.format == SolveFormat::Text {
         bail!("--profiles: per-node profiles are printed only with --format json");
     }
@@ -293,6 +284,7 @@ fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
         &params,
         &SolveOptions {
             profiles: args.profiles,
+            ..SolveOptions::default()
         },
     );
     let given = params.operation.mode;
@@ -507,7 +499,10 @@ fn parse_values(s: &str) -> Result<Values, String> {
                 }
                 let n = n as usize;
                 for k in 0..=n {
+                    // Round off the representation error of `start + k·step`
+                    // (0.12000000000000001 → 0.12), far below any step.
                     let x = start + k as f64 * step;
+                    let x: f64 = format!("{x:.12e}").parse().unwrap_or(x);
                     // Snap the last value onto STOP when within tolerance.
                     out.push(if (stop - x).abs() <= step * 1e-9 {
                         stop
@@ -532,32 +527,43 @@ fn parse_values(s: &str) -> Result<Values, String> {
 fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let preset = load_preset(args.common.preset.as_deref())?;
     let mut params = preset.params.clone();
-    apply_common(&mut params, &args.common)?;
+    let mut base = RawOperation::from(&params.operation);
+    apply_common(&mut base, &args.common);
 
-    let steering_ratios = match &args.steering_ratio {
-        Some(Values(ks)) => {
-            for &k in ks {
-                check_steering_ratio(k)?;
-            }
-            ks.clone()
-        }
-        None => vec![params.operation.steering_ratio],
-    };
     let (variable, values, option) = match (&args.outer_slip, &args.drawbar_pull) {
-        (Some(Values(v)), None) => {
-            for &i in v {
-                check_outer_slip(i)?;
-            }
-            (SweepVariable::OuterSlip, v.clone(), "--outer-slip")
-        }
-        (None, Some(Values(v))) => {
-            for &t in v {
-                check_drawbar_pull(t)?;
-            }
-            (SweepVariable::DrawbarPull, v.clone(), "--drawbar-pull")
-        }
+        (Some(Values(v)), None) => (SweepVariable::OuterSlip, v.clone(), "--outer-slip"),
+        (None, Some(Values(v))) => (SweepVariable::DrawbarPull, v.clone(), "--drawbar-pull"),
         _ => unreachable!("clap requires exactly one of --outer-slip, --drawbar-pull"),
     };
+    let mode = |x: f64| match variable {
+        SweepVariable::OuterSlip => Mode::OuterSlip(x),
+        SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
+    };
+    let steering_ratios = match &args.steering_ratio {
+        Some(Values(ks)) => ks.clone(),
+        None => vec![base.steering_ratio],
+    };
+    // Every K and every swept value passes the preset's rules.
+    base.mode = mode(values[0]);
+    for &k in &steering_ratios {
+        validate_operation(
+            &params,
+            &RawOperation {
+                steering_ratio: k,
+                ..base
+            },
+        )?;
+    }
+    base.steering_ratio = steering_ratios[0];
+    for &x in &values {
+        validate_operation(
+            &params,
+            &RawOperation {
+                mode: mode(x),
+                ..base
+            },
+        )?;
+    }
     if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
         bail!(
             "{option}: the swept values must be strictly increasing ({} is followed by {})",
@@ -565,12 +571,7 @@ fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
             w[1]
         );
     }
-    let mode = |x: f64| match variable {
-        SweepVariable::OuterSlip => Mode::OuterSlip(x),
-        SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
-    };
-    params.operation.mode = mode(values[0]);
-    params.operation.steering_ratio = steering_ratios[0];
+    params.operation = validate_operation(&params, &base)?;
 
     let spec = SweepSpec {
         variable,
@@ -651,140 +652,6 @@ fn cmd_presets() -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-// ---------------------------------------------------------------------------
-
-/// Stand-in for `trackturn::preset` until it lands (same names and shapes
-/// as announced: `Preset`, `PresetError`, `BuiltinPreset`, `builtin`,
-/// `builtin_ids`, `load_builtin`, `parse_preset`, `DEFAULT_PRESET`). Its RON
-/// format is just `(name, description, params: <Params>)`, unvalidated.
-/// Delete on merging the real module.
-mod preset_shim {
-    use trackturn::Params;
-    use trackturn::params::{Closure, Mode, Operation, ShearSet, SlipSinkageSet, Soil, Vehicle};
-
-    pub const DEFAULT_PRESET: &str = "model_bulldozer";
-
-    #[derive(Debug, Clone, PartialEq)]
-    pub struct Preset {
-        pub name: String,
-        pub description: String,
-        pub params: Params,
-    }
-
-    #[derive(Debug, serde::Deserialize)]
-    struct File {
-        name: String,
-        description: String,
-        params: Params,
-    }
-
-    #[derive(Debug)]
-    pub struct PresetError(String);
-
-    impl std::fmt::Display for PresetError {
-        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-            f.write_str(&self.0)
-        }
-    }
-
-    impl std::error::Error for PresetError {}
-
-    pub struct BuiltinPreset {
-        pub id: &'static str,
-        #[allow(dead_code)]
-        pub source: &'static str,
-    }
-
-    static BUILTIN: [BuiltinPreset; 1] = [BuiltinPreset {
-        id: "model_bulldozer",
-        source: "",
-    }];
-
-    pub fn builtin() -> &'static [BuiltinPreset] {
-        &BUILTIN
-    }
-
-    #[allow(dead_code)]
-    pub fn builtin_ids() -> impl Iterator<Item = &'static str> {
-        BUILTIN.iter().map(|b| b.id)
-    }
-
-    pub fn parse_preset(text: &str) -> Result<Preset, PresetError> {
-        let f: File = ron::from_str(text).map_err(|e| PresetError(e.to_string()))?;
-        Ok(Preset {
-            name: f.name,
-            description: f.description,
-            params: f.params,
-        })
-    }
-
-    pub fn load_builtin(id: &str) -> Result<Preset, PresetError> {
-        if id != "model_bulldozer" {
-            return Err(PresetError(format!("no built-in preset `{id}`")));
-        }
-        let long = ShearSet {
-            cohesion_n_per_cm2: 0.0,
-            friction: 0.738,
-            modulus_per_cm: 0.141,
-        };
-        let lat = ShearSet {
-            cohesion_n_per_cm2: 0.0,
-            friction: 0.438,
-            modulus_per_cm: 0.094,
-        };
-        Ok(Preset {
-            name: "Model bulldozer".into(),
-            description: "Thai & Muro (1999) Table 1 model bulldozer on sand (shim)".into(),
-            params: Params {
-                vehicle: Vehicle {
-                    weight_n: 582.0,
-                    contact_length_cm: 33.0,
-                    track_width_cm: 10.0,
-                    track_gauge_cm: 23.0,
-                    cg_height_cm: 15.0,
-                    cg_offset_cm: 0.0,
-                    hitch_height_cm: 15.0,
-                    hitch_distance_cm: 26.0,
-                    road_roller_x_cm: vec![6.0, 0.0, -6.0],
-                    max_track_deflection_cm: 1.0,
-                    track_tension_n: 98.1,
-                    idler_radius_cm: 5.4,
-                    sprocket_radius_cm: 5.4,
-                    road_roller_radius_cm: 1.9,
-                },
-                soil: Soil {
-                    k1: 0.278,
-                    n1: 2.66,
-                    k2: 3.69,
-                    n2: 0.515,
-                    shear_long: long,
-                    shear_lat: lat,
-                    slip_sinkage_long: SlipSinkageSet {
-                        c0: 0.386,
-                        c1: 0.573,
-                        c2: 0.601,
-                    },
-                    slip_sinkage_lat: SlipSinkageSet {
-                        c0: 0.149,
-                        c1: 0.750,
-                        c2: 0.975,
-                    },
-                    unit_weight_n_per_cm3: 0.015,
-                    cohesion_n_per_cm2: 0.0,
-                    friction_angle_rad: 35f64.to_radians(),
-                },
-                operation: Operation {
-                    steering_ratio: 1.6,
-                    traction_angle_rad: 0.0,
-                    mode: Mode::OuterSlip(0.2),
-                    closure: Closure::Full,
-                    sections: 100,
-                },
-            },
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -797,6 +664,7 @@ mod tests {
         );
         let v = parse_values("0.02:0.9:0.02").unwrap().0;
         assert_eq!(v.len(), 45);
+        assert!(v.contains(&0.12) && v.contains(&0.3), "{v:?}");
         assert_eq!(*v.last().unwrap(), 0.9);
         assert_eq!(parse_values("0:200:10").unwrap().0.len(), 21);
         assert_eq!(parse_values("0:1:0.3").unwrap().0.len(), 4);

@@ -240,12 +240,16 @@ pub fn csv_header() -> String {
     CSV_COLUMNS.join(",")
 }
 
-/// A finite number as a CSV cell (shortest round-trip form), else empty.
+/// A finite number as a CSV cell (shortest round-trip form, with an
+/// exponent for very small or large magnitudes), else empty.
 fn cell(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x}")
-    } else {
+    let a = x.abs();
+    if !x.is_finite() {
         String::new()
+    } else if a != 0.0 && !(1e-4..1e15).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -572,6 +576,9 @@ mod tests {
         assert_eq!(row[col("turning_radius_cm")], "49");
         assert_eq!(row[col("outer_thrust_n")], "60");
         assert_eq!(row[col("warnings")], "pole, outside");
+        assert_eq!(row[col("residual_norm")], "1e-11");
+        assert_eq!(cell(0.0), "0");
+        assert_eq!(cell(-1234.5), "-1234.5");
 
         let sol = failed();
         let line = csv_row(3.2, 0.3, &sol);

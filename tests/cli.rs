@@ -126,11 +126,12 @@ fn preset_parse_error_names_file_and_position() {
     let p = path.to_str().unwrap();
     let msg = assert_bad_input(&["solve", "--preset", p], &[p]);
     std::fs::remove_file(&path).ok();
-    // line:column somewhere in the message
+    // The position, as `3:5` or `line 3, column 5`.
     let has_pos = msg
         .as_bytes()
         .windows(3)
-        .any(|w| w[0].is_ascii_digit() && w[1] == b':' && w[2].is_ascii_digit());
+        .any(|w| w[0].is_ascii_digit() && w[1] == b':' && w[2].is_ascii_digit())
+        || (msg.contains("line 3") && msg.contains("column"));
     assert!(has_pos, "no line:column in {msg:?}");
 }
 
