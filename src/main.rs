@@ -92,13 +92,13 @@ impl From<ClosureArg> for Closure {
 struct SolveArgs {
     #[command(flatten)]
     common: Common,
-    /// Steering ratio K = V_to/V_ti, at least 1 (1 = straight running)
+    /// Steering ratio K = V_to/V_ti, 1 to 20 (1 = straight running)
     #[arg(long, value_name = "K", allow_negative_numbers = true)]
     steering_ratio: Option<f64>,
     /// Given outer-track slip i_o in (-1, 1); the drawbar pull is solved for
     #[arg(long, value_name = "I", allow_negative_numbers = true)]
     outer_slip: Option<f64>,
-    /// Given drawbar pull T4 in N; the outer slip is solved for
+    /// Given drawbar pull T4 in N (|T4| at most 10 W); the outer slip is solved for
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     drawbar_pull: Option<f64>,
     /// Include per-node profiles of both tracks (JSON only)
