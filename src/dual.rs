@@ -177,7 +177,10 @@ impl<const N: usize> Mul for Dual<N> {
         for (k, e) in eps.iter_mut().enumerate() {
             *e = self.eps[k] * o.re + self.re * o.eps[k];
         }
-        Dual { re: self.re * o.re, eps }
+        Dual {
+            re: self.re * o.re,
+            eps,
+        }
     }
 }
 impl<const N: usize> Div for Dual<N> {
@@ -261,7 +264,10 @@ impl<const N: usize> Scalar for Dual<N> {
     const REAL: bool = false;
     #[inline]
     fn cst(v: f64) -> Self {
-        Dual { re: v, eps: [0.0; N] }
+        Dual {
+            re: v,
+            eps: [0.0; N],
+        }
     }
     #[inline]
     fn re(self) -> f64 {

@@ -6,7 +6,9 @@
 //! building block the sweeps reuse with warm starts.
 
 use crate::dual::Dual;
-use crate::model::{Detail, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, kinematics, soil, w_from_slip};
+use crate::model::{
+    Detail, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, kinematics, soil, w_from_slip,
+};
 use crate::params::{Closure, Mode, Params};
 use crate::solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
 use nalgebra::{SMatrix, SVector};
@@ -24,7 +26,11 @@ pub struct SolveOptions {
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        SolveOptions { profiles: false, tolerance: 1e-10, max_iterations: 60 }
+        SolveOptions {
+            profiles: false,
+            tolerance: 1e-10,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -43,7 +49,12 @@ pub struct Linearised {
 }
 
 /// Evaluate residuals and Jacobian in one dual-number pass.
-pub fn linearise(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace) -> Result<Linearised, String> {
+pub fn linearise(
+    model: &Model,
+    u: &Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+) -> Result<Linearised, String> {
     let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
     let ev = model.residuals(&uj, Dual::var(lambda, LAMBDA), ws, None)?;
     let mut f = Vector::zeros();
@@ -56,14 +67,27 @@ pub fn linearise(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace) -> 
         }
         dl[r] = res.eps[LAMBDA];
     }
-    Ok(Linearised { f, jac, dlambda: dl, pitch_residual_ncm: ev.pitch_residual_ncm.re })
+    Ok(Linearised {
+        f,
+        jac,
+        dlambda: dl,
+        pitch_residual_ncm: ev.pitch_residual_ncm.re,
+    })
 }
 
 /// Residuals only (real arithmetic).
-pub fn residuals(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace) -> Result<(Vector, f64), String> {
+pub fn residuals(
+    model: &Model,
+    u: &Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+) -> Result<(Vector, f64), String> {
     let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
     let ev = model.residuals(&ua, lambda, ws, None)?;
-    Ok((Vector::from_column_slice(&ev.residuals), ev.pitch_residual_ncm))
+    Ok((
+        Vector::from_column_slice(&ev.residuals),
+        ev.pitch_residual_ncm,
+    ))
 }
 
 /// Largest allowed change of each unknown in one Newton step.
@@ -92,28 +116,61 @@ impl NewtonOutcome {
 }
 
 /// Damped Newton at fixed λ from `u0` (MODEL.md §10).
-pub fn newton(model: &Model, u0: Vector, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> NewtonOutcome {
+pub fn newton(
+    model: &Model,
+    u0: Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> NewtonOutcome {
     let caps = step_caps(model);
     let mut u = u0;
     let mut lin = match linearise(model, &u, lambda, ws) {
         Ok(l) => l,
-        Err(why) => return NewtonOutcome { u, termination: Termination::OutsideDomain(why), iterations: 0, last: None },
+        Err(why) => {
+            return NewtonOutcome {
+                u,
+                termination: Termination::OutsideDomain(why),
+                iterations: 0,
+                last: None,
+            };
+        }
     };
     for it in 0..=opts.max_iterations {
         if !lin.f.iter().all(|v| v.is_finite()) {
-            return NewtonOutcome { u, termination: Termination::NonFinite, iterations: it, last: Some(lin) };
+            return NewtonOutcome {
+                u,
+                termination: Termination::NonFinite,
+                iterations: it,
+                last: Some(lin),
+            };
         }
         if lin.f.amax() <= opts.tolerance {
-            return NewtonOutcome { u, termination: Termination::Converged, iterations: it, last: Some(lin) };
+            return NewtonOutcome {
+                u,
+                termination: Termination::Converged,
+                iterations: it,
+                last: Some(lin),
+            };
         }
         if it == opts.max_iterations {
             break;
         }
         let Some(mut du) = lin.jac.lu().solve(&(-lin.f)) else {
-            return NewtonOutcome { u, termination: Termination::SingularJacobian, iterations: it, last: Some(lin) };
+            return NewtonOutcome {
+                u,
+                termination: Termination::SingularJacobian,
+                iterations: it,
+                last: Some(lin),
+            };
         };
         if !du.iter().all(|v| v.is_finite()) {
-            return NewtonOutcome { u, termination: Termination::SingularJacobian, iterations: it, last: Some(lin) };
+            return NewtonOutcome {
+                u,
+                termination: Termination::SingularJacobian,
+                iterations: it,
+                last: Some(lin),
+            };
         }
         let over = du.component_div(&caps).amax();
         if over > 1.0 {
@@ -147,11 +204,21 @@ pub fn newton(model: &Model, u0: Vector, lambda: f64, ws: &mut Workspace, opts: 
                 lin = nl;
             }
             None => {
-                return NewtonOutcome { u, termination: Termination::StepTooSmall, iterations: it + 1, last: Some(lin) };
+                return NewtonOutcome {
+                    u,
+                    termination: Termination::StepTooSmall,
+                    iterations: it + 1,
+                    last: Some(lin),
+                };
             }
         }
     }
-    NewtonOutcome { u, termination: Termination::IterationLimit, iterations: opts.max_iterations, last: Some(lin) }
+    NewtonOutcome {
+        u,
+        termination: Termination::IterationLimit,
+        iterations: opts.max_iterations,
+        last: Some(lin),
+    }
 }
 
 /// Initial guess from the static sinkage (C4) and the kinematics at a
@@ -181,7 +248,14 @@ pub fn initial_guess(model: &Model, lambda: f64) -> Vector {
         Mode::OuterSlip(_) => 0.0,
         Mode::DrawbarPull(_) => w_from_slip(io, c2l),
     };
-    Vector::from_column_slice(&[s0 + 0.2 * ssl, s0 + 0.9 * ssl, 0.0, q, w_from_slip(ii, c2l), 0.0])
+    Vector::from_column_slice(&[
+        s0 + 0.2 * ssl,
+        s0 + 0.9 * ssl,
+        0.0,
+        q,
+        w_from_slip(ii, c2l),
+        0.0,
+    ])
 }
 
 /// Solve the operating point of `params` from a cold start.
@@ -202,9 +276,16 @@ pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
 /// in the steering ratio from straight running (K = 1, MODEL.md §9, which
 /// converges from the static guess) up to the requested K, each step warm
 /// started from the last with a secant predictor.
-pub fn solve_cold(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> NewtonOutcome {
+pub fn solve_cold(
+    model: &Model,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> NewtonOutcome {
     let first = newton(model, initial_guess(model, lambda), lambda, ws, opts);
-    if model.params.operation.closure == Closure::Paper && !(first.converged() && plausible(model, &first.u)) {
+    if model.params.operation.closure == Closure::Paper
+        && !(first.converged() && plausible(model, &first.u))
+    {
         // The paper closure (6a) is ill-conditioned (MODEL.md §8): start it
         // from the full-closure solution of the same point.
         let mut p = model.params.clone();
@@ -245,7 +326,12 @@ pub fn plausible(model: &Model, u: &Vector) -> bool {
 }
 
 /// Homotopy in K from straight running to the model's K (see [`solve_cold`]).
-fn k_homotopy(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOptions) -> Option<NewtonOutcome> {
+fn k_homotopy(
+    model: &Model,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> Option<NewtonOutcome> {
     let k_target = model.params.operation.steering_ratio;
     let at_k = |k: f64| {
         let mut p = model.params.clone();
@@ -268,10 +354,21 @@ fn k_homotopy(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOption
         let k = 1.0 + (k_target - 1.0) * s;
         let mk = at_k(k);
         let guess = match back {
-            Some((sb, ub)) if s_prev > sb => u_prev + (u_prev - ub) * ((s - s_prev) / (s_prev - sb)),
+            Some((sb, ub)) if s_prev > sb => {
+                u_prev + (u_prev - ub) * ((s - s_prev) / (s_prev - sb))
+            }
             _ => u_prev,
         };
-        let out = newton(&mk, guess, lambda, &mut ws_h, &SolveOptions { max_iterations: 12, ..*opts });
+        let out = newton(
+            &mk,
+            guess,
+            lambda,
+            &mut ws_h,
+            &SolveOptions {
+                max_iterations: 12,
+                ..*opts
+            },
+        );
         iterations += out.iterations;
         if out.converged() && plausible(&mk, &out.u) {
             back = Some((s_prev, u_prev));
@@ -295,10 +392,19 @@ fn k_homotopy(model: &Model, lambda: f64, ws: &mut Workspace, opts: &SolveOption
 }
 
 /// Turn a Newton outcome into a [`Solution`] (with the sanity check).
-pub fn finish(model: &Model, lambda: f64, out: NewtonOutcome, ws: &mut Workspace, opts: &SolveOptions) -> Solution {
+pub fn finish(
+    model: &Model,
+    lambda: f64,
+    out: NewtonOutcome,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> Solution {
     let p = &model.params;
     let residual_norm = out.residual_norm();
-    let residuals: [f64; N_UNKNOWNS] = out.last.as_ref().map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
+    let residuals: [f64; N_UNKNOWNS] = out
+        .last
+        .as_ref()
+        .map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
     let pitch = out.last.as_ref().map_or(f64::NAN, |l| l.pitch_residual_ncm);
     let mut report = SolveReport {
         termination: out.termination.clone(),
@@ -307,7 +413,11 @@ pub fn finish(model: &Model, lambda: f64, out: NewtonOutcome, ws: &mut Workspace
         residuals,
         pitch_residual_ncm: pitch,
     };
-    let point = if out.converged() { operating_point(model, &out.u, lambda, ws, opts.profiles) } else { None };
+    let point = if out.converged() {
+        operating_point(model, &out.u, lambda, ws, opts.profiles)
+    } else {
+        None
+    };
     if out.converged() && point.is_none() {
         report.termination = Termination::NonFinite;
     }
@@ -321,7 +431,13 @@ pub fn finish(model: &Model, lambda: f64, out: NewtonOutcome, ws: &mut Workspace
 }
 
 /// Outputs of a converged point (MODEL.md §10), `None` if any is non-finite.
-pub fn operating_point(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspace, profiles: bool) -> Option<OperatingPoint> {
+pub fn operating_point(
+    model: &Model,
+    u: &Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+    profiles: bool,
+) -> Option<OperatingPoint> {
     let p = &model.params;
     let v = &p.vehicle;
     let d = v.contact_length_cm;
@@ -329,7 +445,12 @@ pub fn operating_point(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspac
     let mut det = Detail::empty();
     model.residuals(&ua, lambda, ws, Some(&mut det)).ok()?;
     let dec = det.decoded;
-    let track = |f: &crate::model::track::TrackForces<f64>, slip: f64, front: f64, rear: f64, defl: &[f64], prof: &crate::solution::Profile| TrackResult {
+    let track = |f: &crate::model::track::TrackForces<f64>,
+                 slip: f64,
+                 front: f64,
+                 rear: f64,
+                 defl: &[f64],
+                 prof: &crate::solution::Profile| TrackResult {
         slip,
         sinkage_front_cm: front,
         sinkage_rear_cm: rear,
@@ -337,14 +458,36 @@ pub fn operating_point(model: &Model, u: &Vector, lambda: f64, ws: &mut Workspac
         thrust_n: f.thrust_n,
         compaction_resistance_n: f.compaction_n,
         lateral_force_n: f.lateral_n,
-        eccentricity: if f.normal_n > 0.0 { -f.first_moment_ncm / (d * f.normal_n) } else { 0.0 },
+        eccentricity: if f.normal_n > 0.0 {
+            -f.first_moment_ncm / (d * f.normal_n)
+        } else {
+            0.0
+        },
         span_deflection_cm: defl.to_vec(),
         profile: profiles.then(|| prof.clone()),
     };
-    let outer = track(&det.outer, dec.outer_slip, det.outer_front_cm, det.outer_rear_cm, &det.deflection_outer_cm, &det.profile_outer);
-    let inner = track(&det.inner, dec.inner_slip, dec.front_inner_cm, dec.rear_inner_cm, &det.deflection_inner_cm, &det.profile_inner);
+    let outer = track(
+        &det.outer,
+        dec.outer_slip,
+        det.outer_front_cm,
+        det.outer_rear_cm,
+        &det.deflection_outer_cm,
+        &det.profile_outer,
+    );
+    let inner = track(
+        &det.inner,
+        dec.inner_slip,
+        dec.front_inner_cm,
+        dec.rear_inner_cm,
+        &det.deflection_inner_cm,
+        &det.profile_inner,
+    );
     let k = p.operation.steering_ratio;
-    let radius = if model.straight() { f64::INFINITY } else { kinematics::turning_radius_cm(k, v.track_gauge_cm, dec.outer_slip, dec.inner_slip) };
+    let radius = if model.straight() {
+        f64::INFINITY
+    } else {
+        kinematics::turning_radius_cm(k, v.track_gauge_cm, dec.outer_slip, dec.inner_slip)
+    };
     let mut point = OperatingPoint {
         outer_slip: dec.outer_slip,
         inner_slip: dec.inner_slip,
@@ -386,7 +529,11 @@ pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
     let d = model.params.vehicle.contact_length_cm;
     let mut w = vec![];
     if pt.pole_x_cm.abs() > 0.5 * d {
-        w.push(format!("pole x_p = {:.2} cm lies outside the contact (|x_p| ≤ D/2 = {:.2} cm)", pt.pole_x_cm, 0.5 * d));
+        w.push(format!(
+            "pole x_p = {:.2} cm lies outside the contact (|x_p| ≤ D/2 = {:.2} cm)",
+            pt.pole_x_cm,
+            0.5 * d
+        ));
     }
     for (name, t) in [("outer", &pt.outer), ("inner", &pt.inner)] {
         if t.sinkage_front_cm < 0.0 || t.sinkage_rear_cm < 0.0 {
@@ -401,10 +548,16 @@ pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
     }
     let limit = 10f64.to_radians();
     if pt.roll_rad.abs() > limit {
-        w.push(format!("roll {:.2}° exceeds ±10°", pt.roll_rad.to_degrees()));
+        w.push(format!(
+            "roll {:.2}° exceeds ±10°",
+            pt.roll_rad.to_degrees()
+        ));
     }
     if pt.pitch_rad.abs() > limit {
-        w.push(format!("pitch {:.2}° exceeds ±10°", pt.pitch_rad.to_degrees()));
+        w.push(format!(
+            "pitch {:.2}° exceeds ±10°",
+            pt.pitch_rad.to_degrees()
+        ));
     }
     w
 }

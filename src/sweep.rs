@@ -72,7 +72,10 @@ pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
             while let Some(p) = tr.next_point() {
                 points.push(p);
             }
-            SweepCurve { steering_ratio: k, points }
+            SweepCurve {
+                steering_ratio: k,
+                points,
+            }
         })
         .collect()
 }
@@ -82,7 +85,7 @@ type Mat7 = SMatrix<f64, 7, 7>;
 
 /// Outcome of one continuation step.
 enum Step {
-    Moved(Vec<SweepPoint>, (OnCurve, Vec7)),
+    Moved(Vec<SweepPoint>, Box<(OnCurve, Vec7)>),
     Exit,
     Lost(f64),
 }
@@ -134,12 +137,16 @@ impl Tracer {
             (Some(a), Some(b)) if b > a => b - a,
             _ => 1.0,
         };
-        let scale = Vec7::from_column_slice(&[d / 20.0, d / 20.0, 0.01, 0.1, 0.1, d / 20.0, span / 10.0]);
+        let scale =
+            Vec7::from_column_slice(&[d / 20.0, d / 20.0, 0.01, 0.1, 0.1, d / 20.0, span / 10.0]);
         let ws = model.workspace();
         Tracer {
             model,
             ws,
-            opts: SolveOptions { max_iterations: 25, ..SolveOptions::default() },
+            opts: SolveOptions {
+                max_iterations: 25,
+                ..SolveOptions::default()
+            },
             grid,
             scale,
             queue: Default::default(),
@@ -164,11 +171,19 @@ impl Tracer {
             Given::DrawbarPull => Mode::DrawbarPull(lambda),
         };
         let solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
-        SweepPoint { given: lambda, solution }
+        SweepPoint {
+            given: lambda,
+            solution,
+        }
     }
 
     fn failed(&self, lambda: f64, why: Termination) -> SweepPoint {
-        let out = NewtonOutcome { u: Vector::zeros(), termination: why, iterations: 0, last: None };
+        let out = NewtonOutcome {
+            u: Vector::zeros(),
+            termination: why,
+            iterations: 0,
+            last: None,
+        };
         let solution = Solution {
             closure: self.model.params.operation.closure,
             steering_ratio: self.steering_ratio(),
@@ -182,7 +197,10 @@ impl Tracer {
             },
             point: None,
         };
-        SweepPoint { given: lambda, solution }
+        SweepPoint {
+            given: lambda,
+            solution,
+        }
     }
 
     /// Unit tangent of the curve at `pt` (scaled space), oriented along
@@ -269,7 +287,11 @@ impl Tracer {
 
     fn on_curve(out: &NewtonOutcome, lambda: f64) -> Option<OnCurve> {
         if out.converged() {
-            Some(OnCurve { u: out.u, lambda, lin: out.last.clone()? })
+            Some(OnCurve {
+                u: out.u,
+                lambda,
+                lin: out.last.clone()?,
+            })
         } else {
             None
         }
@@ -286,7 +308,10 @@ impl Tracer {
     fn start(&mut self) {
         let mut idx = if self.highest.is_finite() {
             let eps = 1e-12 * (1.0 + self.highest.abs());
-            self.grid.iter().position(|&g| g > self.highest + eps).unwrap_or(self.grid.len())
+            self.grid
+                .iter()
+                .position(|&g| g > self.highest + eps)
+                .unwrap_or(self.grid.len())
         } else {
             0
         };
@@ -298,18 +323,20 @@ impl Tracer {
                 Some((pt, _)) => {
                     let guess = pt.u;
                     let o = self.natural(guess, lambda);
-                    if o.converged() { o } else { solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts) }
+                    if o.converged() {
+                        o
+                    } else {
+                        solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts)
+                    }
                 }
                 None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
             };
             let on = Self::on_curve(&out, lambda);
             let point = self.solution_at(lambda, out);
             self.emit(point);
-            if let Some(pt) = on {
-                if let Some(t) = self.tangent(&pt, None) {
-                    self.state = Some((pt, t));
-                    return;
-                }
+            if let Some((pt, t)) = on.and_then(|pt| self.tangent(&pt, None).map(|t| (pt, t))) {
+                self.state = Some((pt, t));
+                return;
             }
         }
         self.done = true;
@@ -329,7 +356,11 @@ impl Tracer {
         }
         let mid = 0.5 * (self.grid[0] + self.grid[n - 1]);
         let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| (self.grid[a] - mid).abs().total_cmp(&(self.grid[b] - mid).abs()));
+        order.sort_by(|&a, &b| {
+            (self.grid[a] - mid)
+                .abs()
+                .total_cmp(&(self.grid[b] - mid).abs())
+        });
         let mut fallback: Option<(usize, NewtonOutcome)> = None;
         let mut chosen: Option<(usize, NewtonOutcome)> = None;
         for &idx in order.iter().take(8) {
@@ -356,7 +387,10 @@ impl Tracer {
         };
         let mut down_dir = Vec7::zeros();
         down_dir[LAMBDA] = -1.0;
-        let (Some(t_down), Some(t_up)) = (self.tangent(&pt0, Some(&down_dir)), self.tangent(&pt0, None)) else {
+        let (Some(t_down), Some(t_up)) = (
+            self.tangent(&pt0, Some(&down_dir)),
+            self.tangent(&pt0, None),
+        ) else {
             self.done = true;
             return;
         };
@@ -376,7 +410,7 @@ impl Tracer {
                         lowest = lowest.min(p.given);
                         down.push(p);
                     }
-                    state = next;
+                    state = *next;
                 }
                 Step::Exit => break,
                 Step::Lost(_) => break,
@@ -384,11 +418,20 @@ impl Tracer {
         }
         // Values below the lowest reached: tried afresh, each reported.
         let eps = 1e-12 * (1.0 + lowest.abs());
-        let below: Vec<f64> = self.grid.iter().copied().filter(|&g| g < lowest - eps).collect();
+        let below: Vec<f64> = self
+            .grid
+            .iter()
+            .copied()
+            .filter(|&g| g < lowest - eps)
+            .collect();
         let mut guess = state.0.u;
         for g in below.into_iter().rev() {
             let o = self.natural(guess, g);
-            let o = if o.converged() { o } else { solver::solve_cold(&self.model, g, &mut self.ws, &self.opts) };
+            let o = if o.converged() {
+                o
+            } else {
+                solver::solve_cold(&self.model, g, &mut self.ws, &self.opts)
+            };
             if o.converged() {
                 guess = o.u;
             }
@@ -410,7 +453,11 @@ impl Tracer {
         let target = if dir > 0.0 {
             self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
         } else {
-            self.grid.iter().rev().copied().find(|&g| g < pt.lambda - eps)
+            self.grid
+                .iter()
+                .rev()
+                .copied()
+                .find(|&g| g < pt.lambda - eps)
         };
         let Some(target) = target else {
             return Step::Exit;
@@ -423,39 +470,49 @@ impl Tracer {
             let out = self.natural(guess, target);
             if let Some(next) = Self::on_curve(&out, target) {
                 // Accept only if it stays on this branch (tangents agree).
-                if let Some(tn) = self.tangent(&next, Some(t)) {
-                    if tn.dot(t) > 0.5 {
-                        let point = self.solution_at(target, out);
-                        self.h = (self.h * 1.3).min(2.0);
-                        return Step::Moved(vec![point], (next, tn));
-                    }
+                if let Some(tn) = self.tangent(&next, Some(t)).filter(|tn| tn.dot(t) > 0.5) {
+                    let point = self.solution_at(target, out);
+                    self.h = (self.h * 1.3).min(2.0);
+                    return Step::Moved(vec![point], Box::new((next, tn)));
                 }
             }
         }
         // Pseudo-arclength step.
-        let mut h = self.h.min((dl_scaled.abs() / t[LAMBDA].abs().max(1e-3)).max(0.02));
+        let mut h = self
+            .h
+            .min((dl_scaled.abs() / t[LAMBDA].abs().max(1e-3)).max(0.02));
         while h >= 1e-3 {
-            if let Some(next) = self.arclength_corrector(y + t * h, t) {
-                if let Some(tn) = self.tangent(&next, Some(t)) {
-                    if tn.dot(t) > 0.7 {
-                        // The grid values crossed between pt and next.
-                        let (a, b) = (pt.lambda, next.lambda);
-                        let crossed: Vec<f64> = if b > a {
-                            self.grid.iter().copied().filter(|&g| g > a + eps && g <= b + eps).collect()
-                        } else {
-                            self.grid.iter().rev().copied().filter(|&g| g < a - eps && g >= b - eps).collect()
-                        };
-                        let mut points = vec![];
-                        for g in crossed {
-                            let s = (g - a) / (b - a);
-                            let guess = pt.u + (next.u - pt.u) * s;
-                            let out = self.natural(guess, g);
-                            points.push(self.solution_at(g, out));
-                        }
-                        self.h = (h * 1.5).min(2.0);
-                        return Step::Moved(points, (next, tn));
-                    }
+            let next = self.arclength_corrector(y + t * h, t);
+            if let Some((next, tn)) = next.and_then(|n| {
+                self.tangent(&n, Some(t))
+                    .filter(|tn| tn.dot(t) > 0.7)
+                    .map(|tn| (n, tn))
+            }) {
+                // The grid values crossed between pt and next.
+                let (a, b) = (pt.lambda, next.lambda);
+                let crossed: Vec<f64> = if b > a {
+                    self.grid
+                        .iter()
+                        .copied()
+                        .filter(|&g| g > a + eps && g <= b + eps)
+                        .collect()
+                } else {
+                    self.grid
+                        .iter()
+                        .rev()
+                        .copied()
+                        .filter(|&g| g < a - eps && g >= b - eps)
+                        .collect()
+                };
+                let mut points = vec![];
+                for g in crossed {
+                    let s = (g - a) / (b - a);
+                    let guess = pt.u + (next.u - pt.u) * s;
+                    let out = self.natural(guess, g);
+                    points.push(self.solution_at(g, out));
                 }
+                self.h = (h * 1.5).min(2.0);
+                return Step::Moved(points, Box::new((next, tn)));
             }
             h *= 0.5;
         }
@@ -483,7 +540,7 @@ impl Tracer {
                 for p in points {
                     self.emit(p);
                 }
-                self.state = Some(next);
+                self.state = Some(*next);
             }
             // The curve leaves the grid range; values above the highest one
             // reached (beyond a fold) are tried afresh.

@@ -64,7 +64,8 @@ impl Grid {
                 first,
                 last: x_cm.len() - 1,
                 length_cm: l,
-                compliance_cm_per_n_per_cm2: vehicle.track_width_cm * l * l / (8.0 * vehicle.track_tension_n),
+                compliance_cm_per_n_per_cm2: vehicle.track_width_cm * l * l
+                    / (8.0 * vehicle.track_tension_n),
             });
         }
         let n = x_cm.len();
@@ -75,7 +76,14 @@ impl Grid {
             weight_cm[m + 1] += 0.5 * h;
         }
         let travel_cm = x_cm.iter().map(|x| 0.5 * d - x).collect();
-        Grid { x_cm, travel_cm, bow, span_of, weight_cm, spans }
+        Grid {
+            x_cm,
+            travel_cm,
+            bow,
+            span_of,
+            weight_cm,
+            spans,
+        }
     }
 
     pub fn len(&self) -> usize {

@@ -8,7 +8,12 @@ use crate::dual::Scalar;
 /// Written without `R`, so it stays finite as `K → 1` (`R → ∞`):
 /// with `a = K(1−i_o)`, `b = 1−i_i`, K3 gives `ρ_o = C·a/(a−b)` and
 /// `ρ_i = C·b/(a−b)`, hence `Ω_o = (a−b)/(C·K)` and `Ω_i = (a−b)/C`.
-pub fn yaw_rates<T: Scalar>(steering_ratio: f64, gauge_cm: f64, outer_slip: T, inner_slip: T) -> (T, T) {
+pub fn yaw_rates<T: Scalar>(
+    steering_ratio: f64,
+    gauge_cm: f64,
+    outer_slip: T,
+    inner_slip: T,
+) -> (T, T) {
     let a = (-outer_slip + 1.0) * steering_ratio;
     let b = -inner_slip + 1.0;
     let omega_i = (a - b) / gauge_cm;
@@ -18,7 +23,12 @@ pub fn yaw_rates<T: Scalar>(steering_ratio: f64, gauge_cm: f64, outer_slip: T, i
 /// MODEL.md K3: centreline turning radius
 /// `R = (C/2)·[K(1−i_o) + (1−i_i)] / [K(1−i_o) − (1−i_i)]`, cm
 /// (`+∞` when the two track speeds are equal).
-pub fn turning_radius_cm(steering_ratio: f64, gauge_cm: f64, outer_slip: f64, inner_slip: f64) -> f64 {
+pub fn turning_radius_cm(
+    steering_ratio: f64,
+    gauge_cm: f64,
+    outer_slip: f64,
+    inner_slip: f64,
+) -> f64 {
     let a = steering_ratio * (1.0 - outer_slip);
     let b = 1.0 - inner_slip;
     if a == b {

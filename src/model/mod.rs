@@ -127,7 +127,10 @@ impl Model {
     pub fn workspace(&self) -> Workspace {
         let n = self.track.grid.spans.len();
         let d = self.params.vehicle.max_track_deflection_cm;
-        Workspace { deflection_outer_cm: vec![d; n], deflection_inner_cm: vec![d; n] }
+        Workspace {
+            deflection_outer_cm: vec![d; n],
+            deflection_inner_cm: vec![d; n],
+        }
     }
 
     /// Straight running (MODEL.md §9, K7).
@@ -226,19 +229,23 @@ impl Model {
         // Eq. 3: lateral force.
         let e3 = t4 * sin_a + f_sum * c_l - p_sum * c_t * s_l;
         // Eq. 4: roll moment.
-        let e4 = ((outer.normal_n - inner.normal_n) + (outer.compaction_n - inner.compaction_n) * s_t) * half_c
+        let e4 = ((outer.normal_n - inner.normal_n)
+            + (outer.compaction_n - inner.compaction_n) * s_t)
+            * half_c
             - s_l * c_t * (wt * v.cg_height_cm)
             + t4 * (v.hitch_height_cm * sin_a) * c_l;
         // Eq. 5: yaw moment about the pole. Σ(x_ck − x_p)·P_k = Σ(B∫p·x dx − x_p·P_k).
         let yaw_tilt = (outer.first_moment_ncm + inner.first_moment_ncm - xp * p_sum) * c_t * s_l;
-        let e5 = m + (outer.compaction_n + outer.normal_n * s_t - outer.thrust_n * c_t) * half_c * c_l
+        let e5 = m
+            + (outer.compaction_n + outer.normal_n * s_t - outer.thrust_n * c_t) * half_c * c_l
             - (inner.compaction_n + inner.normal_n * s_t - inner.thrust_n * c_t) * half_c * c_l
             + t4 * sin_a * c_t * (xp + (v.hitch_distance_cm - v.cg_offset_cm))
             + t4 * cos_a * v.hitch_height_cm * s_l
             + yaw_tilt;
         // Eq. 6b: pitch moment about mid-contact; −D·e_k·P_k = B∫p·x dx.
         let e6b = -((c_t * v.cg_offset_cm - s_t * v.cg_height_cm) * wt)
-            + t4 * cos_a * ((s_t * (v.cg_offset_cm - v.hitch_distance_cm)) + c_t * v.hitch_height_cm)
+            + t4 * cos_a
+                * ((s_t * (v.cg_offset_cm - v.hitch_distance_cm)) + c_t * v.hitch_height_cm)
             + outer.compaction_n * ((s_t * d + front_o) * 0.5)
             + inner.compaction_n * ((s_t * d + dec.front_inner_cm) * 0.5)
             + outer.first_moment_ncm
@@ -262,7 +269,11 @@ impl Model {
                 Closure::Paper => {
                     // 6a: x_p + D(e_o + e_i)/2 = 0, with e_k = −∫p·x/(D∫p).
                     let ecc = |f: &TrackForces<T>| {
-                        if f.normal_n.re() > 0.0 { -(f.first_moment_ncm / (f.normal_n * d)) } else { T::cst(0.0) }
+                        if f.normal_n.re() > 0.0 {
+                            -(f.first_moment_ncm / (f.normal_n * d))
+                        } else {
+                            T::cst(0.0)
+                        }
                     };
                     (xp + (ecc(&outer) + ecc(&inner)) * (0.5 * d)) / d
                 }
@@ -304,7 +315,10 @@ impl Model {
                 profile_inner: prof_i,
             };
         }
-        Ok(Evaluation { residuals, pitch_residual_ncm: e6b })
+        Ok(Evaluation {
+            residuals,
+            pitch_residual_ncm: e6b,
+        })
     }
 }
 

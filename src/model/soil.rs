@@ -20,13 +20,21 @@ impl<T: Scalar> LoadHistory<T> {
     pub fn loaded_to(soil: &Soil, s_cm: T) -> Self {
         if s_cm.re() <= 0.0 {
             let z = T::cst(0.0);
-            return LoadHistory { s_max_cm: z, p_max_n_per_cm2: z, s_e_cm: z };
+            return LoadHistory {
+                s_max_cm: z,
+                p_max_n_per_cm2: z,
+                s_e_cm: z,
+            };
         }
         let p = s_cm.powf(soil.n1) * soil.k1;
         let rebound = (p / soil.k2).powf(1.0 / soil.n2);
         let s_e = s_cm - rebound;
         let s_e = if s_e.re() > 0.0 { s_e } else { T::cst(0.0) };
-        LoadHistory { s_max_cm: s_cm, p_max_n_per_cm2: p, s_e_cm: s_e }
+        LoadHistory {
+            s_max_cm: s_cm,
+            p_max_n_per_cm2: p,
+            s_e_cm: s_e,
+        }
     }
 
     pub fn re(&self) -> LoadHistory<f64> {
@@ -85,7 +93,9 @@ pub fn shear_strength_mobilised<T: Scalar>(set: &ShearSet, p: T, j_cm: T) -> T {
 /// unit length at full mobilisation, `q = a2·S² + a1·S`, with
 /// `a2 = ½γN_φ`, `a1 = 2c√N_φ`, `N_φ = tan²(45° + φ/2)`.
 pub fn bulldozing_coefficients(soil: &Soil) -> (f64, f64) {
-    let n_phi = (std::f64::consts::FRAC_PI_4 + 0.5 * soil.friction_angle_rad).tan().powi(2);
+    let n_phi = (std::f64::consts::FRAC_PI_4 + 0.5 * soil.friction_angle_rad)
+        .tan()
+        .powi(2);
     (
         0.5 * soil.unit_weight_n_per_cm3 * n_phi,
         2.0 * soil.cohesion_n_per_cm2 * n_phi.sqrt(),
@@ -95,7 +105,11 @@ pub fn bulldozing_coefficients(soil: &Soil) -> (f64, f64) {
 /// MODEL.md R4: compaction resistance from the front idler sinkage,
 /// `T2 = B·k1·S_f^(n1+1)/(n1+1)`, N (zero when the idler is above ground).
 #[inline]
-pub fn compaction_resistance_n<T: Scalar>(soil: &Soil, track_width_cm: f64, front_sinkage_cm: T) -> T {
+pub fn compaction_resistance_n<T: Scalar>(
+    soil: &Soil,
+    track_width_cm: f64,
+    front_sinkage_cm: T,
+) -> T {
     front_sinkage_cm.powf(soil.n1 + 1.0) * (track_width_cm * soil.k1 / (soil.n1 + 1.0))
 }
 
@@ -106,7 +120,13 @@ pub fn uniform_static_sinkage_cm(soil: &Soil, weight_n: f64, width_cm: f64, leng
 
 /// MODEL.md C2: Janosi–Hanamoto thrust of a track under uniform pressure,
 /// pure slip `i`: `T3 = (BD·mc + mr·P)·[1 − (1 − e^(−a·i·D))/(a·i·D)]`, N.
-pub fn uniform_thrust_n(set: &ShearSet, width_cm: f64, length_cm: f64, normal_force_n: f64, slip: f64) -> f64 {
+pub fn uniform_thrust_n(
+    set: &ShearSet,
+    width_cm: f64,
+    length_cm: f64,
+    normal_force_n: f64,
+    slip: f64,
+) -> f64 {
     let aid = set.modulus_per_cm * slip * length_cm;
     (width_cm * length_cm * set.cohesion_n_per_cm2 + set.friction * normal_force_n)
         * (1.0 - (1.0 - (-aid).exp()) / aid)
@@ -115,8 +135,14 @@ pub fn uniform_thrust_n(set: &ShearSet, width_cm: f64, length_cm: f64, normal_fo
 /// MODEL.md C3: turning resistance of one track under uniform pressure, no
 /// longitudinal slip, full mobilisation, pole offset `s` from mid-contact:
 /// `M = mr_T·P·D/4·(1 + 4s²/D²)`, N·cm (Steeds).
-pub fn uniform_turning_moment_ncm(friction_lat: f64, normal_force_n: f64, length_cm: f64, offset_cm: f64) -> f64 {
-    friction_lat * normal_force_n * length_cm / 4.0 * (1.0 + 4.0 * offset_cm * offset_cm / (length_cm * length_cm))
+pub fn uniform_turning_moment_ncm(
+    friction_lat: f64,
+    normal_force_n: f64,
+    length_cm: f64,
+    offset_cm: f64,
+) -> f64 {
+    friction_lat * normal_force_n * length_cm / 4.0
+        * (1.0 + 4.0 * offset_cm * offset_cm / (length_cm * length_cm))
 }
 
 #[cfg(test)]
@@ -131,10 +157,26 @@ pub(crate) mod tests {
             n1: 2.66,
             k2: 3.69,
             n2: 0.515,
-            shear_long: ShearSet { cohesion_n_per_cm2: 0.0, friction: 0.738, modulus_per_cm: 0.141 },
-            shear_lat: ShearSet { cohesion_n_per_cm2: 0.0, friction: 0.438, modulus_per_cm: 0.094 },
-            slip_sinkage_long: SlipSinkageSet { c0: 0.386, c1: 0.573, c2: 0.601 },
-            slip_sinkage_lat: SlipSinkageSet { c0: 0.149, c1: 0.750, c2: 0.975 },
+            shear_long: ShearSet {
+                cohesion_n_per_cm2: 0.0,
+                friction: 0.738,
+                modulus_per_cm: 0.141,
+            },
+            shear_lat: ShearSet {
+                cohesion_n_per_cm2: 0.0,
+                friction: 0.438,
+                modulus_per_cm: 0.094,
+            },
+            slip_sinkage_long: SlipSinkageSet {
+                c0: 0.386,
+                c1: 0.573,
+                c2: 0.601,
+            },
+            slip_sinkage_lat: SlipSinkageSet {
+                c0: 0.149,
+                c1: 0.750,
+                c2: 0.975,
+            },
             unit_weight_n_per_cm3: 0.015,
             cohesion_n_per_cm2: 0.0,
             friction_angle_rad: 35f64.to_radians(),
@@ -153,7 +195,9 @@ pub(crate) mod tests {
         let t2 = compaction_resistance_n(&soil, 10.0, s);
         let steps = 20000;
         let h = s / steps as f64;
-        let numeric: f64 = (0..steps).map(|k| 10.0 * soil.k1 * ((k as f64 + 0.5) * h).powf(soil.n1) * h).sum();
+        let numeric: f64 = (0..steps)
+            .map(|k| 10.0 * soil.k1 * ((k as f64 + 0.5) * h).powf(soil.n1) * h)
+            .sum();
         assert!((t2 - numeric).abs() < 1e-6 * t2);
     }
 
@@ -194,13 +238,18 @@ pub(crate) mod tests {
 
     #[test]
     fn c2_thrust_limits() {
-        let set = ShearSet { cohesion_n_per_cm2: 0.1, friction: 0.7, modulus_per_cm: 0.14 };
+        let set = ShearSet {
+            cohesion_n_per_cm2: 0.1,
+            friction: 0.7,
+            modulus_per_cm: 0.14,
+        };
         // Large slip: full mobilisation (BD·mc + mr·P)
         let t = uniform_thrust_n(&set, 10.0, 33.0, 291.0, 1e6);
         assert!((t - (33.0 + 0.7 * 291.0)).abs() < 1e-3);
-        // Small slip: T3 ≈ (BDmc + mrP)·a·i·D/2
-        let t = uniform_thrust_n(&set, 10.0, 33.0, 291.0, 1e-6);
-        let lin = (33.0 + 0.7 * 291.0) * 0.14 * 1e-6 * 33.0 / 2.0;
-        assert!((t - lin).abs() < 1e-6 * lin);
+        // Small slip: 1 − (1 − e^(−x))/x = x/2 − x²/6 + x³/24 − … with x = a·i·D.
+        let x: f64 = 0.14 * 1e-3 * 33.0;
+        let t = uniform_thrust_n(&set, 10.0, 33.0, 291.0, 1e-3);
+        let series = (33.0 + 0.7 * 291.0) * (x / 2.0 - x * x / 6.0 + x.powi(3) / 24.0);
+        assert!((t - series).abs() < 1e-6 * series, "{t} vs {series}");
     }
 }

@@ -26,7 +26,11 @@ pub struct TrackContext {
 impl TrackContext {
     pub fn new(vehicle: &Vehicle, soil: &Soil, sections: usize) -> Self {
         let grid = Grid::new(vehicle, sections);
-        let travel_pow_c2l = grid.travel_cm.iter().map(|t| t.powf(soil.slip_sinkage_long.c2)).collect();
+        let travel_pow_c2l = grid
+            .travel_cm
+            .iter()
+            .map(|t| t.powf(soil.slip_sinkage_long.c2))
+            .collect();
         TrackContext {
             soil: *soil,
             width_cm: vehicle.track_width_cm,
@@ -118,7 +122,13 @@ fn slip_increment<T: Scalar>(soil: &Soil, pbar: T, dl: T, dt: T) -> T {
 #[inline]
 fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) -> (T, T) {
     let h = st.history.re();
-    let (s, p_prev, ssl_prev, dl_r, dt_r) = (sinkage_cm.re(), st.p_prev.re(), st.ssl_prev.re(), dl.re(), dt.re());
+    let (s, p_prev, ssl_prev, dl_r, dt_r) = (
+        sinkage_cm.re(),
+        st.p_prev.re(),
+        st.ssl_prev.re(),
+        dl.re(),
+        dt.re(),
+    );
     let (c1l, c1t) = (soil.slip_sinkage_long.c1, soil.slip_sinkage_lat.c1);
     // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z.
     // Returns (f, f', p, ΔS_sl); powers as exp/ln so p̄^c1L, p̄^c1T share ln p̄.
@@ -142,7 +152,10 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
             let l = pbar.ln();
             let a = (c1l * l).exp();
             let b = (c1t * l).exp();
-            (dl_r * a + dt_r * b, (dl_r * c1l * a + dt_r * c1t * b) / pbar)
+            (
+                dl_r * a + dt_r * b,
+                (dl_r * c1l * a + dt_r * c1t * b) / pbar,
+            )
         } else {
             (0.0, 0.0)
         };
@@ -183,7 +196,11 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
             (_, df, p_z, inc_z) = eval(z);
             break;
         }
-        let next = if next > lo && next < hi && next.is_finite() { next } else { 0.5 * (lo + hi) };
+        let next = if next > lo && next < hi && next.is_finite() {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
         if hi - lo <= 1e-15 * (1.0 + z.abs()) {
             break;
         }
@@ -294,12 +311,22 @@ pub fn evaluate_track<T: Scalar>(
     let mut dl = Vec::with_capacity(n);
     let mut dt = Vec::with_capacity(n);
     let g_front = half_signed_square(-state.pole_x_cm + xf);
-    let (c0l, c0t, c2t) = (soil.slip_sinkage_long.c0, soil.slip_sinkage_lat.c0, soil.slip_sinkage_lat.c2);
+    let (c0l, c0t, c2t) = (
+        soil.slip_sinkage_long.c0,
+        soil.slip_sinkage_lat.c0,
+        soil.slip_sinkage_lat.c2,
+    );
     let (mut jl_prev, mut jt_prev) = (zero, zero);
     for m in 0..n {
-        s_line.push(line_sinkage(state.front_cm, state.rear_cm, g.travel_cm[m], d));
+        s_line.push(line_sinkage(
+            state.front_cm,
+            state.rear_cm,
+            g.travel_cm[m],
+            d,
+        ));
         let jl = state.slip_pow_c2l * ctx.travel_pow_c2l[m];
-        let jt_path = state.omega_per_cm * (g_front - half_signed_square(-state.pole_x_cm + g.x_cm[m]));
+        let jt_path =
+            state.omega_per_cm * (g_front - half_signed_square(-state.pole_x_cm + g.x_cm[m]));
         let jt = jt_path.powf(c2t);
         dl.push((jl - jl_prev) * c0l);
         dt.push((jt - jt_prev) * c0t);
@@ -318,7 +345,12 @@ pub fn evaluate_track<T: Scalar>(
     let history = LoadHistory::loaded_to(soil, sf);
     p[0] = history.p_max_n_per_cm2;
     s[0] = sf;
-    let mut st = March { history, p_prev: p[0], ssl_prev: zero, last_increment: 0.0 };
+    let mut st = March {
+        history,
+        p_prev: p[0],
+        ssl_prev: zero,
+        last_increment: 0.0,
+    };
     let mut scratch = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
 
     for (j, span) in g.spans.iter().enumerate() {
@@ -329,21 +361,21 @@ pub fn evaluate_track<T: Scalar>(
         let mut h_of = |delta: f64| -> f64 {
             let mut st1 = st_re;
             let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
-            let int = march_span(ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc);
+            let int = march_span(
+                ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc,
+            );
             delta - c * int
         };
-        let delta_root = if dmax <= 0.0 {
-            None
-        } else if h_of(dmax) <= 0.0 {
-            None // capped at δmax
-        } else {
-            Some(deflection_root(&mut h_of, dmax, deflections[j]))
-        };
+        // None: no deflection (δmax = 0) or capped at δmax (h(δmax) ≤ 0).
+        let delta_root = (dmax > 0.0 && h_of(dmax) > 0.0)
+            .then(|| deflection_root(&mut h_of, dmax, deflections[j]));
         let delta = match delta_root {
             None => T::cst(if dmax <= 0.0 { 0.0 } else { dmax }),
             Some(r) => T::aux_var(r),
         };
-        let int = march_span(ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl);
+        let int = march_span(
+            ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl,
+        );
         let delta = if delta_root.is_some() {
             let dd = T::implicit_aux(int * c);
             for m in span.first + 1..=span.last {
@@ -442,12 +474,20 @@ pub fn evaluate_track<T: Scalar>(
 /// smallest (a warm start may sit near another): noted as a deviation.
 fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64, warm: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, dmax);
-    let mut x0 = if warm > 0.0 && warm < dmax { warm } else { 0.5 * dmax };
+    let mut x0 = if warm > 0.0 && warm < dmax {
+        warm
+    } else {
+        0.5 * dmax
+    };
     let mut f0 = h(x0);
     if f0 == 0.0 {
         return x0;
     }
-    if f0 < 0.0 { lo = x0 } else { hi = x0 }
+    if f0 < 0.0 {
+        lo = x0
+    } else {
+        hi = x0
+    }
     let mut x1 = (x0 * (1.0 + 1e-3) + 1e-9).min(dmax);
     if x1 >= hi || x1 <= lo {
         x1 = 0.5 * (lo + hi);
@@ -458,11 +498,19 @@ fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64, warm: f64) -> f64 
         if f1 == 0.0 {
             return x1;
         }
-        if f1 < 0.0 { lo = x1 } else { hi = x1 }
+        if f1 < 0.0 {
+            lo = x1
+        } else {
+            hi = x1
+        }
         if hi - lo <= tol || f1.abs() <= 1e-15 {
             return x1;
         }
-        let mut x2 = if f1 != f0 { x1 - f1 * (x1 - x0) / (f1 - f0) } else { 0.5 * (lo + hi) };
+        let mut x2 = if f1 != f0 {
+            x1 - f1 * (x1 - x0) / (f1 - f0)
+        } else {
+            0.5 * (lo + hi)
+        };
         if !(x2 > lo && x2 < hi) {
             x2 = 0.5 * (lo + hi);
         }
