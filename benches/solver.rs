@@ -1,1 +1,45 @@
-fn main() {}
+//! Criterion benchmarks of the solver (issue targets: a cold solve < 1 ms;
+//! the paper's figure set, K = 1.6, 2.2, 3.2 × 45 outer-slip points at
+//! n = 100, as one warm-started sweep < 16 ms, on one core).
+//!
+//! `cargo bench` runs them; the numbers measured are in README.md.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use trackturn::model::{Model, Workspace};
+use trackturn::preset::load_builtin;
+use trackturn::solver::{self, Vector};
+use trackturn::{SweepSpec, SweepVariable};
+
+fn bench(c: &mut Criterion) {
+    let p = load_builtin("model_bulldozer").unwrap().params;
+    let model = Model::new(&p);
+    let pt = trackturn::solve(&p).point.unwrap();
+    let c2l = p.soil.slip_sinkage_long.c2;
+    let u = Vector::from_column_slice(&[
+        pt.inner.sinkage_front_cm,
+        pt.inner.sinkage_rear_cm,
+        pt.roll_rad,
+        pt.drawbar_pull_n / p.vehicle.weight_n,
+        trackturn::model::w_from_slip(pt.inner_slip, c2l),
+        pt.pole_x_cm,
+    ]);
+    let mut ws: Workspace = model.workspace();
+    c.bench_function("residuals (f64, n=100)", |b| b.iter(|| solver::residuals(&model, black_box(&u), 0.2, &mut ws)));
+    c.bench_function("residuals + Jacobian (dual, n=100)", |b| b.iter(|| solver::linearise(&model, black_box(&u), 0.2, &mut ws)));
+    c.bench_function("cold solve (model bulldozer, K=1.6, i_o=0.2)", |b| b.iter(|| trackturn::solve(black_box(&p))));
+    let spec = SweepSpec {
+        variable: SweepVariable::OuterSlip,
+        values: (1..=45).map(|k| k as f64 * 0.02).collect(),
+        steering_ratios: vec![1.6],
+    };
+    let mut g = c.benchmark_group("sweeps");
+    g.sample_size(10);
+    g.bench_function("one curve (K=1.6 × 45 points)", |b| b.iter(|| trackturn::sweep(black_box(&p), &spec)));
+    let full = SweepSpec { steering_ratios: vec![1.6, 2.2, 3.2], ..spec.clone() };
+    g.bench_function("figure set (K=1.6,2.2,3.2 × 45 points)", |b| b.iter(|| trackturn::sweep(black_box(&p), &full)));
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

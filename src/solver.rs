@@ -312,16 +312,21 @@ pub fn solve_cold(
     }
 }
 
-/// Quick physical-sanity test of an iterate (MODEL.md §10): pole within the
-/// contact, |roll| ≤ 10°, no track above the surface at idler or sprocket.
+/// Largest roll of a physically sane point, degrees (see [`sanity_warnings`]).
+pub const ROLL_LIMIT_DEG: f64 = 3.0;
+/// Largest pitch of a physically sane point, degrees.
+pub const PITCH_LIMIT_DEG: f64 = 10.0;
+
+/// Quick physical-sanity test of an iterate (MODEL.md §10), the same limits
+/// as [`sanity_warnings`]: pole within the contact, roll and pitch limits,
+/// no track above the surface at idler or sprocket.
 pub fn plausible(model: &Model, u: &Vector) -> bool {
     let v = &model.params.vehicle;
     let d = v.contact_length_cm;
-    let lim = 10f64.to_radians();
     let so = u[2].sin() * v.track_gauge_cm;
     u[5].abs() <= 0.5 * d
-        && u[2].abs() <= lim
-        && ((u[1] - u[0]) / d).atan().abs() <= lim
+        && u[2].abs() <= ROLL_LIMIT_DEG.to_radians()
+        && ((u[1] - u[0]) / d).atan().abs() <= PITCH_LIMIT_DEG.to_radians()
         && [u[0], u[1], u[0] + so, u[1] + so].iter().all(|s| *s >= 0.0)
 }
 
@@ -523,8 +528,14 @@ pub fn operating_point(
 }
 
 /// The physical-sanity check of MODEL.md §10: pole within the contact,
-/// sinkage ≥ 0, roll and pitch of a few degrees (here: ≤ 10°), both tracks
-/// loaded. A point that fails is reported with these messages, never hidden.
+/// sinkage ≥ 0, roll and pitch of a few degrees, both tracks loaded. A
+/// point that fails is reported with these messages, never hidden.
+///
+/// Choice: "a few degrees" is |roll| ≤ 3° and |pitch| ≤ 10°. On the model
+/// bulldozer the physical branch rolls by less than 1.5° everywhere, while
+/// the second root of the full closure at high K and low slip rolls by
+/// 5–9° with the inner track 2–4 cm deeper than the outer; pitch on the
+/// physical branch reaches 8° at 90 % slip (rear sinkage from slip).
 pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
     let d = model.params.vehicle.contact_length_cm;
     let mut w = vec![];
@@ -546,16 +557,15 @@ pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
             w.push(format!("{name} track carries no load"));
         }
     }
-    let limit = 10f64.to_radians();
-    if pt.roll_rad.abs() > limit {
+    if pt.roll_rad.abs() > ROLL_LIMIT_DEG.to_radians() {
         w.push(format!(
-            "roll {:.2}° exceeds ±10°",
+            "roll {:.2}° exceeds ±{ROLL_LIMIT_DEG}°",
             pt.roll_rad.to_degrees()
         ));
     }
-    if pt.pitch_rad.abs() > limit {
+    if pt.pitch_rad.abs() > PITCH_LIMIT_DEG.to_radians() {
         w.push(format!(
-            "pitch {:.2}° exceeds ±10°",
+            "pitch {:.2}° exceeds ±{PITCH_LIMIT_DEG}°",
             pt.pitch_rad.to_degrees()
         ));
     }
