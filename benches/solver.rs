@@ -25,9 +25,15 @@ fn bench(c: &mut Criterion) {
         pt.pole_x_cm,
     ]);
     let mut ws: Workspace = model.workspace();
-    c.bench_function("residuals (f64, n=100)", |b| b.iter(|| solver::residuals(&model, black_box(&u), 0.2, &mut ws)));
-    c.bench_function("residuals + Jacobian (dual, n=100)", |b| b.iter(|| solver::linearise(&model, black_box(&u), 0.2, &mut ws)));
-    c.bench_function("cold solve (model bulldozer, K=1.6, i_o=0.2)", |b| b.iter(|| trackturn::solve(black_box(&p))));
+    c.bench_function("residuals (f64, n=100)", |b| {
+        b.iter(|| solver::residuals(&model, black_box(&u), 0.2, &mut ws))
+    });
+    c.bench_function("residuals + Jacobian (dual, n=100)", |b| {
+        b.iter(|| solver::linearise(&model, black_box(&u), 0.2, &mut ws))
+    });
+    c.bench_function("cold solve (model bulldozer, K=1.6, i_o=0.2)", |b| {
+        b.iter(|| trackturn::solve(black_box(&p)))
+    });
     let spec = SweepSpec {
         variable: SweepVariable::OuterSlip,
         values: (1..=45).map(|k| k as f64 * 0.02).collect(),
@@ -35,9 +41,16 @@ fn bench(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("sweeps");
     g.sample_size(10);
-    g.bench_function("one curve (K=1.6 × 45 points)", |b| b.iter(|| trackturn::sweep(black_box(&p), &spec)));
-    let full = SweepSpec { steering_ratios: vec![1.6, 2.2, 3.2], ..spec.clone() };
-    g.bench_function("figure set (K=1.6,2.2,3.2 × 45 points)", |b| b.iter(|| trackturn::sweep(black_box(&p), &full)));
+    g.bench_function("one curve (K=1.6 × 45 points)", |b| {
+        b.iter(|| trackturn::sweep(black_box(&p), &spec))
+    });
+    let full = SweepSpec {
+        steering_ratios: vec![1.6, 2.2, 3.2],
+        ..spec.clone()
+    };
+    g.bench_function("figure set (K=1.6,2.2,3.2 × 45 points)", |b| {
+        b.iter(|| trackturn::sweep(black_box(&p), &full))
+    });
     g.finish();
 }
 

@@ -60,10 +60,11 @@ fn sane(k: f64) -> Vec<(f64, OperatingPoint)> {
     let c = figure_set().iter().find(|c| c.steering_ratio == k).unwrap();
     let mut v: Vec<(f64, OperatingPoint)> = vec![];
     for p in &c.points {
-        if let Some(pt) = &p.solution.point {
-            if pt.warnings.is_empty() && !v.iter().any(|(g, _)| *g == p.given) {
-                v.push((p.given, pt.clone()));
-            }
+        if let Some(pt) = &p.solution.point
+            && pt.warnings.is_empty()
+            && !v.iter().any(|(g, _)| *g == p.given)
+        {
+            v.push((p.given, pt.clone()));
         }
     }
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
