@@ -280,6 +280,14 @@ impl Tracer {
         None
     }
 
+    /// A restart without the K homotopy of [`solver::solve_cold`]: Newton
+    /// from the static initial guess only (restarts past a gap are many;
+    /// the full cold start is kept for the first point of a curve).
+    fn quick_cold(&mut self, lambda: f64) -> NewtonOutcome {
+        let guess = solver::initial_guess(&self.model, lambda);
+        solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
+    }
+
     /// Natural-parameter Newton at fixed λ from a guess.
     fn natural(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
         solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
@@ -326,7 +334,7 @@ impl Tracer {
                     if o.converged() {
                         o
                     } else {
-                        solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts)
+                        self.quick_cold(lambda)
                     }
                 }
                 None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
@@ -427,11 +435,7 @@ impl Tracer {
         let mut guess = state.0.u;
         for g in below.into_iter().rev() {
             let o = self.natural(guess, g);
-            let o = if o.converged() {
-                o
-            } else {
-                solver::solve_cold(&self.model, g, &mut self.ws, &self.opts)
-            };
+            let o = if o.converged() { o } else { self.quick_cold(g) };
             if o.converged() {
                 guess = o.u;
             }
