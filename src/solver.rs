@@ -194,7 +194,7 @@ pub fn newton(
                 }
                 _ => t *= 0.25,
             }
-            if t < 1e-10 {
+            if t < 1e-6 {
                 break None;
             }
         };

@@ -482,14 +482,30 @@ impl Tracer {
             }
         }
         // Pseudo-arclength step.
-        let mut h = self
+        // Step sizes: shorter ones first, and longer ones too, since the
+        // residual is only piecewise smooth (lift-off, unloading, capped span
+        // deflections; MODEL.md §10) and a step that fails just before a
+        // kink may succeed when it lands beyond it.
+        let h0 = self
             .h
             .min((dl_scaled.abs() / t[LAMBDA].abs().max(1e-3)).max(0.02));
-        while h >= 1e-3 {
+        let mut sizes = vec![
+            h0,
+            0.5 * h0,
+            (2.0 * h0).min(2.0),
+            0.25 * h0,
+            (4.0 * h0).min(2.0),
+        ];
+        let mut small = 0.125 * h0;
+        while small >= 1e-3 {
+            sizes.push(small);
+            small *= 0.5;
+        }
+        for h in sizes {
             let next = self.arclength_corrector(y + t * h, t);
             if let Some((next, tn)) = next.and_then(|n| {
                 self.tangent(&n, Some(t))
-                    .filter(|tn| tn.dot(t) > 0.7)
+                    .filter(|tn| tn.dot(t) > 0.3)
                     .map(|tn| (n, tn))
             }) {
                 // The grid values crossed between pt and next.
@@ -518,7 +534,6 @@ impl Tracer {
                 self.h = (h * 1.5).min(2.0);
                 return Step::Moved(points, Box::new((next, tn)));
             }
-            h *= 0.5;
         }
         Step::Lost(target)
     }

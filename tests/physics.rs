@@ -379,7 +379,13 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
             pole_x_cm: offset,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(&ctx, &st, &mut defl, None);
+        let f = evaluate_track(
+            &ctx,
+            &st,
+            &mut defl,
+            &mut vec![1.0; ctx.grid.spans.len()],
+            None,
+        );
         let d = p.vehicle.contact_length_cm;
         let want = p.soil.shear_lat.friction * f.normal_n * d / 4.0
             * (1.0 + 4.0 * offset * offset / (d * d));
@@ -413,7 +419,13 @@ fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
             pole_x_cm: 0.0,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(&ctx, &st, &mut defl, None);
+        let f = evaluate_track(
+            &ctx,
+            &st,
+            &mut defl,
+            &mut vec![1.0; ctx.grid.spans.len()],
+            None,
+        );
         let want = uniform_thrust_n(
             &p.soil.shear_long,
             p.vehicle.track_width_cm,

@@ -103,6 +103,9 @@ pub struct Detail {
 pub struct Workspace {
     pub deflection_outer_cm: Vec<f64>,
     pub deflection_inner_cm: Vec<f64>,
+    /// `dh/dδ` of each span root at the last evaluation (warm start).
+    pub slope_outer: Vec<f64>,
+    pub slope_inner: Vec<f64>,
 }
 
 /// The model for one parameter set: all that does not change between
@@ -130,6 +133,8 @@ impl Model {
         Workspace {
             deflection_outer_cm: vec![d; n],
             deflection_inner_cm: vec![d; n],
+            slope_outer: vec![1.0; n],
+            slope_inner: vec![1.0; n],
         }
     }
 
@@ -198,6 +203,7 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_outer_cm,
+            &mut ws.slope_outer,
             want_profiles.then_some(&mut prof_o),
         );
         let inner = evaluate_track(
@@ -211,6 +217,7 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_inner_cm,
+            &mut ws.slope_inner,
             want_profiles.then_some(&mut prof_i),
         );
 

@@ -3,7 +3,7 @@
 //! stresses and resultants (§7).
 
 use super::geometry::{Grid, Span, line_sinkage};
-use super::soil::{LoadHistory, pressure_at, shear_strength_mobilised};
+use super::soil::{LoadHistory, shear_strength_mobilised};
 use crate::dual::Scalar;
 use crate::params::{Soil, Vehicle};
 use crate::solution::Profile;
@@ -94,6 +94,18 @@ impl<T: Scalar> March<T> {
             p_prev: self.p_prev.re(),
             ssl_prev: self.ssl_prev.re(),
             last_increment: self.last_increment,
+        }
+    }
+    fn from_re(m: &March<f64>) -> Self {
+        March {
+            history: LoadHistory {
+                s_max_cm: T::cst(m.history.s_max_cm),
+                p_max_n_per_cm2: T::cst(m.history.p_max_n_per_cm2),
+                s_e_cm: T::cst(m.history.s_e_cm),
+            },
+            p_prev: T::cst(m.p_prev),
+            ssl_prev: T::cst(m.ssl_prev),
+            last_increment: m.last_increment,
         }
     }
     fn eliminate_aux(&mut self, d: T) {
@@ -219,20 +231,77 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         st.ssl_prev = ssl;
         return (p, ssl);
     }
-    // One Newton step in T at the converged z (implicit derivatives).
-    let zc = T::cst(z);
-    let p0 = pressure_at(soil, &st.history, zc);
-    let f_t = zc + st.ssl_prev + slip_increment(soil, (p0 + st.p_prev) * 0.5, dl, dt) - sinkage_cm;
-    let z_t = zc - f_t / df;
-    let p = pressure_at(soil, &st.history, z_t);
-    let ssl = st.ssl_prev + slip_increment(soil, (p + st.p_prev) * 0.5, dl, dt);
-    if z_t.re() > h.s_max_cm {
-        st.history = LoadHistory::loaded_to(soil, z_t);
+    // One Newton step in T at the converged z (implicit derivatives), built
+    // from the real values and partial derivatives at z so that no power is
+    // evaluated in T.
+    let (p, dp, pbar, a, b) = {
+        let (p, dp) = if z >= h.s_max_cm {
+            if z > 0.0 {
+                let p = soil.k1 * (soil.n1 * z.ln()).exp();
+                (p, soil.n1 * p / z)
+            } else {
+                (0.0, 0.0)
+            }
+        } else if z <= h.s_e_cm {
+            (0.0, 0.0)
+        } else {
+            let r = z - h.s_e_cm;
+            let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
+            (p, soil.n2 * p / r)
+        };
+        let pbar = 0.5 * (p + p_prev);
+        let (a, b) = if pbar > 0.0 {
+            let l = pbar.ln();
+            ((c1l * l).exp(), (c1t * l).exp())
+        } else {
+            (0.0, 0.0)
+        };
+        (p, dp, pbar, a, b)
+    };
+    let dinc_dpbar = if pbar > 0.0 {
+        (dl_r * c1l * a + dt_r * c1t * b) / pbar
+    } else {
+        0.0
+    };
+    let virgin = z >= h.s_max_cm;
+    // p at fixed z as a function of the load history (unloading branch only).
+    let p0 = if virgin || p == 0.0 {
+        T::cst(p)
+    } else {
+        let span = h.s_max_cm - h.s_e_cm;
+        let d_pmax = p / h.p_max_n_per_cm2;
+        let d_se = soil.n2 * p * (z - h.s_max_cm) / ((z - h.s_e_cm) * span);
+        let d_smax = -soil.n2 * p / span;
+        T::cst(p)
+            + (st.history.p_max_n_per_cm2 - h.p_max_n_per_cm2) * d_pmax
+            + (st.history.s_e_cm - h.s_e_cm) * d_se
+            + (st.history.s_max_cm - h.s_max_cm) * d_smax
+    };
+    let pbar0 = (p0 + st.p_prev) * 0.5;
+    let inc0 = dl * a + dt * b + (pbar0 - pbar) * dinc_dpbar;
+    let f_t = st.ssl_prev + inc0 - sinkage_cm + z;
+    let dz = -(f_t / df);
+    let p_t = p0 + dz * dp;
+    let ssl = st.ssl_prev + inc0 + (p_t - p0) * (0.5 * dinc_dpbar);
+    if virgin && z > h.s_max_cm {
+        // Reloaded past the previous maximum: virgin loading (P1).
+        let z_t = dz + z;
+        let rebound = (p / soil.k2).powf(1.0 / soil.n2);
+        let s_e = z - rebound;
+        st.history = LoadHistory {
+            s_max_cm: z_t,
+            p_max_n_per_cm2: p_t,
+            s_e_cm: if s_e > 0.0 {
+                z_t - (T::cst(rebound) + (p_t - p) * (rebound / (soil.n2 * p)))
+            } else {
+                T::cst(0.0)
+            },
+        };
     }
     st.last_increment = ssl.re() - ssl_prev;
-    st.p_prev = p;
+    st.p_prev = p_t;
     st.ssl_prev = ssl;
-    (p, ssl)
+    (p_t, ssl)
 }
 
 /// March span `j` with deflection `δ` (MODEL.md G4, P1–P3), writing node
@@ -291,12 +360,14 @@ fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
 /// Evaluate one track: march, stresses, resultants.
 ///
 /// `deflections` holds one `δ_j` per span: read as the warm start of the
-/// span root and overwritten with the solution. `profile`, if given, is
-/// filled with the per-node values (real parts).
+/// span root and overwritten with the solution; `slopes` holds `dh/dδ` of
+/// each span root, for the same purpose. `profile`, if given, is filled with
+/// the per-node values (real parts).
 pub fn evaluate_track<T: Scalar>(
     ctx: &TrackContext,
     state: &TrackState<T>,
     deflections: &mut [f64],
+    slopes: &mut [f64],
     profile: Option<&mut Profile>,
 ) -> TrackForces<T> {
     let g = &ctx.grid;
@@ -356,39 +427,58 @@ pub fn evaluate_track<T: Scalar>(
     for (j, span) in g.spans.iter().enumerate() {
         let dmax = ctx.max_deflection_cm;
         let c = span.compliance_cm_per_n_per_cm2 / span.length_cm;
-        // Real-valued span march at deflection δ: h(δ) = δ − min(δmax, c·∫p).
+        // The span root (G4) on real parts: h(δ) = δ − c·∫p(δ) dx.
         let st_re = st.re();
-        let mut h_of = |delta: f64| -> f64 {
-            let mut st1 = st_re;
-            let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
-            let int = march_span(
-                ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc,
-            );
-            delta - c * int
+        let mut last: Option<(f64, March<f64>)> = None;
+        let (delta_val, free) = if dmax <= 0.0 {
+            (0.0, false)
+        } else {
+            let mut h_of = |delta: f64| -> f64 {
+                let mut st1 = st_re;
+                let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
+                let int = march_span(
+                    ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc,
+                );
+                last = Some((delta, st1));
+                delta - c * int
+            };
+            deflection_root(&mut h_of, dmax, deflections[j], slopes[j])
         };
-        // None: no deflection (δmax = 0) or capped at δmax (h(δmax) ≤ 0).
-        let delta_root = (dmax > 0.0 && h_of(dmax) > 0.0)
-            .then(|| deflection_root(&mut h_of, dmax, deflections[j]));
-        let delta = match delta_root {
-            None => T::cst(if dmax <= 0.0 { 0.0 } else { dmax }),
-            Some(r) => T::aux_var(r),
+        deflections[j] = delta_val;
+        if T::REAL
+            && let Some((_, st1)) = last.filter(|(d, _)| *d == delta_val)
+        {
+            // Plain reals: the last real march is the answer.
+            for m in span.first + 1..=span.last {
+                p[m] = T::cst(scratch.0[m]);
+                s[m] = T::cst(scratch.1[m]);
+                ssl[m] = T::cst(scratch.2[m]);
+            }
+            st = March::from_re(&st1);
+            continue;
+        }
+        let delta = if free {
+            T::aux_var(delta_val)
+        } else {
+            T::cst(delta_val)
         };
         let int = march_span(
             ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl,
         );
-        let delta = if delta_root.is_some() {
-            let dd = T::implicit_aux(int * c);
+        if free {
+            let g = int * c;
+            if !T::REAL {
+                // Exact dh/dδ for the next evaluation's warm start.
+                slopes[j] = 1.0 - g.aux();
+            }
+            let dd = T::implicit_aux(g);
             for m in span.first + 1..=span.last {
                 p[m] = p[m].eliminate_aux(dd);
                 s[m] = s[m].eliminate_aux(dd);
                 ssl[m] = ssl[m].eliminate_aux(dd);
             }
             st.eliminate_aux(dd);
-            dd
-        } else {
-            delta
-        };
-        deflections[j] = delta.re();
+        }
     }
 
     // Stresses (J1, K6, T1, T2) and resultants (R1–R3).
@@ -466,60 +556,77 @@ pub fn evaluate_track<T: Scalar>(
     out
 }
 
-/// Root of `h(δ) = 0` on `(0, δmax)` with `h(δmax) > 0` and `h(0) ≤ 0`
-/// (MODEL.md G4): secant from the warm start, kept inside a bracket, with
-/// bisection as the fallback. `h` is increasing when the span's mean pressure
-/// falls as the track is pushed up, so the root is unique; if it were not,
-/// the bracket kept from 0 makes this return a root, not necessarily the
-/// smallest (a warm start may sit near another): noted as a deviation.
-fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64, warm: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0, dmax);
-    let mut x0 = if warm > 0.0 && warm < dmax {
-        warm
-    } else {
-        0.5 * dmax
-    };
-    let mut f0 = h(x0);
-    if f0 == 0.0 {
-        return x0;
-    }
-    if f0 < 0.0 {
-        lo = x0
-    } else {
-        hi = x0
-    }
-    let mut x1 = (x0 * (1.0 + 1e-3) + 1e-9).min(dmax);
-    if x1 >= hi || x1 <= lo {
-        x1 = 0.5 * (lo + hi);
-    }
+/// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as the root
+/// of `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when `h(δmax) ≤ 0`
+/// (capped). Returns `(δ, free)`, `free` when not capped.
+///
+/// Newton–secant from the previous evaluation's root `warm` with its slope
+/// (exact from the last dual evaluation), kept in the bracket `[0, δmax]`
+/// with bisection as the fallback. `h` is increasing when the span's mean
+/// pressure falls as the track is pushed up, so the root is unique; were it
+/// not, a warm start would return the root nearest the previous one rather
+/// than the smallest one MODEL.md asks for (noted as a deviation).
+fn deflection_root(
+    h: &mut impl FnMut(f64) -> f64,
+    dmax: f64,
+    warm: f64,
+    slope: f64,
+) -> (f64, bool) {
     let tol = 1e-14 * (1.0 + dmax);
+    let (mut lo, mut hi) = (0.0, dmax);
+    let mut h_max: Option<f64> = None;
+    let (mut x0, mut f0) = if warm > 0.0 && warm < dmax {
+        (warm, h(warm))
+    } else {
+        let f = h(dmax);
+        if f <= 0.0 {
+            return (dmax, false);
+        }
+        h_max = Some(f);
+        (dmax, f)
+    };
+    let mut s = if slope.is_finite() && slope > 0.0 {
+        slope
+    } else {
+        1.0
+    };
     for _ in 0..60 {
+        if f0.abs() <= 1e-15 {
+            return (x0, true);
+        }
+        if f0 < 0.0 {
+            lo = x0;
+        } else {
+            hi = x0;
+        }
+        let mut x1 = x0 - f0 / s;
+        if x1 >= dmax {
+            // The root may lie at the cap.
+            let fm = match h_max {
+                Some(f) => f,
+                None => {
+                    let f = h(dmax);
+                    h_max = Some(f);
+                    if f <= 0.0 {
+                        return (dmax, false);
+                    }
+                    f
+                }
+            };
+            let _ = fm;
+            x1 = 0.5 * (x0.max(lo) + dmax);
+        }
+        if !(x1 > lo && x1 < hi) {
+            x1 = 0.5 * (lo + hi);
+        }
         let f1 = h(x1);
-        if f1 == 0.0 {
-            return x1;
+        if (x1 - x0).abs() <= tol || hi - lo <= tol {
+            return (x1, true);
         }
-        if f1 < 0.0 {
-            lo = x1
-        } else {
-            hi = x1
-        }
-        if hi - lo <= tol || f1.abs() <= 1e-15 {
-            return x1;
-        }
-        let mut x2 = if f1 != f0 {
-            x1 - f1 * (x1 - x0) / (f1 - f0)
-        } else {
-            0.5 * (lo + hi)
-        };
-        if !(x2 > lo && x2 < hi) {
-            x2 = 0.5 * (lo + hi);
-        }
-        if (x2 - x1).abs() <= tol {
-            return x2;
-        }
+        let sec = (f1 - f0) / (x1 - x0);
+        s = if sec.is_finite() && sec > 0.0 { sec } else { s };
         x0 = x1;
         f0 = f1;
-        x1 = x2;
     }
-    x1
+    (x0, true)
 }
