@@ -115,11 +115,20 @@ pub struct Tracer {
     started: bool,
     /// Arclength step (scaled units).
     h: f64,
+    /// Consecutive arclength steps shorter than 0.02 (scaled).
+    tiny_steps: usize,
     steps: usize,
     done: bool,
 }
 
 const MAX_STEPS: usize = 2000;
+
+/// Solver options of a restart past a gap.
+const RESTART: SolveOptions = SolveOptions {
+    profiles: false,
+    tolerance: 1e-10,
+    max_iterations: 20,
+};
 
 impl Tracer {
     /// A tracer for steering ratio `k` over `values` of `variable`, other
@@ -154,6 +163,7 @@ impl Tracer {
             highest: f64::NEG_INFINITY,
             started: false,
             h: 0.5,
+            tiny_steps: 0,
             steps: 0,
             done: false,
         }
@@ -285,7 +295,13 @@ impl Tracer {
     /// the full cold start is kept for the first point of a curve).
     fn quick_cold(&mut self, lambda: f64) -> NewtonOutcome {
         let guess = solver::initial_guess(&self.model, lambda);
-        solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
+        solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART)
+    }
+
+    /// Newton from the last good point of the curve, as a restart (smaller
+    /// iteration budget: restarts are tried at every value of a gap).
+    fn restart_from(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART)
     }
 
     /// Natural-parameter Newton at fixed λ from a guess.
@@ -330,7 +346,7 @@ impl Tracer {
                 // After a gap, first try from the last good point.
                 Some((pt, _)) => {
                     let guess = pt.u;
-                    let o = self.natural(guess, lambda);
+                    let o = self.restart_from(guess, lambda);
                     if o.converged() {
                         o
                     } else {
@@ -434,7 +450,7 @@ impl Tracer {
             .collect();
         let mut guess = state.0.u;
         for g in below.into_iter().rev() {
-            let o = self.natural(guess, g);
+            let o = self.restart_from(guess, g);
             let o = if o.converged() { o } else { self.quick_cold(g) };
             if o.converged() {
                 guess = o.u;
@@ -532,6 +548,13 @@ impl Tracer {
                     points.push(self.solution_at(g, out));
                 }
                 self.h = (h * 1.5).min(2.0);
+                // A curve that only creeps on (many tiny steps in a row, at a
+                // kink it cannot pass) is given up rather than crawled.
+                self.tiny_steps = if h < 0.02 { self.tiny_steps + 1 } else { 0 };
+                if self.tiny_steps > 6 {
+                    self.tiny_steps = 0;
+                    return Step::Lost(target);
+                }
                 return Step::Moved(points, Box::new((next, tn)));
             }
         }

@@ -488,3 +488,34 @@ fn paper_closure_is_reported_not_hidden() {
         }
     }
 }
+
+#[test]
+fn k32_curve_is_followed_round_its_fold() {
+    // MODEL.md §10: at K = 3.2 the solution curve folds where the roll
+    // changes branch. The continuation must pass some i_o twice, on two
+    // different solutions (small and large roll), in traced order.
+    let c = figure_set()
+        .iter()
+        .find(|c| c.steering_ratio == 3.2)
+        .unwrap();
+    let mut twice = 0;
+    for g in slips() {
+        let rolls: Vec<f64> = c
+            .points
+            .iter()
+            .filter(|p| (p.given - g).abs() < 1e-9)
+            .filter_map(|p| p.solution.point.as_ref().map(|pt| pt.roll_rad.to_degrees()))
+            .collect();
+        if rolls.len() >= 2 {
+            let spread = rolls.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                - rolls.iter().cloned().fold(f64::INFINITY, f64::min);
+            assert!(
+                spread > 1.0,
+                "i_o={g}: two points on one branch? rolls {rolls:?}"
+            );
+            twice += 1;
+        }
+    }
+    assert!(twice >= 1, "no fold traced at K = 3.2");
+    println!("K = 3.2: {twice} outer-slip values passed twice (fold)");
+}
