@@ -34,6 +34,13 @@ fn bench(c: &mut Criterion) {
     c.bench_function("cold solve (model bulldozer, K=1.6, i_o=0.2)", |b| {
         b.iter(|| trackturn::solve(black_box(&p)))
     });
+    let mut nudged = p.clone();
+    nudged.operation.steering_ratio += 0.01;
+    c.bench_function("warm re-solve after a slider step (K 1.60 -> 1.61)", |b| {
+        b.iter(|| {
+            trackturn::solve_warm(black_box(&nudged), &pt, &trackturn::SolveOptions::default())
+        })
+    });
     let spec = SweepSpec {
         variable: SweepVariable::OuterSlip,
         values: (1..=45).map(|k| k as f64 * 0.02).collect(),

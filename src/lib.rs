@@ -26,5 +26,5 @@ pub mod sweep;
 
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};
 pub use solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
-pub use solver::{SolveOptions, solve, solve_with};
+pub use solver::{SolveOptions, solve, solve_warm, solve_with};
 pub use sweep::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};

@@ -272,6 +272,57 @@ pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
     finish(&model, lambda, out, &mut ws, opts)
 }
 
+/// The solver's unknowns that reproduce a previous operating point (the
+/// inverse of [`Model::decode`]), as a warm start for nearby parameters.
+pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
+    let p = &model.params;
+    let c2l = p.soil.slip_sinkage_long.c2;
+    let q = match model.given {
+        crate::model::Given::OuterSlip => pt.drawbar_pull_n / p.vehicle.weight_n,
+        crate::model::Given::DrawbarPull => w_from_slip(pt.outer_slip, c2l),
+    };
+    Vector::from_column_slice(&[
+        pt.inner.sinkage_front_cm,
+        pt.inner.sinkage_rear_cm,
+        pt.roll_rad,
+        q,
+        w_from_slip(pt.inner_slip, c2l),
+        pt.pole_x_cm,
+    ])
+}
+
+/// Re-solve after a small change of the parameters (a slider step): Newton
+/// warm started from `previous`, the converged point of the old parameters;
+/// a cold solve if that fails or lands on a point that fails the sanity
+/// check where the cold start would not.
+pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOptions) -> Solution {
+    let model = Model::new(params);
+    let (_, lambda) = crate::model::Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    for (w, d) in [
+        (
+            &mut ws.deflection_outer_cm,
+            &previous.outer.span_deflection_cm,
+        ),
+        (
+            &mut ws.deflection_inner_cm,
+            &previous.inner.span_deflection_cm,
+        ),
+    ] {
+        if w.len() == d.len() {
+            w.copy_from_slice(d);
+        }
+    }
+    let guess = unknowns_from(&model, previous);
+    let out = newton(&model, guess, lambda, &mut ws, opts);
+    let out = if out.converged() && plausible(&model, &out.u) {
+        out
+    } else {
+        solve_cold(&model, lambda, &mut ws, opts)
+    };
+    finish(&model, lambda, out, &mut ws, opts)
+}
+
 /// A cold solve: Newton from [`initial_guess`]; if that fails, a homotopy
 /// in the steering ratio from straight running (K = 1, MODEL.md §9, which
 /// converges from the static guess) up to the requested K, each step warm

@@ -519,3 +519,30 @@ fn k32_curve_is_followed_round_its_fold() {
     assert!(twice >= 1, "no fold traced at K = 3.2");
     println!("K = 3.2: {twice} outer-slip values passed twice (fold)");
 }
+
+#[test]
+fn warm_re_solve_matches_a_cold_solve() {
+    let p = bulldozer();
+    let base = trackturn::solve(&p).point.expect("converged");
+    for (dk, dio) in [(0.01, 0.0), (-0.05, 0.01), (0.3, 0.05)] {
+        let mut q = p.clone();
+        q.operation.steering_ratio += dk;
+        q.operation.mode = Mode::OuterSlip(0.2 + dio);
+        let warm = trackturn::solve_warm(&q, &base, &trackturn::SolveOptions::default());
+        let cold = trackturn::solve(&q);
+        let (w, c) = (
+            warm.point.expect("warm converged"),
+            cold.point.expect("cold converged"),
+        );
+        assert!(
+            warm.report.iterations <= cold.report.iterations,
+            "warm {} vs cold {}",
+            warm.report.iterations,
+            cold.report.iterations
+        );
+        assert!(
+            (w.drawbar_pull_n - c.drawbar_pull_n).abs() < 1e-6 * c.drawbar_pull_n.abs().max(1.0)
+        );
+        assert!((w.turning_radius_cm - c.turning_radius_cm).abs() < 1e-6 * c.turning_radius_cm);
+    }
+}
