@@ -125,6 +125,7 @@ pub fn newton(
 ) -> NewtonOutcome {
     let caps = step_caps(model);
     let mut u = u0;
+    let mut last_domain: Option<String> = None;
     let mut lin = match linearise(model, &u, lambda, ws) {
         Ok(l) => l,
         Err(why) => {
@@ -180,9 +181,14 @@ pub fn newton(
         // directional derivative is −Σf².
         let f0 = 0.5 * lin.f.norm_squared();
         let mut t = 1.0;
+        let mut hit_domain: Option<String> = None;
         let accepted = loop {
             let trial = u + du * t;
             match linearise(model, &trial, lambda, ws) {
+                Err(why) => {
+                    hit_domain = Some(why);
+                    t *= 0.25;
+                }
                 Ok(l) if l.f.iter().all(|v| v.is_finite()) => {
                     let f1 = 0.5 * l.f.norm_squared();
                     if f1 <= f0 * (1.0 - 2e-4 * t) {
@@ -202,20 +208,35 @@ pub fn newton(
             Some((nu, nl)) => {
                 u = nu;
                 lin = nl;
+                last_domain = hit_domain;
             }
             None => {
+                // A line search that ends against the kinematic limit (K3)
+                // means the solution lies beyond it: say so.
+                let termination = match hit_domain {
+                    Some(why) => Termination::OutsideDomain(format!(
+                        "{why} (the Newton step was stopped at this limit)"
+                    )),
+                    None => Termination::StepTooSmall,
+                };
                 return NewtonOutcome {
                     u,
-                    termination: Termination::StepTooSmall,
+                    termination,
                     iterations: it + 1,
                     last: Some(lin),
                 };
             }
         }
     }
+    let termination = match last_domain {
+        Some(why) => Termination::OutsideDomain(format!(
+            "{why} (the Newton steps kept running into this limit)"
+        )),
+        None => Termination::IterationLimit,
+    };
     NewtonOutcome {
         u,
-        termination: Termination::IterationLimit,
+        termination,
         iterations: opts.max_iterations,
         last: Some(lin),
     }

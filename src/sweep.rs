@@ -258,6 +258,27 @@ impl Tracer {
         y
     }
 
+    /// Whether unknowns are within the region where a curve is followed:
+    /// |x_p| ≤ 2D, sinkages within [−D/2, D], |roll| ≤ 0.5 rad, |T4| ≤ 10 W
+    /// (or |w_o| ≤ 1.2), |w_i| ≤ 1.2.
+    fn in_bounds(&self, u: &Vector) -> bool {
+        let d = self.model.params.vehicle.contact_length_cm;
+        let c = self.model.params.vehicle.track_gauge_cm;
+        let so = u[2].sin() * c;
+        let sink_ok = [u[0], u[1], u[0] + so, u[1] + so]
+            .iter()
+            .all(|s| *s >= -0.5 * d && *s <= d);
+        let q_lim = match self.model.given {
+            Given::OuterSlip => 10.0,
+            Given::DrawbarPull => 1.2,
+        };
+        sink_ok
+            && u[5].abs() <= 2.0 * d
+            && u[2].abs() <= 0.5
+            && u[3].abs() <= q_lim
+            && u[4].abs() <= 1.2
+    }
+
     /// Newton on the augmented system `F(u, λ) = 0`, `t·(y − y_pred) = 0`.
     fn arclength_corrector(&mut self, y_pred: Vec7, t: &Vec7) -> Option<OnCurve> {
         let mut y = y_pred;
@@ -468,6 +489,22 @@ impl Tracer {
     /// One continuation step from `pt` along `t`: the grid points passed
     /// and the new state, or why not.
     fn step(&mut self, pt: &OnCurve, t: &Vec7) -> Step {
+        if !self.in_bounds(&pt.u) {
+            // The curve runs off to where the model means nothing (e.g. the
+            // pole or the pull growing without bound at a fixed λ): give it up.
+            let dir = t[LAMBDA].signum();
+            let eps = 1e-12 * (1.0 + pt.lambda.abs());
+            let next = if dir > 0.0 {
+                self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
+            } else {
+                self.grid
+                    .iter()
+                    .rev()
+                    .copied()
+                    .find(|&g| g < pt.lambda - eps)
+            };
+            return next.map_or(Step::Exit, Step::Lost);
+        }
         let dir = t[LAMBDA].signum();
         let eps = 1e-12 * (1.0 + pt.lambda.abs());
         let target = if dir > 0.0 {
@@ -574,6 +611,18 @@ impl Tracer {
         };
         self.steps += 1;
         if self.steps > MAX_STEPS {
+            // Out of steps: the values not reached are reported, not dropped.
+            let eps = 1e-12 * (1.0 + self.highest.abs());
+            let rest: Vec<f64> = self
+                .grid
+                .iter()
+                .copied()
+                .filter(|&g| g > self.highest + eps)
+                .collect();
+            for g in rest {
+                let p = self.failed(g, Termination::IterationLimit);
+                self.emit(p);
+            }
             self.done = true;
             return;
         }
