@@ -546,3 +546,29 @@ fn warm_re_solve_matches_a_cold_solve() {
         assert!((w.turning_radius_cm - c.turning_radius_cm).abs() < 1e-6 * c.turning_radius_cm);
     }
 }
+
+#[test]
+fn every_preset_sweep_reports_every_value() {
+    let values: Vec<f64> = (0..9).map(|k| 0.05 + 0.1 * k as f64).collect();
+    for id in trackturn::preset::builtin_ids() {
+        let p = load_builtin(id).unwrap().params;
+        let spec = SweepSpec {
+            variable: SweepVariable::OuterSlip,
+            values: values.clone(),
+            steering_ratios: vec![p.operation.steering_ratio],
+        };
+        let curves = trackturn::sweep(&p, &spec);
+        let c = &curves[0];
+        for g in &values {
+            assert!(
+                c.points.iter().any(|q| (q.given - g).abs() < 1e-9),
+                "{id}: i_o = {g} missing"
+            );
+        }
+        for q in &c.points {
+            assert_eq!(q.solution.converged(), q.solution.point.is_some(), "{id}");
+        }
+        let ok = c.points.iter().filter(|q| q.solution.converged()).count();
+        assert!(ok >= 3, "{id}: only {ok} points converged");
+    }
+}
