@@ -389,9 +389,10 @@ pub const ROLL_LIMIT_DEG: f64 = 3.0;
 /// Largest pitch of a physically sane point, degrees.
 pub const PITCH_LIMIT_DEG: f64 = 10.0;
 
-/// Quick physical-sanity test of an iterate (MODEL.md §10), the same limits
-/// as [`sanity_warnings`]: pole within the contact, roll and pitch limits,
-/// no track above the surface at idler or sprocket.
+/// Quick physical-sanity test of an iterate (MODEL.md §10) from the unknowns
+/// alone: the limits of [`sanity_warnings`] (pole within the contact, roll
+/// and pitch, no track above the surface at idler or sprocket) except the
+/// load check, which needs the forces.
 pub fn plausible(model: &Model, u: &Vector) -> bool {
     let v = &model.params.vehicle;
     let d = v.contact_length_cm;

@@ -379,13 +379,7 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
             pole_x_cm: offset,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(
-            &ctx,
-            &st,
-            &mut defl,
-            &mut vec![1.0; ctx.grid.spans.len()],
-            None,
-        );
+        let f = evaluate_track(&ctx, &st, &mut defl, None);
         let d = p.vehicle.contact_length_cm;
         let want = p.soil.shear_lat.friction * f.normal_n * d / 4.0
             * (1.0 + 4.0 * offset * offset / (d * d));
@@ -419,13 +413,7 @@ fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
             pole_x_cm: 0.0,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(
-            &ctx,
-            &st,
-            &mut defl,
-            &mut vec![1.0; ctx.grid.spans.len()],
-            None,
-        );
+        let f = evaluate_track(&ctx, &st, &mut defl, None);
         let want = uniform_thrust_n(
             &p.soil.shear_long,
             p.vehicle.track_width_cm,
@@ -570,5 +558,39 @@ fn every_preset_sweep_reports_every_value() {
         }
         let ok = c.points.iter().filter(|q| q.solution.converged()).count();
         assert!(ok >= 3, "{id}: only {ok} points converged");
+    }
+}
+
+#[test]
+fn residuals_do_not_depend_on_the_history_of_evaluations() {
+    // A point 0.02 cm from a solution where a span has two deflection roots
+    // a few µm apart (found in review): the residual must be a function of
+    // the unknowns alone, whatever was evaluated before.
+    use trackturn::model::{Model, w_from_slip};
+    use trackturn::solver::{Vector, residuals, unknowns_from};
+    let p = bulldozer();
+    let model = Model::new(&p);
+    let pt = trackturn::solve(&p).point.unwrap();
+    let u0 = unknowns_from(&model, &pt);
+    let _ = w_from_slip(0.1, 0.6);
+    for ds in [0.020464, 0.020468, -0.01] {
+        let u = u0 + Vector::from_column_slice(&[ds, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let mut fresh = model.workspace();
+        let (f_fresh, _) = residuals(&model, &u, 0.2, &mut fresh).unwrap();
+        let mut warmed = model.workspace();
+        for k in 0..5 {
+            let v = u0
+                + Vector::from_column_slice(&[
+                    ds * k as f64 / 5.0,
+                    0.001 * k as f64,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ]);
+            let _ = residuals(&model, &v, 0.2, &mut warmed);
+        }
+        let (f_warm, _) = residuals(&model, &u, 0.2, &mut warmed).unwrap();
+        assert_eq!(f_fresh, f_warm, "offset {ds}");
     }
 }

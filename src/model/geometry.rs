@@ -30,9 +30,6 @@ pub struct Grid {
     pub travel_cm: Vec<f64>,
     /// `4ξ(1−ξ)` of the node within its span (0 at supports), G4.
     pub bow: Vec<f64>,
-    /// Span index of each node (a support node belongs to the span behind it,
-    /// except the last).
-    pub span_of: Vec<usize>,
     /// Trapezoidal weights `∫f dx ≈ Σ w_m f_m`.
     pub weight_cm: Vec<f64>,
     pub spans: Vec<Span>,
@@ -47,9 +44,8 @@ impl Grid {
         supports.push(-0.5 * d);
         let mut x_cm = vec![0.5 * d];
         let mut bow = vec![0.0];
-        let mut span_of = vec![0];
         let mut spans = Vec::with_capacity(supports.len() - 1);
-        for (j, w) in supports.windows(2).enumerate() {
+        for w in supports.windows(2) {
             let (front, rear) = (w[0], w[1]);
             let l = front - rear;
             let k = ((sections as f64 * l / d).ceil() as usize).max(1);
@@ -58,7 +54,6 @@ impl Grid {
                 let xi = s as f64 / k as f64;
                 x_cm.push(if s == k { rear } else { front - l * xi });
                 bow.push(if s == k { 0.0 } else { 4.0 * xi * (1.0 - xi) });
-                span_of.push(j);
             }
             spans.push(Span {
                 first,
@@ -80,7 +75,6 @@ impl Grid {
             x_cm,
             travel_cm,
             bow,
-            span_of,
             weight_cm,
             spans,
         }

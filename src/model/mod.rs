@@ -98,14 +98,13 @@ pub struct Detail {
     pub profile_inner: Profile,
 }
 
-/// Warm-start state of the span deflection roots, one per span per track.
+/// Per-evaluation scratch: the span deflections of the last evaluation,
+/// one per span per track (reported with the result; the span roots are
+/// bracketed afresh at every evaluation, so results never depend on it).
 #[derive(Debug, Clone)]
 pub struct Workspace {
     pub deflection_outer_cm: Vec<f64>,
     pub deflection_inner_cm: Vec<f64>,
-    /// `dh/dδ` of each span root at the last evaluation (warm start).
-    pub slope_outer: Vec<f64>,
-    pub slope_inner: Vec<f64>,
 }
 
 /// The model for one parameter set: all that does not change between
@@ -133,8 +132,6 @@ impl Model {
         Workspace {
             deflection_outer_cm: vec![d; n],
             deflection_inner_cm: vec![d; n],
-            slope_outer: vec![1.0; n],
-            slope_inner: vec![1.0; n],
         }
     }
 
@@ -203,7 +200,6 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_outer_cm,
-            &mut ws.slope_outer,
             want_profiles.then_some(&mut prof_o),
         );
         let inner = evaluate_track(
@@ -217,7 +213,6 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_inner_cm,
-            &mut ws.slope_inner,
             want_profiles.then_some(&mut prof_i),
         );
 

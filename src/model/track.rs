@@ -359,15 +359,12 @@ fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
 
 /// Evaluate one track: march, stresses, resultants.
 ///
-/// `deflections` holds one `δ_j` per span: read as the warm start of the
-/// span root and overwritten with the solution; `slopes` holds `dh/dδ` of
-/// each span root, for the same purpose. `profile`, if given, is filled with
-/// the per-node values (real parts).
+/// `deflections` receives the span deflections `δ_j` (G4). `profile`, if
+/// given, is filled with the per-node values (real parts).
 pub fn evaluate_track<T: Scalar>(
     ctx: &TrackContext,
     state: &TrackState<T>,
     deflections: &mut [f64],
-    slopes: &mut [f64],
     profile: Option<&mut Profile>,
 ) -> TrackForces<T> {
     let g = &ctx.grid;
@@ -442,7 +439,7 @@ pub fn evaluate_track<T: Scalar>(
                 last = Some((delta, st1));
                 delta - c * int
             };
-            deflection_root(&mut h_of, dmax, deflections[j], slopes[j])
+            deflection_root(&mut h_of, dmax)
         };
         deflections[j] = delta_val;
         if T::REAL
@@ -466,12 +463,7 @@ pub fn evaluate_track<T: Scalar>(
             ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl,
         );
         if free {
-            let g = int * c;
-            if !T::REAL {
-                // Exact dh/dδ for the next evaluation's warm start.
-                slopes[j] = 1.0 - g.aux();
-            }
-            let dd = T::implicit_aux(g);
+            let dd = T::implicit_aux(int * c);
             for m in span.first + 1..=span.last {
                 p[m] = p[m].eliminate_aux(dd);
                 s[m] = s[m].eliminate_aux(dd);
@@ -517,8 +509,10 @@ pub fn evaluate_track<T: Scalar>(
             let v = v2.sqrt();
             let (cx, sy) = (vx / v, vy / v);
             let (tx, ty) = if pm.re() > 0.0 {
-                // Choice: no shear where the track has lifted off (p = 0), even
-                // with cohesion mc > 0: there is no contact to carry it.
+                // Choice (departs from T1 as written): no shear where the track
+                // has lifted off (p = 0), even with cohesion mc > 0: there is no
+                // contact to carry it. For mc > 0 this makes the residual jump
+                // by ~mc·B·(section length) when a node lifts off or lands.
                 (
                     -(shear_strength_mobilised(&soil.shear_long, pm, j) * cx),
                     -(shear_strength_mobilised(&soil.shear_lat, pm, j) * sy),
@@ -556,77 +550,75 @@ pub fn evaluate_track<T: Scalar>(
     out
 }
 
-/// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as the root
-/// of `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when `h(δmax) ≤ 0`
-/// (capped). Returns `(δ, free)`, `free` when not capped.
+/// Scan points of the span root's upward bracketing (MODEL.md G4).
+const DEFLECTION_SCAN: usize = 2;
+
+/// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as the
+/// smallest root of `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when
+/// `h ≤ 0` up to it (capped). Returns `(δ, free)`, `free` when not capped.
 ///
-/// Newton–secant from the previous evaluation's root `warm` with its slope
-/// (exact from the last dual evaluation), kept in the bracket `[0, δmax]`
-/// with bisection as the fallback. `h` is increasing when the span's mean
-/// pressure falls as the track is pushed up, so the root is unique; were it
-/// not, a warm start would return the root nearest the previous one rather
-/// than the smallest one MODEL.md asks for (noted as a deviation).
-fn deflection_root(
-    h: &mut impl FnMut(f64) -> f64,
-    dmax: f64,
-    warm: f64,
-    slope: f64,
-) -> (f64, bool) {
-    let tol = 1e-14 * (1.0 + dmax);
-    let (mut lo, mut hi) = (0.0, dmax);
-    let mut h_max: Option<f64> = None;
-    let (mut x0, mut f0) = if warm > 0.0 && warm < dmax {
-        (warm, h(warm))
-    } else {
-        let f = h(dmax);
-        if f <= 0.0 {
-            return (dmax, false);
+/// `h` is not monotone in general: where a node reaches lift-off, pressure
+/// and slip sinkage have infinite slopes, and a span can have two roots a
+/// few µm apart. So the root is bracketed upward from 0 as MODEL.md says:
+/// `h(0) = −c·∫p(0) ≤ 0`, then `h` at `k·δmax/4` until it turns positive,
+/// then the Illinois variant of regula falsi inside that bracket, started
+/// from the bracket alone. The result depends only on the state of the
+/// span, never on an earlier evaluation, so the residual is a function of
+/// the unknowns alone (a warm start here made it history-dependent).
+fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64) -> (f64, bool) {
+    let mut lo = 0.0;
+    let mut f_lo: Option<f64> = None;
+    let mut bracket = None;
+    for k in 1..=DEFLECTION_SCAN {
+        let x = dmax * k as f64 / DEFLECTION_SCAN as f64;
+        let fx = h(x);
+        if fx > 0.0 {
+            bracket = Some((x, fx));
+            break;
         }
-        h_max = Some(f);
-        (dmax, f)
-    };
-    let mut s = if slope.is_finite() && slope > 0.0 {
-        slope
-    } else {
-        1.0
-    };
-    for _ in 0..60 {
-        if f0.abs() <= 1e-15 {
-            return (x0, true);
-        }
-        if f0 < 0.0 {
-            lo = x0;
-        } else {
-            hi = x0;
-        }
-        let mut x1 = x0 - f0 / s;
-        if x1 >= dmax {
-            // The root may lie at the cap.
-            let fm = match h_max {
-                Some(f) => f,
-                None => {
-                    let f = h(dmax);
-                    h_max = Some(f);
-                    if f <= 0.0 {
-                        return (dmax, false);
-                    }
-                    f
-                }
-            };
-            let _ = fm;
-            x1 = 0.5 * (x0.max(lo) + dmax);
-        }
-        if !(x1 > lo && x1 < hi) {
-            x1 = 0.5 * (lo + hi);
-        }
-        let f1 = h(x1);
-        if (x1 - x0).abs() <= tol || hi - lo <= tol {
-            return (x1, true);
-        }
-        let sec = (f1 - f0) / (x1 - x0);
-        s = if sec.is_finite() && sec > 0.0 { sec } else { s };
-        x0 = x1;
-        f0 = f1;
+        lo = x;
+        f_lo = Some(fx);
     }
-    (x0, true)
+    let Some((mut b, mut fb)) = bracket else {
+        return (dmax, false);
+    };
+    let mut a = lo;
+    let mut fa = match f_lo {
+        Some(f) => f,
+        None => h(0.0),
+    };
+    if fa >= 0.0 {
+        // h(0) = 0: the span carries nothing even when straight.
+        let _ = h(a);
+        return (a, true);
+    }
+    // Secant steps from the bracket ends, kept inside the bracket (a
+    // regula-falsi step on the bracket where the secant leaves it).
+    let tol = 1e-14 * (1.0 + dmax);
+    let (mut x0, mut f0) = (a, fa);
+    let (mut x1, mut f1) = (b, fb);
+    let mut x = a;
+    for _ in 0..100 {
+        x = x1 - f1 * (x1 - x0) / (f1 - f0);
+        if !(x > a && x < b) || !x.is_finite() {
+            x = (a * fb - b * fa) / (fb - fa);
+            if !(x > a && x < b) {
+                x = 0.5 * (a + b);
+            }
+        }
+        let fx = h(x);
+        if fx > 0.0 {
+            b = x;
+            fb = fx;
+        } else {
+            a = x;
+            fa = fx;
+        }
+        if fx.abs() <= 1e-15 * (1.0 + dmax) || b - a <= tol || (x - x1).abs() <= tol {
+            return (x, true);
+        }
+        (x0, f0) = (x1, f1);
+        (x1, f1) = (x, fx);
+    }
+    (x, true)
 }
