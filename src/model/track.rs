@@ -600,7 +600,7 @@ fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64) -> (f64, bool) {
     let mut x = a;
     for _ in 0..100 {
         x = x1 - f1 * (x1 - x0) / (f1 - f0);
-        if !(x > a && x < b) || !x.is_finite() {
+        if !(x > a && x < b && x.is_finite()) {
             x = (a * fb - b * fa) / (fb - fa);
             if !(x > a && x < b) {
                 x = 0.5 * (a + b);
