@@ -130,9 +130,17 @@ fn slip_increment<T: Scalar>(soil: &Soil, pbar: T, dl: T, dt: T) -> T {
 /// bracketed Newton method, then takes one Newton step in `T` so that the
 /// derivatives follow by the implicit function theorem.
 ///
-/// Returns `(p_m, S_sl,m)` and advances the march.
+/// `z_hint` is a first guess of the static sinkage (NaN for none). Returns
+/// `(p_m, S_sl,m, z)` (z NaN where lifted off) and advances the march.
 #[inline]
-fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) -> (T, T) {
+fn node<T: Scalar>(
+    soil: &Soil,
+    sinkage_cm: T,
+    dl: T,
+    dt: T,
+    st: &mut March<T>,
+    z_hint: f64,
+) -> (T, T, f64) {
     let h = st.history.re();
     let (s, p_prev, ssl_prev, dl_r, dt_r) = (
         sinkage_cm.re(),
@@ -143,8 +151,9 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
     );
     let (c1l, c1t) = (soil.slip_sinkage_long.c1, soil.slip_sinkage_lat.c1);
     // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z.
-    // Returns (f, f', p, ΔS_sl); powers as exp/ln so p̄^c1L, p̄^c1T share ln p̄.
-    let eval = |z: f64| -> (f64, f64, f64, f64) {
+    // Returns (f, f', p, ΔS_sl, dp/dz, dΔS_sl/dp̄); powers as exp/ln so
+    // p̄^c1L and p̄^c1T share ln p̄.
+    let eval = |z: f64| -> (f64, f64, f64, f64, f64, f64) {
         let (p, dp) = if z >= h.s_max_cm {
             if z > 0.0 {
                 let p = soil.k1 * (soil.n1 * z.ln()).exp();
@@ -171,11 +180,36 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         } else {
             (0.0, 0.0)
         };
-        (z + ssl_prev + inc - s, 1.0 + 0.5 * dinc * dp, p, inc)
+        (
+            z + ssl_prev + inc - s,
+            1.0 + 0.5 * dinc * dp,
+            p,
+            inc,
+            dp,
+            dinc,
+        )
+    };
+    // Which branch of P1 a static sinkage is on (virgin 2, unloading 1, lifted 0).
+    let branch = |z: f64| -> u8 {
+        if z >= h.s_max_cm {
+            2
+        } else if z > h.s_e_cm {
+            1
+        } else {
+            0
+        }
     };
     let lo0 = h.s_e_cm;
     let hi0 = s - ssl_prev;
-    let z0 = (s - ssl_prev - st.last_increment).clamp(lo0, hi0.max(lo0));
+    // First guess: this node's root at the previous march of the span (the
+    // root is unique, so a guess only changes the work, never the answer),
+    // else the track sinkage less the previous increment.
+    let guess = if z_hint.is_finite() {
+        z_hint
+    } else {
+        s - ssl_prev - st.last_increment
+    };
+    let z0 = guess.clamp(lo0, hi0.max(lo0));
     let first = eval(z0);
     // Lift-off test (f at z = s_e, where p = 0) only when the first guess
     // does not already lie below the root.
@@ -186,11 +220,11 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         st.last_increment = ssl.re() - ssl_prev;
         st.p_prev = p;
         st.ssl_prev = ssl;
-        return (p, ssl);
+        return (p, ssl, f64::NAN);
     }
     let (mut lo, mut hi) = (lo0, hi0);
     let mut z = z0;
-    let (mut f, mut df, mut p_z, mut inc_z) = first;
+    let (mut f, mut df, mut p_z, mut inc_z, mut dp_z, mut dinc_z) = first;
     for _ in 0..100 {
         if f < 0.0 {
             lo = z;
@@ -203,9 +237,23 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
         let dz = -f / df;
         let next = z + dz;
         if next > lo && next < hi && next.is_finite() && dz.abs() <= 1e-9 * (1.0 + z.abs()) {
-            // Quadratic convergence: after this step the error is O(dz²).
-            z = next;
-            (_, df, p_z, inc_z) = eval(z);
+            // Quadratic convergence: after this step the error is O(dz²), so
+            // p and ΔS_sl are updated to first order on the same branch.
+            // Only far from the singular points of the power laws (z = 0 on
+            // virgin loading, z = s_e on unloading), relative to the step.
+            let scale = if z >= h.s_max_cm {
+                z.abs()
+            } else {
+                (z - h.s_e_cm).abs()
+            };
+            if branch(next) == branch(z) && dz.abs() <= 1e-7 * scale {
+                p_z += dp_z * dz;
+                inc_z += 0.5 * dinc_z * dp_z * dz;
+                z = next;
+            } else {
+                z = next;
+                (_, df, p_z, inc_z, _, _) = eval(z);
+            }
             break;
         }
         let next = if next > lo && next < hi && next.is_finite() {
@@ -217,19 +265,25 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
             break;
         }
         z = next;
-        (f, df, p_z, inc_z) = eval(z);
+        (f, df, p_z, inc_z, dp_z, dinc_z) = eval(z);
     }
     if T::REAL {
         // Plain reals: the converged values are the answer.
         let p = T::cst(p_z);
         let ssl = T::cst(ssl_prev + inc_z);
         if z > h.s_max_cm {
-            st.history = LoadHistory::loaded_to(soil, T::cst(z));
+            // Virgin loading to z (P1), with the pressure already known.
+            let rebound = ((p_z / soil.k2).ln() / soil.n2).exp();
+            st.history = LoadHistory {
+                s_max_cm: T::cst(z),
+                p_max_n_per_cm2: p,
+                s_e_cm: T::cst((z - rebound).max(0.0)),
+            };
         }
         st.last_increment = inc_z;
         st.p_prev = p;
         st.ssl_prev = ssl;
-        return (p, ssl);
+        return (p, ssl, z);
     }
     // One Newton step in T at the converged z (implicit derivatives), built
     // from the real values and partial derivatives at z so that no power is
@@ -301,7 +355,7 @@ fn node<T: Scalar>(soil: &Soil, sinkage_cm: T, dl: T, dt: T, st: &mut March<T>) 
     st.last_increment = ssl.re() - ssl_prev;
     st.p_prev = p_t;
     st.ssl_prev = ssl;
-    (p_t, ssl)
+    (p_t, ssl, z)
 }
 
 /// March span `j` with deflection `δ` (MODEL.md G4, P1–P3), writing node
@@ -318,13 +372,15 @@ fn march_span<T: Scalar>(
     p: &mut [T],
     s: &mut [T],
     ssl: &mut [T],
+    z_guess: &mut [f64],
 ) -> T {
     let g = &ctx.grid;
     let mut integral = T::cst(0.0);
     for m in span.first + 1..=span.last {
         let sm = s_line[m] - delta * g.bow[m];
         let p_before = st.p_prev;
-        let (pm, sslm) = node(&ctx.soil, sm, dl[m], dt[m], st);
+        let (pm, sslm, z) = node(&ctx.soil, sm, dl[m], dt[m], st, z_guess[m]);
+        z_guess[m] = z;
         integral += (pm + p_before) * (0.5 * (g.x_cm[m - 1] - g.x_cm[m]));
         p[m] = pm;
         s[m] = sm;
@@ -420,6 +476,8 @@ pub fn evaluate_track<T: Scalar>(
         last_increment: 0.0,
     };
     let mut scratch = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // Static sinkage of each node at the last march, the next march's guess.
+    let mut z_guess = vec![f64::NAN; n];
 
     for (j, span) in g.spans.iter().enumerate() {
         let dmax = ctx.max_deflection_cm;
@@ -433,8 +491,9 @@ pub fn evaluate_track<T: Scalar>(
             let mut h_of = |delta: f64| -> f64 {
                 let mut st1 = st_re;
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
+                let zg = &mut z_guess;
                 let int = march_span(
-                    ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc,
+                    ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc, zg,
                 );
                 last = Some((delta, st1));
                 delta - c * int
@@ -460,7 +519,17 @@ pub fn evaluate_track<T: Scalar>(
             T::cst(delta_val)
         };
         let int = march_span(
-            ctx, span, &s_line, &dl, &dt, delta, &mut st, &mut p, &mut s, &mut ssl,
+            ctx,
+            span,
+            &s_line,
+            &dl,
+            &dt,
+            delta,
+            &mut st,
+            &mut p,
+            &mut s,
+            &mut ssl,
+            &mut z_guess,
         );
         if free {
             let dd = T::implicit_aux(int * c);
