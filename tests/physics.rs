@@ -358,7 +358,7 @@ fn full_closure_tends_to_straight_running() {
 
 #[test]
 fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
-    use trackturn::model::track::{TrackContext, TrackState, evaluate_track};
+    use trackturn::model::track::{SinkageGuesses, TrackContext, TrackState, evaluate_track};
     let mut p = bulldozer();
     // Uniform pressure: no slip sinkage, no deflection, no bulldozing; full
     // lateral mobilisation (large a_T); no longitudinal slip.
@@ -379,7 +379,13 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
             pole_x_cm: offset,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(&ctx, &st, &mut defl, None);
+        let f = evaluate_track(
+            &ctx,
+            &st,
+            &mut defl,
+            &mut SinkageGuesses::new(ctx.grid.len()),
+            None,
+        );
         let d = p.vehicle.contact_length_cm;
         let want = p.soil.shear_lat.friction * f.normal_n * d / 4.0
             * (1.0 + 4.0 * offset * offset / (d * d));
@@ -396,7 +402,7 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
 #[test]
 fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
     use trackturn::model::soil::uniform_thrust_n;
-    use trackturn::model::track::{TrackContext, TrackState, evaluate_track};
+    use trackturn::model::track::{SinkageGuesses, TrackContext, TrackState, evaluate_track};
     let mut p = bulldozer();
     p.soil.slip_sinkage_long.c0 = 0.0;
     p.soil.slip_sinkage_lat.c0 = 0.0;
@@ -413,7 +419,13 @@ fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
             pole_x_cm: 0.0,
         };
         let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(&ctx, &st, &mut defl, None);
+        let f = evaluate_track(
+            &ctx,
+            &st,
+            &mut defl,
+            &mut SinkageGuesses::new(ctx.grid.len()),
+            None,
+        );
         let want = uniform_thrust_n(
             &p.soil.shear_long,
             p.vehicle.track_width_cm,
@@ -565,7 +577,8 @@ fn every_preset_sweep_reports_every_value() {
 fn residuals_do_not_depend_on_the_history_of_evaluations() {
     // A point 0.02 cm from a solution where a span has two deflection roots
     // a few µm apart (found in review): the residual must be a function of
-    // the unknowns alone, whatever was evaluated before.
+    // the unknowns alone, whatever was evaluated before (with warm-started
+    // span roots the two workspaces gave residuals 1.5e-3 apart).
     use trackturn::model::{Model, w_from_slip};
     use trackturn::solver::{Vector, residuals, unknowns_from};
     let p = bulldozer();
@@ -591,6 +604,9 @@ fn residuals_do_not_depend_on_the_history_of_evaluations() {
             let _ = residuals(&model, &v, 0.2, &mut warmed);
         }
         let (f_warm, _) = residuals(&model, &u, 0.2, &mut warmed).unwrap();
-        assert_eq!(f_fresh, f_warm, "offset {ds}");
+        // Equal up to rounding (node solves start from different guesses and
+        // stop at 1e-15); a root switch would show as ~1e-3.
+        let diff = (f_fresh - f_warm).amax();
+        assert!(diff < 1e-12, "offset {ds}: residuals differ by {diff:e}");
     }
 }

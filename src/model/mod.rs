@@ -105,6 +105,9 @@ pub struct Detail {
 pub struct Workspace {
     pub deflection_outer_cm: Vec<f64>,
     pub deflection_inner_cm: Vec<f64>,
+    /// First guesses of the node solves (they change the work, not the result).
+    pub guesses_outer: track::SinkageGuesses,
+    pub guesses_inner: track::SinkageGuesses,
 }
 
 /// The model for one parameter set: all that does not change between
@@ -129,9 +132,12 @@ impl Model {
     pub fn workspace(&self) -> Workspace {
         let n = self.track.grid.spans.len();
         let d = self.params.vehicle.max_track_deflection_cm;
+        let nodes = self.track.grid.len();
         Workspace {
             deflection_outer_cm: vec![d; n],
             deflection_inner_cm: vec![d; n],
+            guesses_outer: track::SinkageGuesses::new(nodes),
+            guesses_inner: track::SinkageGuesses::new(nodes),
         }
     }
 
@@ -200,6 +206,7 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_outer_cm,
+            &mut ws.guesses_outer,
             want_profiles.then_some(&mut prof_o),
         );
         let inner = evaluate_track(
@@ -213,6 +220,7 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_inner_cm,
+            &mut ws.guesses_inner,
             want_profiles.then_some(&mut prof_i),
         );
 

@@ -413,14 +413,47 @@ fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
     }
 }
 
+/// First guesses of each node's static sinkage for the span marches, kept
+/// between evaluations: one set per scan point of the span root (δmax/2 and
+/// δmax, MODEL.md G4) and one for the root itself. Node roots are unique
+/// (P3), so a guess changes only the work done, never the result.
+#[derive(Debug, Clone)]
+pub struct SinkageGuesses {
+    half: Vec<f64>,
+    full: Vec<f64>,
+    root: Vec<f64>,
+}
+
+impl SinkageGuesses {
+    pub fn new(nodes: usize) -> Self {
+        SinkageGuesses {
+            half: vec![f64::NAN; nodes],
+            full: vec![f64::NAN; nodes],
+            root: vec![f64::NAN; nodes],
+        }
+    }
+
+    fn for_delta(&mut self, delta: f64, dmax: f64) -> &mut [f64] {
+        if dmax > 0.0 && delta == dmax {
+            &mut self.full
+        } else if dmax > 0.0 && delta == 0.5 * dmax {
+            &mut self.half
+        } else {
+            &mut self.root
+        }
+    }
+}
+
 /// Evaluate one track: march, stresses, resultants.
 ///
-/// `deflections` receives the span deflections `δ_j` (G4). `profile`, if
-/// given, is filled with the per-node values (real parts).
+/// `deflections` receives the span deflections `δ_j` (G4); `guesses` holds
+/// first guesses of the node solves, read and updated. `profile`, if given,
+/// is filled with the per-node values (real parts).
 pub fn evaluate_track<T: Scalar>(
     ctx: &TrackContext,
     state: &TrackState<T>,
     deflections: &mut [f64],
+    guesses: &mut SinkageGuesses,
     profile: Option<&mut Profile>,
 ) -> TrackForces<T> {
     let g = &ctx.grid;
@@ -476,8 +509,6 @@ pub fn evaluate_track<T: Scalar>(
         last_increment: 0.0,
     };
     let mut scratch = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    // Static sinkage of each node at the last march, the next march's guess.
-    let mut z_guess = vec![f64::NAN; n];
 
     for (j, span) in g.spans.iter().enumerate() {
         let dmax = ctx.max_deflection_cm;
@@ -491,7 +522,7 @@ pub fn evaluate_track<T: Scalar>(
             let mut h_of = |delta: f64| -> f64 {
                 let mut st1 = st_re;
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
-                let zg = &mut z_guess;
+                let zg = guesses.for_delta(delta, dmax);
                 let int = march_span(
                     ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc, zg,
                 );
@@ -529,7 +560,7 @@ pub fn evaluate_track<T: Scalar>(
             &mut p,
             &mut s,
             &mut ssl,
-            &mut z_guess,
+            guesses.for_delta(delta_val, dmax),
         );
         if free {
             let dd = T::implicit_aux(int * c);
