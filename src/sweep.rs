@@ -486,36 +486,29 @@ impl Tracer {
         self.state = Some((pt0, t_up));
     }
 
+    /// The next grid value strictly beyond `lambda` in the direction of `dir`.
+    fn next_grid(&self, lambda: f64, dir: f64) -> Option<f64> {
+        let eps = 1e-12 * (1.0 + lambda.abs());
+        if dir > 0.0 {
+            self.grid.iter().copied().find(|&g| g > lambda + eps)
+        } else {
+            self.grid.iter().rev().copied().find(|&g| g < lambda - eps)
+        }
+    }
+
     /// One continuation step from `pt` along `t`: the grid points passed
     /// and the new state, or why not.
     fn step(&mut self, pt: &OnCurve, t: &Vec7) -> Step {
         if !self.in_bounds(&pt.u) {
             // The curve runs off to where the model means nothing (e.g. the
             // pole or the pull growing without bound at a fixed λ): give it up.
-            let dir = t[LAMBDA].signum();
-            let eps = 1e-12 * (1.0 + pt.lambda.abs());
-            let next = if dir > 0.0 {
-                self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
-            } else {
-                self.grid
-                    .iter()
-                    .rev()
-                    .copied()
-                    .find(|&g| g < pt.lambda - eps)
-            };
-            return next.map_or(Step::Exit, Step::Lost);
+            return self
+                .next_grid(pt.lambda, t[LAMBDA])
+                .map_or(Step::Exit, Step::Lost);
         }
         let dir = t[LAMBDA].signum();
         let eps = 1e-12 * (1.0 + pt.lambda.abs());
-        let target = if dir > 0.0 {
-            self.grid.iter().copied().find(|&g| g > pt.lambda + eps)
-        } else {
-            self.grid
-                .iter()
-                .rev()
-                .copied()
-                .find(|&g| g < pt.lambda - eps)
-        };
+        let target = self.next_grid(pt.lambda, dir);
         let Some(target) = target else {
             return Step::Exit;
         };

@@ -116,23 +116,12 @@ pub fn line_sinkage<T: Scalar>(front_cm: T, rear_cm: T, travel_cm: f64, length_c
 mod tests {
     use super::*;
 
+    /// The paper's Table 1 vehicle (MODEL.md §2), from the built-in preset.
     pub(crate) fn table1_vehicle() -> Vehicle {
-        Vehicle {
-            weight_n: 582.0,
-            contact_length_cm: 33.0,
-            track_width_cm: 10.0,
-            track_gauge_cm: 23.0,
-            cg_height_cm: 15.0,
-            cg_offset_cm: 0.0,
-            hitch_height_cm: 15.0,
-            hitch_distance_cm: 26.0,
-            road_roller_x_cm: vec![6.0, 0.0, -6.0],
-            max_track_deflection_cm: 1.0,
-            track_tension_n: 98.1,
-            idler_radius_cm: 5.4,
-            sprocket_radius_cm: 5.4,
-            road_roller_radius_cm: 1.9,
-        }
+        crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params
+            .vehicle
     }
 
     #[test]

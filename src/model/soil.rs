@@ -148,39 +148,13 @@ pub fn uniform_turning_moment_ncm(
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::params::SlipSinkageSet;
 
-    /// The paper's Table 1 soil (MODEL.md §2).
+    /// The paper's Table 1 soil (MODEL.md §2), from the built-in preset.
     pub(crate) fn table1_soil() -> Soil {
-        Soil {
-            k1: 0.278,
-            n1: 2.66,
-            k2: 3.69,
-            n2: 0.515,
-            shear_long: ShearSet {
-                cohesion_n_per_cm2: 0.0,
-                friction: 0.738,
-                modulus_per_cm: 0.141,
-            },
-            shear_lat: ShearSet {
-                cohesion_n_per_cm2: 0.0,
-                friction: 0.438,
-                modulus_per_cm: 0.094,
-            },
-            slip_sinkage_long: SlipSinkageSet {
-                c0: 0.386,
-                c1: 0.573,
-                c2: 0.601,
-            },
-            slip_sinkage_lat: SlipSinkageSet {
-                c0: 0.149,
-                c1: 0.750,
-                c2: 0.975,
-            },
-            unit_weight_n_per_cm3: 0.015,
-            cohesion_n_per_cm2: 0.0,
-            friction_angle_rad: 35f64.to_radians(),
-        }
+        crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params
+            .soil
     }
 
     #[test]

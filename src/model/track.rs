@@ -117,6 +117,26 @@ impl<T: Scalar> March<T> {
     }
 }
 
+/// MODEL.md P1 inverted on real numbers: pressure at static sinkage `z` and
+/// its slope `dp/dz`, powers as `exp(n·ln x)` (the hot path of the march).
+#[inline]
+fn pressure_and_slope(soil: &Soil, h: &LoadHistory<f64>, z: f64) -> (f64, f64) {
+    if z >= h.s_max_cm {
+        if z > 0.0 {
+            let p = soil.k1 * (soil.n1 * z.ln()).exp();
+            (p, soil.n1 * p / z)
+        } else {
+            (0.0, 0.0)
+        }
+    } else if z <= h.s_e_cm {
+        (0.0, 0.0)
+    } else {
+        let r = z - h.s_e_cm;
+        let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
+        (p, soil.n2 * p / r)
+    }
+}
+
 /// Slip-sinkage increment of one section (MODEL.md P2) for mean pressure
 /// `p̄`: `dL·p̄^c1L + dT·p̄^c1T`, with `dL = c0L·Δ(J_L^c2L)`, `dT = c0T·Δ(J_T^c2T)`.
 #[inline]
@@ -154,20 +174,7 @@ fn node<T: Scalar>(
     // Returns (f, f', p, ΔS_sl, dp/dz, dΔS_sl/dp̄); powers as exp/ln so
     // p̄^c1L and p̄^c1T share ln p̄.
     let eval = |z: f64| -> (f64, f64, f64, f64, f64, f64) {
-        let (p, dp) = if z >= h.s_max_cm {
-            if z > 0.0 {
-                let p = soil.k1 * (soil.n1 * z.ln()).exp();
-                (p, soil.n1 * p / z)
-            } else {
-                (0.0, 0.0)
-            }
-        } else if z <= h.s_e_cm {
-            (0.0, 0.0)
-        } else {
-            let r = z - h.s_e_cm;
-            let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
-            (p, soil.n2 * p / r)
-        };
+        let (p, dp) = pressure_and_slope(soil, &h, z);
         let pbar = 0.5 * (p + p_prev);
         let (inc, dinc) = if pbar > 0.0 {
             let l = pbar.ln();
@@ -289,20 +296,7 @@ fn node<T: Scalar>(
     // from the real values and partial derivatives at z so that no power is
     // evaluated in T.
     let (p, dp, pbar, a, b) = {
-        let (p, dp) = if z >= h.s_max_cm {
-            if z > 0.0 {
-                let p = soil.k1 * (soil.n1 * z.ln()).exp();
-                (p, soil.n1 * p / z)
-            } else {
-                (0.0, 0.0)
-            }
-        } else if z <= h.s_e_cm {
-            (0.0, 0.0)
-        } else {
-            let r = z - h.s_e_cm;
-            let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
-            (p, soil.n2 * p / r)
-        };
+        let (p, dp) = pressure_and_slope(soil, &h, z);
         let pbar = 0.5 * (p + p_prev);
         let (a, b) = if pbar > 0.0 {
             let l = pbar.ln();
