@@ -14,6 +14,29 @@
 //! - [`solver`]: damped Newton with a report ([`solution`]) (§10);
 //! - [`sweep`]: pseudo-arclength continuation over outer slip or drawbar pull;
 //! - [`output`]: JSON / CSV rows of solutions with units in the names.
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let preset = trackturn::preset::load_builtin("model_bulldozer")?;
+//! let sol = trackturn::solve(&preset.params); // cold solve, with a report
+//! let pt = sol.point.as_ref().expect("converges"); // None unless converged
+//! assert!(pt.turning_radius_cm > 50.0 && pt.turning_radius_cm < 80.0);
+//! let mut p = preset.params.clone();
+//! p.operation.steering_ratio = 1.7; // a slider moved
+//! let next = trackturn::solve_warm(&p, pt, &Default::default());
+//! assert!(next.point.unwrap().turning_radius_cm < pt.turning_radius_cm);
+//! // One curve, one point per call (a GUI spreads it over frames):
+//! let mut tr = trackturn::sweep::Tracer::new(
+//!     &preset.params, 2.2, trackturn::SweepVariable::OuterSlip, &[0.1, 0.2, 0.3]);
+//! let mut n = 0;
+//! while let Some(point) = tr.next_point() {
+//!     assert!(point.solution.converged());
+//!     n += 1;
+//! }
+//! assert_eq!(n, 3);
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod dual;
 pub mod model;
