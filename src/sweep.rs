@@ -110,6 +110,9 @@ pub struct Tracer {
     /// Emitted points waiting to be returned.
     queue: std::collections::VecDeque<SweepPoint>,
     state: Option<(OnCurve, Vec7)>,
+    /// Where to start tracing (the base operating point's value, if it
+    /// belongs to this curve).
+    anchor: Option<f64>,
     /// Highest λ emitted so far (restarts begin above it).
     highest: f64,
     started: bool,
@@ -137,6 +140,17 @@ impl Tracer {
         let mut grid: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
         grid.sort_by(f64::total_cmp);
         grid.dedup();
+        // The base operating point anchors the start of its own curve, so the
+        // curve of the current K passes through the current solve.
+        let anchor = match (variable, base.operation.mode) {
+            (SweepVariable::OuterSlip, Mode::OuterSlip(v))
+            | (SweepVariable::DrawbarPull, Mode::DrawbarPull(v))
+                if k == base.operation.steering_ratio =>
+            {
+                Some(v)
+            }
+            _ => None,
+        };
         let mut p = base.clone();
         p.operation.steering_ratio = k;
         p.operation.mode = variable.mode(grid.first().copied().unwrap_or(0.0));
@@ -160,6 +174,7 @@ impl Tracer {
             scale,
             queue: Default::default(),
             state: None,
+            anchor,
             highest: f64::NEG_INFINITY,
             started: false,
             h: 0.5,
@@ -399,7 +414,12 @@ impl Tracer {
             self.done = true;
             return;
         }
-        let mid = 0.5 * (self.grid[0] + self.grid[n - 1]);
+        // Start nearest the anchor (the base operating point) when it lies in
+        // the grid's range, else nearest the middle of the range.
+        let mid = match self.anchor {
+            Some(a) if a >= self.grid[0] && a <= self.grid[n - 1] => a,
+            _ => 0.5 * (self.grid[0] + self.grid[n - 1]),
+        };
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| {
             (self.grid[a] - mid)

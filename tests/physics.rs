@@ -610,3 +610,39 @@ fn residuals_do_not_depend_on_the_history_of_evaluations() {
         assert!(diff < 1e-12, "offset {ds}: residuals differ by {diff:e}");
     }
 }
+
+#[test]
+fn the_curve_of_the_current_k_passes_through_the_current_solve() {
+    // Where the model has several roots (the tractor on clay has two
+    // branches at i_o = 0.14), the curve of the preset's own K must be the
+    // one through the preset's own solve, as a GUI marks it on the curve.
+    for id in ["model_bulldozer", "rubber_track_tractor_clay"] {
+        let p = load_builtin(id).unwrap().params;
+        let Mode::OuterSlip(io) = p.operation.mode else {
+            panic!("{id}: outer-slip preset")
+        };
+        let values: Vec<f64> = (-3..=3).map(|k| io + 0.02 * k as f64).collect();
+        let spec = SweepSpec {
+            variable: SweepVariable::OuterSlip,
+            values,
+            steering_ratios: vec![p.operation.steering_ratio],
+        };
+        let c = &trackturn::sweep(&p, &spec)[0];
+        let on_curve = c
+            .points
+            .iter()
+            .find(|q| (q.given - io).abs() < 1e-12)
+            .and_then(|q| q.solution.point.clone())
+            .expect("solved");
+        let solved = trackturn::solve(&p).point.expect("converged");
+        assert!(
+            (on_curve.drawbar_pull_n - solved.drawbar_pull_n).abs()
+                < 1e-6 * solved.drawbar_pull_n.abs().max(1.0),
+            "{id}"
+        );
+        assert!(
+            (on_curve.inner_slip - solved.inner_slip).abs() < 1e-9,
+            "{id}"
+        );
+    }
+}
