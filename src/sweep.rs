@@ -404,8 +404,8 @@ impl Tracer {
     }
 
     /// Find a physically plausible starting point (cold solves at grid values
-    /// nearest the middle of the range first, MODEL.md §10: "continuation
-    /// from a good point"), trace the curve down from it to the low end of
+    /// nearest the anchor, or the middle of the range, first; MODEL.md §10:
+    /// "continuation from a good point"), trace the curve down from it to the low end of
     /// the grid, and queue that part reversed, so the emitted order is one
     /// traced path from low λ upward.
     fn initialise(&mut self) {
