@@ -13,6 +13,7 @@
 //!   resultants and the equilibrium residuals (MODEL.md §3–§9);
 //! - [`solver`]: damped Newton with a report ([`solution`]) (§10);
 //! - [`sweep`]: pseudo-arclength continuation over outer slip or drawbar pull;
+//! - [`driver`]: `solve` / `solve_warm`, with continuation as the last resort;
 //! - [`output`]: JSON / CSV rows of solutions with units in the names.
 //!
 //! ```
@@ -38,6 +39,7 @@
 //! # }
 //! ```
 
+pub mod driver;
 pub mod dual;
 pub mod model;
 pub mod output;
@@ -47,7 +49,8 @@ pub mod solution;
 pub mod solver;
 pub mod sweep;
 
+pub use driver::{solve, solve_warm, solve_with};
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};
 pub use solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
-pub use solver::{SolveOptions, solve, solve_warm, solve_with};
+pub use solver::SolveOptions;
 pub use sweep::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};

@@ -2,14 +2,15 @@
 //! residuals (MODEL.md §10, after Numerical Recipes' `newt`), with the exact
 //! Jacobian from forward-mode dual numbers ([`crate::model::Jet`]).
 //!
-//! [`solve`] is a cold solve of one operating point; [`newton`] is the
-//! building block the sweeps reuse with warm starts.
+//! [`newton`] is the building block; [`solve_cold`] adds the fall-backs of
+//! a cold start and [`finish`] turns an outcome into a [`Solution`]. The
+//! public entry points (`solve`, `solve_warm`) are in [`crate::driver`].
 
 use crate::dual::Dual;
 use crate::model::{
     Detail, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, kinematics, soil, w_from_slip,
 };
-use crate::params::{Closure, Mode, Params};
+use crate::params::{Closure, Mode};
 use crate::solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
 use nalgebra::{SMatrix, SVector};
 
@@ -22,6 +23,10 @@ pub struct SolveOptions {
     pub tolerance: f64,
     /// Newton iteration limit.
     pub max_iterations: usize,
+    /// When Newton and the K homotopy fail, trace the solution curve to the
+    /// point (see [`crate::driver`]); this can cost as much as a sweep, so
+    /// an interactive caller may turn it off and show the failure instead.
+    pub continuation: bool,
 }
 
 impl Default for SolveOptions {
@@ -30,6 +35,7 @@ impl Default for SolveOptions {
             profiles: false,
             tolerance: 1e-10,
             max_iterations: 60,
+            continuation: true,
         }
     }
 }
@@ -279,20 +285,6 @@ pub fn initial_guess(model: &Model, lambda: f64) -> Vector {
     ])
 }
 
-/// Solve the operating point of `params` from a cold start.
-pub fn solve(params: &Params) -> Solution {
-    solve_with(params, &SolveOptions::default())
-}
-
-/// Solve with options.
-pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
-    let model = Model::new(params);
-    let (_, lambda) = crate::model::Given::of(params.operation.mode);
-    let mut ws = model.workspace();
-    let out = solve_cold(&model, lambda, &mut ws, opts);
-    finish(&model, lambda, out, &mut ws, opts)
-}
-
 /// The solver's unknowns that reproduce a previous operating point (the
 /// inverse of [`Model::decode`]), as a warm start for nearby parameters.
 pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
@@ -310,38 +302,6 @@ pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
         w_from_slip(pt.inner_slip, c2l),
         pt.pole_x_cm,
     ])
-}
-
-/// Re-solve after a small change of the parameters (a slider step): Newton
-/// warm started from `previous`, the converged point of the old parameters;
-/// a cold solve if that fails or lands on a point that fails the sanity
-/// check where the cold start would not.
-pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOptions) -> Solution {
-    let model = Model::new(params);
-    let (_, lambda) = crate::model::Given::of(params.operation.mode);
-    let mut ws = model.workspace();
-    for (w, d) in [
-        (
-            &mut ws.deflection_outer_cm,
-            &previous.outer.span_deflection_cm,
-        ),
-        (
-            &mut ws.deflection_inner_cm,
-            &previous.inner.span_deflection_cm,
-        ),
-    ] {
-        if w.len() == d.len() {
-            w.copy_from_slice(d);
-        }
-    }
-    let guess = unknowns_from(&model, previous);
-    let out = newton(&model, guess, lambda, &mut ws, opts);
-    let out = if out.converged() && plausible(&model, &out.u) {
-        out
-    } else {
-        solve_cold(&model, lambda, &mut ws, opts)
-    };
-    finish(&model, lambda, out, &mut ws, opts)
 }
 
 /// A cold solve: Newton from [`initial_guess`]; if that fails, a homotopy

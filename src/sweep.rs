@@ -131,6 +131,7 @@ const RESTART: SolveOptions = SolveOptions {
     profiles: false,
     tolerance: 1e-10,
     max_iterations: 20,
+    continuation: false,
 };
 
 impl Tracer {

@@ -646,3 +646,25 @@ fn the_curve_of_the_current_k_passes_through_the_current_solve() {
         );
     }
 }
+
+#[test]
+fn continuation_reaches_points_a_cold_newton_misses() {
+    // The tractor on clay at K = 1.3, i_o = 0.1: Newton and the K homotopy
+    // fail from the static guess; tracing the curve gets there.
+    let mut p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    p.operation.mode = Mode::OuterSlip(0.1);
+    let no_trace = trackturn::SolveOptions {
+        continuation: false,
+        ..Default::default()
+    };
+    let cold = trackturn::solve_with(&p, &no_trace);
+    assert!(
+        !cold.converged(),
+        "the cold path alone now converges: pick another case"
+    );
+    let traced = trackturn::solve(&p);
+    let pt = traced.point.expect("continuation converges");
+    assert!(pt.warnings.is_empty(), "{:?}", pt.warnings);
+    assert!(traced.report.residual_norm <= 1e-8);
+    assert!((pt.outer_slip - 0.1).abs() < 1e-12);
+}

@@ -1,0 +1,126 @@
+//! The public ways to solve one operating point: a cold [`solve`], and
+//! [`solve_warm`] from a nearby previous point (a slider step). Both fall
+//! back, when Newton and the K homotopy of [`solver::solve_cold`] fail, to
+//! tracing the solution curve of the same K from a physically sane point
+//! toward the requested value (MODEL.md §10: "continuation from a good
+//! point"), which reaches points a cold Newton cannot.
+//!
+//! This module sits above [`solver`] and [`sweep`] so that neither depends
+//! on the other's caller.
+
+use crate::model::{Given, Model};
+use crate::params::{Mode, Params};
+use crate::solution::{OperatingPoint, Solution};
+use crate::solver::{self, NewtonOutcome, SolveOptions};
+use crate::sweep::{SweepVariable, Tracer};
+
+/// Solve the operating point of `params` from a cold start.
+pub fn solve(params: &Params) -> Solution {
+    solve_with(params, &SolveOptions::default())
+}
+
+/// Solve with options (see the module docs for the fall-backs).
+pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
+    let model = Model::new(params);
+    let (_, lambda) = Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    let out = solver::solve_cold(&model, lambda, &mut ws, opts);
+    settle(params, &model, lambda, out, opts)
+}
+
+/// Re-solve after a small change of the parameters (a slider step): Newton
+/// warm started from `previous`, the converged point of the old parameters;
+/// the cold path if that fails or lands on a point that fails the sanity
+/// check.
+pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOptions) -> Solution {
+    let model = Model::new(params);
+    let (_, lambda) = Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    let guess = solver::unknowns_from(&model, previous);
+    let out = solver::newton(&model, guess, lambda, &mut ws, opts);
+    if out.converged() && solver::plausible(&model, &out.u) {
+        return solver::finish(&model, lambda, out, &mut ws, opts);
+    }
+    solve_with(params, opts)
+}
+
+/// Finish a cold outcome, or replace it by the point that continuation
+/// along the curve reaches when the cold outcome failed or is not sane.
+fn settle(
+    params: &Params,
+    model: &Model,
+    lambda: f64,
+    out: NewtonOutcome,
+    opts: &SolveOptions,
+) -> Solution {
+    let sane = out.converged() && solver::plausible(model, &out.u);
+    if !sane
+        && opts.continuation
+        && let Some(traced) = by_continuation(params, lambda, opts)
+    {
+        let traced_sane = traced.point.as_ref().is_some_and(|p| p.warnings.is_empty());
+        if traced_sane || !out.converged() {
+            return traced;
+        }
+    }
+    let mut ws = model.workspace();
+    solver::finish(model, lambda, out, &mut ws, opts)
+}
+
+/// The requested point as reached by a [`Tracer`] over a grid through it:
+/// outer slip in steps of 0.02 over [0.02, 0.9] (or drawbar pull in tenths
+/// of the requested value from 0), plus the requested value. Prefers a sane
+/// point if the curve passes the value more than once. `None` if the curve
+/// never converges there.
+fn by_continuation(params: &Params, lambda: f64, opts: &SolveOptions) -> Option<Solution> {
+    let (variable, mut grid) = match params.operation.mode {
+        Mode::OuterSlip(_) => (
+            SweepVariable::OuterSlip,
+            (1..=45).map(|k| k as f64 * 0.02).collect::<Vec<_>>(),
+        ),
+        Mode::DrawbarPull(_) => (
+            SweepVariable::DrawbarPull,
+            (0..=10).map(|k| lambda * k as f64 / 10.0).collect(),
+        ),
+    };
+    grid.push(lambda);
+    let mut tracer = Tracer::new(params, params.operation.steering_ratio, variable, &grid);
+    let mut best: Option<Solution> = None;
+    while let Some(point) = tracer.next_point() {
+        if point.given != lambda || !point.solution.converged() {
+            continue;
+        }
+        let sane = point
+            .solution
+            .point
+            .as_ref()
+            .is_some_and(|p| p.warnings.is_empty());
+        let replace = match &best {
+            None => true,
+            Some(b) => sane && !b.point.as_ref().is_some_and(|p| p.warnings.is_empty()),
+        };
+        if replace {
+            best = Some(point.solution);
+        }
+        if sane {
+            break;
+        }
+    }
+    // Profiles, if asked for, from a final solve at the traced point.
+    match (best, opts.profiles) {
+        (Some(sol), true) => {
+            let pt = sol.point.as_ref()?;
+            let model = Model::new(params);
+            let mut ws = model.workspace();
+            let out = solver::newton(
+                &model,
+                solver::unknowns_from(&model, pt),
+                lambda,
+                &mut ws,
+                opts,
+            );
+            Some(solver::finish(&model, lambda, out, &mut ws, opts))
+        }
+        (best, _) => best,
+    }
+}
