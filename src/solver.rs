@@ -445,7 +445,7 @@ pub fn finish(
         .map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
     let pitch = out.last.as_ref().map_or(f64::NAN, |l| l.pitch_residual_ncm);
     let mut report = SolveReport {
-        termination: out.termination.clone(),
+        termination: diagnose(model, lambda, &out),
         iterations: out.iterations,
         residual_norm,
         residuals,
@@ -465,6 +465,33 @@ pub fn finish(
         traction_angle_rad: p.operation.traction_angle_rad,
         report,
         point,
+    }
+}
+
+/// The termination of a failed solve, made specific where the last iterate
+/// says why: Newton that ends next to the straight-running limit of K3,
+/// `K(1−i_o) → 1−i_i` (R → ∞), found no steady left turn there.
+fn diagnose(model: &Model, lambda: f64, out: &NewtonOutcome) -> Termination {
+    let k = model.params.operation.steering_ratio;
+    let stalled = matches!(
+        out.termination,
+        Termination::IterationLimit | Termination::StepTooSmall
+    );
+    if !stalled || k <= 1.0 || out.last.is_none() {
+        return out.termination.clone();
+    }
+    let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|i| out.u[i]);
+    let d = model.decode(&ua, lambda);
+    let a = k * (1.0 - d.outer_slip);
+    let b = 1.0 - d.inner_slip;
+    if a > 0.0 && (a - b).abs() < 0.01 * a {
+        Termination::OutsideDomain(format!(
+            "no steady left turn found: Newton ({}) ended next to the straight-running limit \
+             K(1−i_o) = {a:.4} ≈ 1−i_i = {b:.4} (R → ∞)",
+            out.termination
+        ))
+    } else {
+        out.termination.clone()
     }
 }
 

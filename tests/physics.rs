@@ -668,3 +668,17 @@ fn continuation_reaches_points_a_cold_newton_misses() {
     assert!(traced.report.residual_norm <= 1e-8);
     assert!((pt.outer_slip - 0.1).abs() < 1e-12);
 }
+
+#[test]
+fn no_left_turn_is_reported_as_such() {
+    // M113 at K = 1.6 and 60 % outer slip: the inner track would have to
+    // slip as much, the turn opens up (R → ∞) and no steady left turn exists.
+    let mut p = load_builtin("m113_dry_sand").unwrap().params;
+    p.operation.steering_ratio = 1.6;
+    p.operation.mode = Mode::OuterSlip(0.6);
+    let s = trackturn::solve(&p);
+    assert!(s.point.is_none());
+    let why = s.report.termination.to_string();
+    assert_eq!(s.report.termination.code(), "outside_domain", "{why}");
+    assert!(why.contains("straight-running limit"), "{why}");
+}
