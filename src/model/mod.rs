@@ -61,13 +61,13 @@ pub struct Decoded<T> {
     pub pole_x_cm: T,
 }
 
-/// `sgn(w)|w|^(1/c)`: slip from the transformed unknown.
+/// MODEL.md §10 numerics: slip from the transformed unknown, `sgn(w)|w|^(1/c2L)`.
 fn slip_from_w<T: Scalar>(w: T, c2l: f64) -> T {
     let m = w.abs().powf(1.0 / c2l);
     if w.re() < 0.0 { -m } else { m }
 }
 
-/// `sgn(i)|i|^c`: transformed unknown from slip.
+/// MODEL.md §10 numerics: the transformed unknown `w = sgn(i)|i|^c2L`.
 pub fn w_from_slip(i: f64, c2l: f64) -> f64 {
     i.signum() * i.abs().powf(c2l)
 }
@@ -146,7 +146,7 @@ impl Model {
         self.params.operation.steering_ratio == 1.0
     }
 
-    /// Decode the unknowns (see [`Decoded`]).
+    /// Decode the unknowns of MODEL.md §8 (see [`Decoded`]).
     pub fn decode<T: Scalar>(&self, u: &[T; N_UNKNOWNS], lambda: T) -> Decoded<T> {
         let c2l = self.params.soil.slip_sinkage_long.c2;
         let w = self.params.vehicle.weight_n;

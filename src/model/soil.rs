@@ -46,33 +46,29 @@ impl<T: Scalar> LoadHistory<T> {
     }
 }
 
-/// MODEL.md P1 inverted: pressure at static sinkage `z` given the history.
+/// MODEL.md P1 inverted: pressure at static sinkage `z` given the load
+/// history, and its slope `dp/dz` (real numbers; the hot path of the march,
+/// powers as `exp(n·ln x)`).
 ///
 /// Virgin loading `p = k1·z^n1` for `z ≥ s_max`; on the unloading–reloading
 /// curve `p = p_max·((z − s_e)/(s_max − s_e))^n2` for `s_e < z < s_max`
 /// (the inverse of `s = s_e + (s_max − s_e)(p/p_max)^(1/n2)`); `0` at or
 /// above the rebound surface `z ≤ s_e`.
 #[inline]
-pub fn pressure_at<T: Scalar>(soil: &Soil, h: &LoadHistory<T>, z_cm: T) -> T {
-    let z = z_cm.re();
-    if z >= h.s_max_cm.re() {
-        z_cm.powf(soil.n1) * soil.k1
-    } else if z <= h.s_e_cm.re() {
-        T::cst(0.0)
+pub fn pressure_and_slope(soil: &Soil, h: &LoadHistory<f64>, z: f64) -> (f64, f64) {
+    if z >= h.s_max_cm {
+        if z > 0.0 {
+            let p = soil.k1 * (soil.n1 * z.ln()).exp();
+            (p, soil.n1 * p / z)
+        } else {
+            (0.0, 0.0)
+        }
+    } else if z <= h.s_e_cm {
+        (0.0, 0.0)
     } else {
-        h.p_max_n_per_cm2 * ((z_cm - h.s_e_cm) / (h.s_max_cm - h.s_e_cm)).powf(soil.n2)
-    }
-}
-
-/// `dp/dz` of [`pressure_at`] (real parts), given the pressure `p` at `z`.
-#[inline]
-pub fn pressure_slope(soil: &Soil, h: &LoadHistory<f64>, z_cm: f64, p: f64) -> f64 {
-    if z_cm >= h.s_max_cm {
-        if z_cm > 0.0 { soil.n1 * p / z_cm } else { 0.0 }
-    } else if z_cm <= h.s_e_cm {
-        0.0
-    } else {
-        soil.n2 * p / (z_cm - h.s_e_cm)
+        let r = z - h.s_e_cm;
+        let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
+        (p, soil.n2 * p / r)
     }
 }
 
@@ -182,15 +178,15 @@ pub(crate) mod tests {
         let p_max = soil.k1 * 1.5f64.powf(soil.n1);
         assert!((h.p_max_n_per_cm2 - p_max).abs() < 1e-14);
         // Continuous at s_max and at s_e.
-        assert!((pressure_at(&soil, &h, 1.5 - 1e-12) - p_max).abs() < 1e-9);
-        assert_eq!(pressure_at(&soil, &h, h.s_e_cm), 0.0);
+        assert!((pressure_and_slope(&soil, &h, 1.5 - 1e-12).0 - p_max).abs() < 1e-9);
+        assert_eq!(pressure_and_slope(&soil, &h, h.s_e_cm).0, 0.0);
         // s_e = s_max − (p_max/k2)^(1/n2) > 0 for this soil
         assert!((h.s_e_cm - (1.5 - (p_max / soil.k2).powf(1.0 / soil.n2))).abs() < 1e-14);
         // Increasing in z, and on unloading s = s_e + (p/k2)^(1/n2).
         let mut last = -1.0;
         for k in 0..=100 {
             let z = h.s_e_cm + (1.6 - h.s_e_cm) * k as f64 / 100.0;
-            let p = pressure_at(&soil, &h, z);
+            let p = pressure_and_slope(&soil, &h, z).0;
             assert!(p >= last);
             last = p;
             if z < 1.5 && p > 0.0 {
@@ -206,7 +202,7 @@ pub(crate) mod tests {
         soil.k2 = 0.01;
         let h = LoadHistory::<f64>::loaded_to(&soil, 0.5);
         assert_eq!(h.s_e_cm, 0.0);
-        let p = pressure_at(&soil, &h, 0.25);
+        let p = pressure_and_slope(&soil, &h, 0.25).0;
         assert!((p - h.p_max_n_per_cm2 * 0.5f64.powf(soil.n2)).abs() < 1e-15);
     }
 

@@ -3,7 +3,7 @@
 //! stresses and resultants (§7).
 
 use super::geometry::{Grid, Span, line_sinkage};
-use super::soil::{LoadHistory, shear_strength_mobilised};
+use super::soil::{LoadHistory, pressure_and_slope, shear_strength_mobilised};
 use crate::dual::Scalar;
 use crate::params::{Soil, Vehicle};
 use crate::solution::Profile;
@@ -114,26 +114,6 @@ impl<T: Scalar> March<T> {
         self.history.s_e_cm = self.history.s_e_cm.eliminate_aux(d);
         self.p_prev = self.p_prev.eliminate_aux(d);
         self.ssl_prev = self.ssl_prev.eliminate_aux(d);
-    }
-}
-
-/// MODEL.md P1 inverted on real numbers: pressure at static sinkage `z` and
-/// its slope `dp/dz`, powers as `exp(n·ln x)` (the hot path of the march).
-#[inline]
-fn pressure_and_slope(soil: &Soil, h: &LoadHistory<f64>, z: f64) -> (f64, f64) {
-    if z >= h.s_max_cm {
-        if z > 0.0 {
-            let p = soil.k1 * (soil.n1 * z.ln()).exp();
-            (p, soil.n1 * p / z)
-        } else {
-            (0.0, 0.0)
-        }
-    } else if z <= h.s_e_cm {
-        (0.0, 0.0)
-    } else {
-        let r = z - h.s_e_cm;
-        let p = h.p_max_n_per_cm2 * (soil.n2 * (r / (h.s_max_cm - h.s_e_cm)).ln()).exp();
-        (p, soil.n2 * p / r)
     }
 }
 
@@ -389,7 +369,8 @@ fn half_signed_square<T: Scalar>(u: T) -> T {
     u * u.abs() * 0.5
 }
 
-/// `(sin φ/φ, 1 − sin φ/φ, 1 − cos φ, (1 − cos φ)/φ)`, accurate for small φ.
+/// The rotation terms of MODEL.md J1: `(sin φ/φ, 1 − sin φ/φ, 1 − cos φ,
+/// (1 − cos φ)/φ)`, accurate for small φ.
 #[inline]
 fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
     if phi.re().abs() < 1e-2 {
@@ -438,7 +419,8 @@ impl SinkageGuesses {
     }
 }
 
-/// Evaluate one track: march, stresses, resultants.
+/// Evaluate one track (MODEL.md §5–§7): slip paths, the pressure march with
+/// span deflections, stresses and resultants.
 ///
 /// `deflections` receives the span deflections `δ_j` (G4); `guesses` holds
 /// first guesses of the node solves, read and updated. `profile`, if given,
