@@ -8,7 +8,7 @@
 //! This module sits above [`solver`] and [`sweep`] so that neither depends
 //! on the other's caller.
 
-use crate::model::{Given, Model};
+use crate::model::{Given, Model, Workspace};
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::{self, NewtonOutcome, SolveOptions};
@@ -25,7 +25,7 @@ pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
     let (_, lambda) = Given::of(params.operation.mode);
     let mut ws = model.workspace();
     let out = solver::solve_cold(&model, lambda, &mut ws, opts);
-    settle(params, &model, lambda, out, opts)
+    settle(params, &model, lambda, out, &mut ws, opts)
 }
 
 /// Re-solve after a small change of the parameters (a slider step): Newton
@@ -51,6 +51,7 @@ fn settle(
     model: &Model,
     lambda: f64,
     out: NewtonOutcome,
+    ws: &mut Workspace,
     opts: &SolveOptions,
 ) -> Solution {
     let sane = out.converged() && solver::plausible(model, &out.u);
@@ -63,8 +64,7 @@ fn settle(
             return traced;
         }
     }
-    let mut ws = model.workspace();
-    solver::finish(model, lambda, out, &mut ws, opts)
+    solver::finish(model, lambda, out, ws, opts)
 }
 
 /// The requested point as reached by a [`Tracer`] over a grid through it:

@@ -507,7 +507,7 @@ pub fn operating_point(
     let v = &p.vehicle;
     let d = v.contact_length_cm;
     let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
-    let mut det = Detail::empty();
+    let mut det = Detail::default();
     model.residuals(&ua, lambda, ws, Some(&mut det)).ok()?;
     let dec = det.decoded;
     let track = |f: &crate::model::track::TrackForces<f64>,

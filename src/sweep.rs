@@ -191,11 +191,6 @@ impl Tracer {
     }
 
     fn solution_at(&mut self, lambda: f64, out: NewtonOutcome) -> SweepPoint {
-        let mut p = self.model.params.clone();
-        p.operation.mode = match self.model.given {
-            Given::OuterSlip => Mode::OuterSlip(lambda),
-            Given::DrawbarPull => Mode::DrawbarPull(lambda),
-        };
         let solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
         SweepPoint {
             given: lambda,
@@ -203,30 +198,15 @@ impl Tracer {
         }
     }
 
-    fn failed(&self, lambda: f64, why: Termination) -> SweepPoint {
+    /// A value the curve did not reach: a point with the reason and no numbers.
+    fn failed(&mut self, lambda: f64, why: Termination) -> SweepPoint {
         let out = NewtonOutcome {
             u: Vector::zeros(),
             termination: why,
             iterations: 0,
             last: None,
         };
-        let solution = Solution {
-            closure: self.model.params.operation.closure,
-            steering_ratio: self.steering_ratio(),
-            traction_angle_rad: self.model.params.operation.traction_angle_rad,
-            report: crate::solution::SolveReport {
-                termination: out.termination,
-                iterations: 0,
-                residual_norm: f64::NAN,
-                residuals: [f64::NAN; N_UNKNOWNS],
-                pitch_residual_ncm: f64::NAN,
-            },
-            point: None,
-        };
-        SweepPoint {
-            given: lambda,
-            solution,
-        }
+        self.solution_at(lambda, out)
     }
 
     /// Unit tangent of the curve at `pt` (scaled space), oriented along

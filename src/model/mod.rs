@@ -48,7 +48,7 @@ impl Given {
 /// Unknown vector `u = (S_fi, S_ri, θlat, q, w_i, x_p)` (MODEL.md §8) with
 /// two transformations (MODEL.md §10, numerics): slips enter as
 /// `w = sgn(i)|i|^c2L`, and the drawbar pull as `T4/W`.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Decoded<T> {
     pub front_inner_cm: T,
     pub rear_inner_cm: T,
@@ -81,8 +81,9 @@ pub struct Evaluation<T> {
     pub pitch_residual_ncm: T,
 }
 
-/// Everything a converged point reports beyond the residuals.
-#[derive(Debug, Clone)]
+/// Everything a converged point reports beyond the residuals (filled by
+/// [`Model::residuals`] from a `Detail::default()`).
+#[derive(Debug, Clone, Default)]
 pub struct Detail {
     pub decoded: Decoded<f64>,
     pub pitch_rad: f64,
@@ -329,43 +330,5 @@ impl Model {
             residuals,
             pitch_residual_ncm: e6b,
         })
-    }
-}
-
-impl Detail {
-    /// An empty detail to be filled by [`Model::residuals`].
-    pub fn empty() -> Detail {
-        let zf = TrackForces {
-            normal_n: 0.0,
-            thrust_n: 0.0,
-            lateral_n: 0.0,
-            moment_ncm: 0.0,
-            first_moment_ncm: 0.0,
-            compaction_n: 0.0,
-        };
-        Detail {
-            decoded: Decoded {
-                front_inner_cm: 0.0,
-                rear_inner_cm: 0.0,
-                roll_rad: 0.0,
-                drawbar_pull_n: 0.0,
-                outer_slip: 0.0,
-                inner_slip: 0.0,
-                outer_slip_pow: 0.0,
-                inner_slip_pow: 0.0,
-                pole_x_cm: 0.0,
-            },
-            pitch_rad: 0.0,
-            outer: zf,
-            inner: zf,
-            outer_front_cm: 0.0,
-            outer_rear_cm: 0.0,
-            turning_moment_ncm: 0.0,
-            omega_outer_per_cm: 0.0,
-            deflection_outer_cm: vec![],
-            deflection_inner_cm: vec![],
-            profile_outer: Profile::default(),
-            profile_inner: Profile::default(),
-        }
     }
 }

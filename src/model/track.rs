@@ -61,7 +61,7 @@ pub struct TrackState<T> {
 }
 
 /// Resultants of one track (MODEL.md R1–R4).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct TrackForces<T> {
     /// `P = B∫p dx`, N.
     pub normal_n: T,
