@@ -356,9 +356,25 @@ fn full_closure_tends_to_straight_running() {
     assert!(last_gap < 0.05, "{last_gap}");
 }
 
+/// One track evaluated on its own, from fresh guesses.
+fn march_alone(
+    ctx: &trackturn::model::track::TrackContext,
+    st: &trackturn::model::track::TrackState<f64>,
+) -> trackturn::model::track::TrackForces<f64> {
+    use trackturn::model::track::{SinkageGuesses, evaluate_track};
+    let mut defl = vec![0.0; ctx.grid.spans.len()];
+    evaluate_track(
+        ctx,
+        st,
+        &mut defl,
+        &mut SinkageGuesses::new(ctx.grid.len()),
+        None,
+    )
+}
+
 #[test]
 fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
-    use trackturn::model::track::{SinkageGuesses, TrackContext, TrackState, evaluate_track};
+    use trackturn::model::track::{TrackContext, TrackState};
     let mut p = bulldozer();
     // Uniform pressure: no slip sinkage, no deflection, no bulldozing; full
     // lateral mobilisation (large a_T); no longitudinal slip.
@@ -378,14 +394,7 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
             omega_per_cm: 0.01,
             pole_x_cm: offset,
         };
-        let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(
-            &ctx,
-            &st,
-            &mut defl,
-            &mut SinkageGuesses::new(ctx.grid.len()),
-            None,
-        );
+        let f = march_alone(&ctx, &st);
         let d = p.vehicle.contact_length_cm;
         let want = p.soil.shear_lat.friction * f.normal_n * d / 4.0
             * (1.0 + 4.0 * offset * offset / (d * d));
@@ -402,7 +411,7 @@ fn closed_form_c3_turning_moment_of_a_uniformly_loaded_track() {
 #[test]
 fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
     use trackturn::model::soil::uniform_thrust_n;
-    use trackturn::model::track::{SinkageGuesses, TrackContext, TrackState, evaluate_track};
+    use trackturn::model::track::{TrackContext, TrackState};
     let mut p = bulldozer();
     p.soil.slip_sinkage_long.c0 = 0.0;
     p.soil.slip_sinkage_lat.c0 = 0.0;
@@ -418,14 +427,7 @@ fn closed_form_c2_thrust_of_a_uniformly_loaded_track() {
             omega_per_cm: 0.0,
             pole_x_cm: 0.0,
         };
-        let mut defl = vec![0.0; ctx.grid.spans.len()];
-        let f = evaluate_track(
-            &ctx,
-            &st,
-            &mut defl,
-            &mut SinkageGuesses::new(ctx.grid.len()),
-            None,
-        );
+        let f = march_alone(&ctx, &st);
         let want = uniform_thrust_n(
             &p.soil.shear_long,
             p.vehicle.track_width_cm,
