@@ -26,7 +26,11 @@ impl<T: Scalar> LoadHistory<T> {
                 s_e_cm: z,
             };
         }
-        let p = s_cm.powf(soil.n1) * soil.k1;
+        Self::loaded_with(soil, s_cm, s_cm.powf(soil.n1) * soil.k1)
+    }
+
+    /// As [`Self::loaded_to`] when the pressure `p = k1·s^n1` is known.
+    pub fn loaded_with(soil: &Soil, s_cm: T, p: T) -> Self {
         let rebound = (p / soil.k2).powf(1.0 / soil.n2);
         let s_e = s_cm - rebound;
         let s_e = if s_e.re() > 0.0 { s_e } else { T::cst(0.0) };

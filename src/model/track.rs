@@ -260,12 +260,7 @@ fn node<T: Scalar>(
         let ssl = T::cst(ssl_prev + inc_z);
         if z > h.s_max_cm {
             // Virgin loading to z (P1), with the pressure already known.
-            let rebound = ((p_z / soil.k2).ln() / soil.n2).exp();
-            st.history = LoadHistory {
-                s_max_cm: T::cst(z),
-                p_max_n_per_cm2: p,
-                s_e_cm: T::cst((z - rebound).max(0.0)),
-            };
+            st.history = LoadHistory::loaded_with(soil, T::cst(z), p);
         }
         st.last_increment = inc_z;
         st.p_prev = p;
