@@ -14,7 +14,8 @@
 //! - [`solver`]: damped Newton with a report ([`solution`]) (§10);
 //! - [`sweep`]: pseudo-arclength continuation over outer slip or drawbar pull;
 //! - [`driver`]: `solve` / `solve_warm`, with continuation as the last resort;
-//! - [`output`]: JSON / CSV rows of solutions with units in the names.
+//! - [`output`]: JSON / CSV rows of solutions with units in the names;
+//! - `app` (feature `gui`): the interactive eframe/egui app on top of all this.
 //!
 //! ```
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -39,6 +40,8 @@
 //! # }
 //! ```
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod driver;
 pub mod dual;
 pub mod model;

@@ -4,6 +4,7 @@
 //! trackturn solve   [--preset FILE|NAME] [--steering-ratio K] [--outer-slip I | --drawbar-pull N] ...
 //! trackturn sweep   [--preset FILE|NAME] [--steering-ratio LIST] (--outer-slip RANGE | --drawbar-pull RANGE) ...
 //! trackturn presets
+//! trackturn [gui]       # the interactive app (feature `gui`, the default)
 //! ```
 //!
 //! Errors are one line, `trackturn: <message>`, on stderr. Exit codes: 0
@@ -17,7 +18,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, anyhow, bail};
-use clap::{ArgGroup, Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 
 use trackturn::output;
 use trackturn::{Closure, Mode, Params, Solution, SolveOptions, SweepSpec, SweepVariable};
@@ -53,6 +54,8 @@ enum Command {
     Sweep(SweepArgs),
     /// List the built-in presets.
     Presets,
+    /// Open the interactive app (also what `trackturn` alone does).
+    Gui,
 }
 
 /// Options shared by `solve` and `sweep`; each overrides the preset's value.
@@ -169,15 +172,25 @@ fn run() -> Result<ExitCode> {
         Some(Command::Solve(args)) => cmd_solve(&args),
         Some(Command::Sweep(args)) => cmd_sweep(&args),
         Some(Command::Presets) => cmd_presets(),
-        None => {
-            // issue 3: open the GUI here (with the `gui` feature, no
-            // subcommand will open the app). Until then, and always without
-            // the feature, print help and fail.
-            let help = Cli::command().render_help();
-            eprintln!("{help}");
-            Ok(ExitCode::from(2))
-        }
+        Some(Command::Gui) | None => open_gui(),
     }
+}
+
+/// Open the interactive app (feature `gui`).
+#[cfg(feature = "gui")]
+fn open_gui() -> Result<ExitCode> {
+    trackturn::app::run_native().map_err(|e| anyhow!("could not open the window: {e}"))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Without the `gui` feature there is no app: print help and fail.
+#[cfg(not(feature = "gui"))]
+fn open_gui() -> Result<ExitCode> {
+    use clap::CommandFactory;
+    let help = Cli::command().render_help();
+    eprintln!("{help}");
+    eprintln!("trackturn: this build has no GUI (built without the `gui` feature)");
+    Ok(ExitCode::from(2))
 }
 
 /// Write to stdout; a closed pipe (`| head`) ends quietly.
@@ -684,6 +697,6 @@ mod tests {
 
     #[test]
     fn cli_definition_is_consistent() {
-        Cli::command().debug_assert();
+        <Cli as clap::CommandFactory>::command().debug_assert();
     }
 }

@@ -53,6 +53,12 @@ pub struct SweepPoint {
     /// The value of the swept quantity at this point.
     pub given: f64,
     pub solution: Solution,
+    /// Which traced path the point lies on: 0 for the path through the
+    /// starting point, one more after each restart past a gap or past the
+    /// end of the grid. Consecutive converged points of the same path are
+    /// neighbours on the curve (a plot joins them); a change of path is a
+    /// jump (a plot breaks the line there).
+    pub path: u32,
 }
 
 /// One curve (one steering ratio).
@@ -121,6 +127,8 @@ pub struct Tracer {
     /// Consecutive arclength steps shorter than 0.02 (scaled).
     tiny_steps: usize,
     steps: usize,
+    /// Current traced path ([`SweepPoint::path`]).
+    path: u32,
     done: bool,
 }
 
@@ -181,6 +189,7 @@ impl Tracer {
             h: 0.5,
             tiny_steps: 0,
             steps: 0,
+            path: 0,
             done: false,
         }
     }
@@ -195,6 +204,7 @@ impl Tracer {
         SweepPoint {
             given: lambda,
             solution,
+            path: self.path,
         }
     }
 
@@ -347,6 +357,7 @@ impl Tracer {
     /// Start (or restart after a gap) at the next grid value above the
     /// highest λ reached that converges; every value tried is emitted.
     fn start(&mut self) {
+        self.path += 1;
         let mut idx = if self.highest.is_finite() {
             let eps = 1e-12 * (1.0 + self.highest.abs());
             self.grid

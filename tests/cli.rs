@@ -66,11 +66,32 @@ fn presets_lists_the_model_bulldozer() {
     assert!(stdout(&o).lines().any(|l| l.starts_with("model_bulldozer")));
 }
 
+#[cfg(not(feature = "gui"))]
 #[test]
 fn no_subcommand_prints_help_and_exits_2() {
     let o = trackturn(&[]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("Usage"), "{}", stderr(&o));
+}
+
+/// With the GUI built in, `trackturn` alone opens the window; with no
+/// display to open it on, it fails at once with one line, not a hang or
+/// a panic.
+#[cfg(feature = "gui")]
+#[test]
+fn no_subcommand_without_a_display_fails_with_one_line() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_trackturn"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("trackturn: could not open the window"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
 }
 
 #[test]

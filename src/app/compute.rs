@@ -1,0 +1,378 @@
+//! The app's computations, separate from drawing: the operating point
+//! (re-solved in the frame an input changes, warm started from the last
+//! converged point) and the curve set (one [`Tracer`] per steering ratio,
+//! advanced a few points per frame within a time budget, cached by the
+//! parameters it depends on).
+//!
+//! Nothing here touches egui; the budget is a closure the caller gives, so
+//! the same code runs in a native window, in the browser and in tests.
+
+use crate::params::{Mode, Params};
+use crate::solution::{OperatingPoint, Solution};
+use crate::solver::SolveOptions;
+use crate::sweep::{SweepPoint, SweepVariable, Tracer};
+
+/// Outer-slip grid of the curves: 0.02, 0.04, …, 0.90 (the paper's range).
+pub fn slip_grid() -> Vec<f64> {
+    (1..=45).map(|k| k as f64 * 0.02).collect()
+}
+
+/// Solver options of the operating point: profiles for the views; the
+/// continuation fall-back only when the fast paths fail.
+const FAST: SolveOptions = SolveOptions {
+    profiles: true,
+    tolerance: 1e-10,
+    max_iterations: 60,
+    continuation: false,
+};
+
+/// Solve the operating point of `params`: warm from `previous` when there
+/// is one, else cold; if neither converges to a sane point, the full
+/// [`crate::solve_with`] with continuation along the curve (slower, rare).
+pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
+    let first = match previous {
+        Some(prev) => crate::solve_warm(params, prev, &FAST),
+        None => crate::solve_with(params, &FAST),
+    };
+    let sane = first.point.as_ref().is_some_and(|p| p.warnings.is_empty());
+    if first.converged() && sane {
+        return first;
+    }
+    let full = crate::solve_with(
+        params,
+        &SolveOptions {
+            continuation: true,
+            ..FAST
+        },
+    );
+    if full.converged() || !first.converged() {
+        full
+    } else {
+        first
+    }
+}
+
+/// The result shown for the current inputs.
+#[derive(Debug, Clone)]
+pub struct OperatingState {
+    /// The parameters solved.
+    pub params: Params,
+    pub solution: Solution,
+    /// Wall time of the solve, ms.
+    pub solve_ms: f64,
+}
+
+/// One curve of the set: a steering ratio and its points in traced order.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    pub steering_ratio: f64,
+    pub points: Vec<SweepPoint>,
+    /// The tracer has finished.
+    pub done: bool,
+}
+
+impl Curve {
+    /// Converged points as polylines: one per stretch of the traced path
+    /// without a gap (a failed value or a restart), each with whether its
+    /// points are physically sane (MODEL.md §10 check; a stretch of flagged
+    /// points, e.g. a rolled-over branch beyond a fold, is its own polyline
+    /// and shares its end point with its neighbour so the path stays joined).
+    pub fn segments(&self, f: impl Fn(&OperatingPoint) -> f64) -> Vec<(bool, Vec<[f64; 2]>)> {
+        let mut out: Vec<(bool, Vec<[f64; 2]>)> = vec![];
+        let mut current: Vec<[f64; 2]> = vec![];
+        let mut current_sane = true;
+        let mut last_path = None;
+        for p in &self.points {
+            let point = p.solution.point.as_ref().filter(|_| p.solution.converged());
+            let joined = last_path == Some(p.path);
+            match point {
+                Some(pt) => {
+                    let y = f(pt);
+                    let xy = [pt.outer_slip, y];
+                    let sane = pt.warnings.is_empty();
+                    if !joined && !current.is_empty() {
+                        out.push((current_sane, std::mem::take(&mut current)));
+                    } else if joined && sane != current_sane && !current.is_empty() {
+                        let last = *current.last().expect("not empty");
+                        out.push((current_sane, std::mem::take(&mut current)));
+                        current.push(last);
+                    }
+                    current_sane = sane;
+                    if y.is_finite() {
+                        current.push(xy);
+                    }
+                    last_path = Some(p.path);
+                }
+                None => {
+                    if !current.is_empty() {
+                        out.push((current_sane, std::mem::take(&mut current)));
+                    }
+                    last_path = None;
+                }
+            }
+        }
+        if !current.is_empty() {
+            out.push((current_sane, current));
+        }
+        out
+    }
+
+    /// Number of converged points.
+    pub fn converged(&self) -> usize {
+        self.points
+            .iter()
+            .filter(|p| p.solution.converged())
+            .count()
+    }
+}
+
+/// The cache key of a curve: everything it depends on (the parameters with
+/// the operating value removed, and its own K).
+fn curve_key(params: &Params, k: f64) -> String {
+    let mut p = params.clone();
+    p.operation.steering_ratio = k;
+    p.operation.mode = Mode::OuterSlip(0.0);
+    format!("{p:?}")
+}
+
+struct Entry {
+    key: String,
+    curve: Curve,
+    tracer: Option<Tracer>,
+    /// Last time (frame counter) the entry was wanted.
+    used: u64,
+}
+
+/// The curves for a set of steering ratios plus the current K, computed a
+/// few points at a time and kept in a small cache (dragging a slider back
+/// reuses finished curves).
+pub struct CurveSet {
+    entries: Vec<Entry>,
+    /// Keys wanted now, in priority order (the current K first).
+    wanted: Vec<String>,
+    tick: u64,
+}
+
+/// Finished curves kept beyond those wanted now.
+const CACHE_EXTRA: usize = 24;
+
+impl Default for CurveSet {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl CurveSet {
+    pub fn new() -> CurveSet {
+        CurveSet {
+            entries: vec![],
+            wanted: vec![],
+            tick: 0,
+        }
+    }
+
+    /// Ask for the curves of `params` at `current_k` (first) and each of
+    /// `set_ks`. Curves already computed or in progress are kept; tracers
+    /// of curves no longer wanted are dropped (their partial points too).
+    pub fn request(&mut self, params: &Params, current_k: f64, set_ks: &[f64]) {
+        self.tick += 1;
+        let mut ks = vec![current_k];
+        for &k in set_ks {
+            if !ks.iter().any(|&q| (q - k).abs() < 1e-9) {
+                ks.push(k);
+            }
+        }
+        self.wanted.clear();
+        for k in ks {
+            let key = curve_key(params, k);
+            match self.entries.iter_mut().find(|e| e.key == key) {
+                Some(e) => e.used = self.tick,
+                None => {
+                    let grid = slip_grid();
+                    self.entries.push(Entry {
+                        key: key.clone(),
+                        curve: Curve {
+                            steering_ratio: k,
+                            points: vec![],
+                            done: false,
+                        },
+                        tracer: Some(Tracer::new(params, k, SweepVariable::OuterSlip, &grid)),
+                        used: self.tick,
+                    });
+                }
+            }
+            self.wanted.push(key);
+        }
+        // Unfinished curves that are not wanted are dropped; finished ones
+        // are kept up to CACHE_EXTRA, least recently wanted first out.
+        let tick = self.tick;
+        self.entries.retain(|e| e.used == tick || e.curve.done);
+        let mut extra: Vec<(u64, String)> = self
+            .entries
+            .iter()
+            .filter(|e| e.used != tick)
+            .map(|e| (e.used, e.key.clone()))
+            .collect();
+        if extra.len() > CACHE_EXTRA {
+            extra.sort();
+            let drop: Vec<String> = extra[..extra.len() - CACHE_EXTRA]
+                .iter()
+                .map(|(_, k)| k.clone())
+                .collect();
+            self.entries.retain(|e| !drop.contains(&e.key));
+        }
+    }
+
+    /// Advance the wanted curves, the current K first, one point at a time
+    /// until `out_of_time()` says stop (at least one point is computed if
+    /// any is pending). Returns the number of points computed.
+    pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        let mut n = 0;
+        for key in self.wanted.clone() {
+            let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
+                continue;
+            };
+            while let Some(tracer) = e.tracer.as_mut() {
+                if n > 0 && out_of_time() {
+                    return n;
+                }
+                match tracer.next_point() {
+                    Some(p) => {
+                        e.curve.points.push(p);
+                        n += 1;
+                    }
+                    None => {
+                        e.tracer = None;
+                        e.curve.done = true;
+                    }
+                }
+            }
+        }
+        n
+    }
+
+    /// The wanted curves, in request order (the current K first).
+    pub fn curves(&self) -> Vec<&Curve> {
+        self.wanted
+            .iter()
+            .filter_map(|k| self.entries.iter().find(|e| &e.key == k))
+            .map(|e| &e.curve)
+            .collect()
+    }
+
+    /// Wanted curves still being computed.
+    pub fn pending(&self) -> usize {
+        self.curves().iter().filter(|c| !c.done).count()
+    }
+}
+
+/// A result kept for comparison: the parameters, the operating point and a
+/// copy of the curves as they were when pinned.
+#[derive(Debug, Clone)]
+pub struct Pin {
+    pub label: String,
+    pub params: Params,
+    pub solution: Solution,
+    pub curves: Vec<Curve>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::preset::load_builtin;
+
+    fn base() -> Params {
+        load_builtin("model_bulldozer").unwrap().params
+    }
+
+    #[test]
+    fn curves_are_cached_by_what_they_depend_on() {
+        let p = base();
+        let mut set = CurveSet::new();
+        set.request(&p, 1.6, &[1.6, 2.2]);
+        assert_eq!(set.curves().len(), 2, "K = 1.6 is not traced twice");
+        while set.pending() > 0 {
+            set.work(&mut || false);
+        }
+        let first: Vec<usize> = set.curves().iter().map(|c| c.points.len()).collect();
+        assert!(first.iter().all(|&n| n >= 45), "{first:?}");
+        // A new operating slip changes no curve: nothing to recompute.
+        let mut q = p.clone();
+        q.operation.mode = Mode::OuterSlip(0.5);
+        set.request(&q, 1.6, &[1.6, 2.2]);
+        assert_eq!(set.pending(), 0);
+        assert_eq!(set.work(&mut || false), 0);
+        // A new K adds one curve; the set's curves stay.
+        q.operation.steering_ratio = 1.9;
+        set.request(&q, 1.9, &[1.6, 2.2]);
+        assert_eq!(set.pending(), 1);
+        assert_eq!(set.curves()[0].steering_ratio, 1.9);
+        // A soil change invalidates all of them.
+        q.soil.k1 *= 1.1;
+        set.request(&q, 1.9, &[1.6, 2.2]);
+        assert_eq!(set.pending(), 3);
+    }
+
+    #[test]
+    fn work_stops_when_out_of_time_but_always_progresses() {
+        let mut set = CurveSet::new();
+        set.request(&base(), 1.6, &[]);
+        let mut calls = 0;
+        let n = set.work(&mut || {
+            calls += 1;
+            true
+        });
+        assert_eq!(n, 1, "one point even with no time left");
+        assert_eq!(calls, 1);
+    }
+
+    #[test]
+    fn segments_break_at_failures_and_path_changes() {
+        let p = base();
+        let sol = solve_operating_point(&p, None);
+        assert!(sol.converged());
+        let ok = |given: f64, path: u32| SweepPoint {
+            given,
+            solution: sol.clone(),
+            path,
+        };
+        let mut failed = ok(0.3, 0);
+        failed.solution.point = None;
+        let curve = Curve {
+            steering_ratio: 1.6,
+            points: vec![ok(0.1, 0), ok(0.2, 0), failed, ok(0.4, 0), ok(0.5, 1)],
+            done: true,
+        };
+        let segs = curve.segments(|pt| pt.drawbar_pull_n);
+        let lens: Vec<usize> = segs.iter().map(|(_, s)| s.len()).collect();
+        assert_eq!(lens, vec![2, 1, 1]);
+        assert!(segs.iter().all(|(sane, _)| *sane));
+        // A flagged point splits the path but keeps it joined.
+        let mut flagged = ok(0.3, 0);
+        if let Some(pt) = flagged.solution.point.as_mut() {
+            pt.warnings.push("roll 6° exceeds 3°".into());
+        }
+        let curve = Curve {
+            steering_ratio: 1.6,
+            points: vec![ok(0.1, 0), ok(0.2, 0), flagged, ok(0.4, 0)],
+            done: true,
+        };
+        let segs = curve.segments(|pt| pt.drawbar_pull_n);
+        let shape: Vec<(bool, usize)> = segs.iter().map(|(s, v)| (*s, v.len())).collect();
+        assert_eq!(shape, vec![(true, 2), (false, 2), (true, 2)]);
+    }
+
+    #[test]
+    fn warm_operating_point_matches_cold() {
+        let p = base();
+        let cold = solve_operating_point(&p, None);
+        let mut q = p.clone();
+        q.operation.steering_ratio = 1.7;
+        let prev = cold.point.as_ref().unwrap();
+        let warm = solve_operating_point(&q, Some(prev));
+        let cold2 = solve_operating_point(&q, None);
+        let (a, b) = (warm.point.unwrap(), cold2.point.unwrap());
+        assert!((a.turning_radius_cm - b.turning_radius_cm).abs() < 1e-6);
+        assert!(a.outer.profile.is_some(), "profiles for the views");
+    }
+}

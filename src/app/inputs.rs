@@ -1,0 +1,345 @@
+//! The inputs panel: preset picker, the operating sliders (K, the given
+//! quantity, traction angle, closure), the steering-ratio set of the
+//! curves, and collapsible soil, vehicle and numerics sections.
+//!
+//! It edits an [`Inputs`] (the raw preset, in file units) and reports what
+//! the user asked for; validation and solving happen in the app.
+
+use super::fields::{self, Field};
+use super::plots::fmt_k;
+use crate::params::{Closure, Mode};
+use crate::preset::{MAX_SECTIONS, MIN_SECTIONS, RawPreset};
+use egui::{RichText, Slider};
+use serde::{Deserialize, Serialize};
+
+/// What the user is editing, in the units of a preset file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    pub raw: RawPreset,
+    /// The preset as loaded, for "Reset to preset".
+    pub reference: RawPreset,
+    /// Where the reference came from (a built-in id or a file name).
+    pub source: String,
+    /// Steering ratios of the curve set (the current K is always added).
+    pub curve_ks: Vec<f64>,
+}
+
+/// Default steering-ratio set: the paper's three runs.
+pub const DEFAULT_CURVE_KS: [f64; 3] = [1.6, 2.2, 3.2];
+
+/// What the panel asks the app to do besides editing `raw`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Request {
+    LoadBuiltin(&'static str),
+    Reset,
+    /// The mode switched: seed the new given value from the last result.
+    SwitchMode(bool),
+}
+
+/// Transient panel state (text being typed).
+#[derive(Debug, Clone, Default)]
+pub struct PanelState {
+    pub ks_text: Option<String>,
+    pub ks_error: Option<String>,
+}
+
+/// Parse "1.6, 2.2 3.2" into steering ratios in [1, 5].
+pub fn parse_ks(text: &str) -> Result<Vec<f64>, String> {
+    let mut ks = vec![];
+    for part in text.split([',', ' ', ';']).filter(|s| !s.trim().is_empty()) {
+        let k: f64 = part
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{part}' is not a number"))?;
+        if !(1.0..=5.0).contains(&k) {
+            return Err(format!("K = {k} is out of range: must be in [1, 5]"));
+        }
+        ks.push(k);
+    }
+    if ks.len() > 6 {
+        return Err("at most 6 steering ratios".to_string());
+    }
+    Ok(ks)
+}
+
+fn fmt_ks(ks: &[f64]) -> String {
+    ks.iter().map(|&k| fmt_k(k)).collect::<Vec<_>>().join(", ")
+}
+
+fn number_row(ui: &mut egui::Ui, raw: &mut RawPreset, f: &Field) -> bool {
+    let value = (f.get)(raw);
+    let label = ui.label(f.label).on_hover_text(f.tooltip());
+    let speed = (value.abs() * 0.005).max(1e-4);
+    let r = ui
+        .add(
+            egui::DragValue::new(value)
+                .range(f.range.clone())
+                .speed(speed)
+                .max_decimals(4)
+                .suffix(f.unit),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(f.tooltip());
+    ui.end_row();
+    r.changed()
+}
+
+fn table(ui: &mut egui::Ui, id: &str, raw: &mut RawPreset, table: &[Field]) -> bool {
+    let mut changed = false;
+    egui::Grid::new(id)
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            for f in table {
+                changed |= number_row(ui, raw, f);
+            }
+        });
+    changed
+}
+
+/// The panel. Returns whether `inputs.raw` changed and any request.
+pub fn inputs_ui(
+    ui: &mut egui::Ui,
+    inputs: &mut Inputs,
+    state: &mut PanelState,
+    validation_error: Option<&str>,
+) -> (bool, Option<Request>) {
+    let mut changed = false;
+    let mut request = None;
+    ui.heading("Inputs");
+    // Preset picker.
+    ui.horizontal(|ui| {
+        ui.label("Preset").on_hover_text(
+            "Load a built-in preset (replaces every input). Files: File ▸ Open preset…",
+        );
+        egui::ComboBox::from_id_salt("preset")
+            .selected_text(&inputs.source)
+            .width(170.0)
+            .show_ui(ui, |ui| {
+                for id in crate::preset::builtin_ids() {
+                    if ui.selectable_label(inputs.source == id, id).clicked() {
+                        request = Some(Request::LoadBuiltin(id));
+                    }
+                }
+            });
+    });
+    ui.horizontal(|ui| {
+        let edited = inputs.raw != inputs.reference;
+        if ui
+            .add_enabled(edited, egui::Button::new("Reset to preset"))
+            .on_hover_text("Every input back to the values of the loaded preset")
+            .clicked()
+        {
+            request = Some(Request::Reset);
+        }
+        if edited {
+            ui.label(RichText::new("edited").italics());
+        }
+    });
+    if let Some(err) = validation_error {
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("Invalid input: {err}\nShowing the result of the last valid input."),
+        );
+    }
+    ui.separator();
+
+    // Operating point.
+    let op = &mut inputs.raw.operation;
+    changed |= ui
+        .add(
+            Slider::new(&mut op.steering_ratio, 1.0..=5.0)
+                .text("Steering ratio K")
+                .max_decimals(3),
+        )
+        .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1")
+        .changed();
+    let is_slip = matches!(op.mode, Mode::OuterSlip(_));
+    ui.horizontal(|ui| {
+        ui.label("Given:");
+        if ui
+            .radio(is_slip, "outer slip i_o")
+            .on_hover_text("Give the outer-track slip; the drawbar pull is solved for (MODEL.md §2, Operation)")
+            .clicked()
+            && !is_slip
+        {
+            request = Some(Request::SwitchMode(true));
+        }
+        if ui
+            .radio(!is_slip, "drawbar pull T4")
+            .on_hover_text("Give the drawbar pull; the outer-track slip is solved for (MODEL.md §2, Operation)")
+            .clicked()
+            && is_slip
+        {
+            request = Some(Request::SwitchMode(false));
+        }
+    });
+    let weight = inputs.raw.vehicle.weight_n;
+    let op = &mut inputs.raw.operation;
+    match &mut op.mode {
+        Mode::OuterSlip(i) => {
+            changed |= ui
+                .add(
+                    Slider::new(i, -0.5..=0.95)
+                        .text("Outer slip i_o")
+                        .max_decimals(3),
+                )
+                .on_hover_text("i_o = 1 − V_o/V_to, slip of the outer track (MODEL.md §2, K2)")
+                .changed();
+        }
+        Mode::DrawbarPull(t4) => {
+            let hi = (0.8 * weight).max(1.0);
+            changed |= ui
+                .add(
+                    Slider::new(t4, -0.3 * weight..=hi)
+                        .text("Drawbar pull T4")
+                        .suffix(" N")
+                        .max_decimals(1),
+                )
+                .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)")
+                .changed();
+        }
+    }
+    changed |= ui
+        .add(
+            Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
+                .text("Traction angle α")
+                .suffix(" °")
+                .max_decimals(1),
+        )
+        .on_hover_text(
+            "α, angle of the drawbar pull, positive toward the turning centre (MODEL.md §1, §8)",
+        )
+        .changed();
+    ui.horizontal(|ui| {
+        ui.label("Closure:").on_hover_text(
+            "The sixth equation (MODEL.md §8, eq. 6): full = rigid-body pitch balance (6b), paper = pole at the mean eccentricity (6a)",
+        );
+        changed |= ui.radio_value(&mut op.closure, Closure::Full, "full (6b)").changed();
+        changed |= ui.radio_value(&mut op.closure, Closure::Paper, "paper (6a)").changed();
+    });
+
+    // Steering-ratio set of the curves.
+    ui.horizontal(|ui| {
+        let label = ui.label("Curves for K =").on_hover_text(
+            "Steering ratios of the curve set, comma separated, each in [1, 5] (the current K is always added)",
+        );
+        let text = state.ks_text.get_or_insert_with(|| fmt_ks(&inputs.curve_ks));
+        let r = ui
+            .add(egui::TextEdit::singleline(text).desired_width(110.0))
+            .labelled_by(label.id);
+        if r.lost_focus() || (r.changed() && parse_ks(text).is_ok()) {
+            match parse_ks(text) {
+                Ok(ks) => {
+                    state.ks_error = None;
+                    if ks != inputs.curve_ks {
+                        inputs.curve_ks = ks;
+                    }
+                }
+                Err(e) => state.ks_error = Some(e),
+            }
+        }
+    });
+    if let Some(e) = &state.ks_error {
+        ui.colored_label(ui.visuals().error_fg_color, e);
+    }
+    ui.separator();
+
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        egui::CollapsingHeader::new("Soil").default_open(false).show(ui, |ui| {
+            ui.label(RichText::new("Pressure–sinkage").italics());
+            changed |= table(ui, "soil_sinkage", &mut inputs.raw, fields::SOIL_SINKAGE);
+            ui.label(RichText::new("Shear (longitudinal L, lateral T)").italics());
+            changed |= table(ui, "soil_shear", &mut inputs.raw, fields::SOIL_SHEAR);
+            ui.label(RichText::new("Slip sinkage").italics());
+            changed |= table(ui, "soil_slip", &mut inputs.raw, fields::SOIL_SLIP_SINKAGE);
+            ui.label(RichText::new("Bulldozing").italics());
+            changed |= table(ui, "soil_bull", &mut inputs.raw, fields::SOIL_BULLDOZING);
+        });
+        egui::CollapsingHeader::new("Vehicle").default_open(false).show(ui, |ui| {
+            changed |= table(ui, "vehicle", &mut inputs.raw, fields::VEHICLE);
+            changed |= rollers_ui(ui, &mut inputs.raw);
+        });
+        egui::CollapsingHeader::new("Numerics").default_open(false).show(ui, |ui| {
+            let sections = &mut inputs.raw.operation.sections;
+            changed |= ui
+                .add(
+                    Slider::new(sections, MIN_SECTIONS..=1000.min(MAX_SECTIONS))
+                        .text("Sections n")
+                        .logarithmic(true),
+                )
+                .on_hover_text("n, sections per track of the pressure march (MODEL.md §6). More is finer and slower.")
+                .changed();
+        });
+    });
+    (changed, request)
+}
+
+/// Road roller positions: one number each, add and remove.
+fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) -> bool {
+    let mut changed = false;
+    let half_d = raw.vehicle.contact_length_cm / 2.0;
+    ui.label("Road rollers X_j (cm from mid-contact, forward +, front to rear)")
+        .on_hover_text("X_1 > … > X_m, strictly inside (−D/2, D/2). MODEL.md §2, G4");
+    let mut remove = None;
+    for (j, x) in raw.vehicle.road_roller_x_cm.iter_mut().enumerate() {
+        ui.horizontal(|ui| {
+            let label = ui.label(format!("X{}", j + 1));
+            changed |= ui
+                .add(
+                    egui::DragValue::new(x)
+                        .range(-half_d..=half_d)
+                        .speed(0.1)
+                        .suffix(" cm"),
+                )
+                .labelled_by(label.id)
+                .changed();
+            if ui
+                .small_button("✖")
+                .on_hover_text("Remove this roller")
+                .clicked()
+            {
+                remove = Some(j);
+            }
+        });
+    }
+    if let Some(j) = remove {
+        raw.vehicle.road_roller_x_cm.remove(j);
+        changed = true;
+    }
+    if ui
+        .button("Add roller")
+        .on_hover_text("Add a roller behind the last one")
+        .clicked()
+    {
+        let xs = &mut raw.vehicle.road_roller_x_cm;
+        let last = xs.last().copied().unwrap_or(half_d);
+        xs.push(0.5 * (last - half_d));
+        changed = true;
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steering_ratio_lists_parse_or_say_why() {
+        let cases: &[(&str, Result<Vec<f64>, &str>)] = &[
+            ("1.6, 2.2, 3.2", Ok(vec![1.6, 2.2, 3.2])),
+            ("1.6 2.2", Ok(vec![1.6, 2.2])),
+            ("", Ok(vec![])),
+            ("1.6, x", Err("'x' is not a number")),
+            ("0.5", Err("K = 0.5 is out of range: must be in [1, 5]")),
+            ("1,2,3,4,5,1.5,2.5", Err("at most 6 steering ratios")),
+        ];
+        for (text, want) in cases {
+            let got = parse_ks(text);
+            match want {
+                Ok(v) => assert_eq!(got.as_ref(), Ok(v), "{text}"),
+                Err(e) => assert_eq!(got.unwrap_err(), *e, "{text}"),
+            }
+        }
+    }
+}

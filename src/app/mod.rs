@@ -1,0 +1,760 @@
+//! The interactive app (feature `gui`): eframe + egui + egui_plot.
+//!
+//! [`TrackturnApp`] holds the state; each frame it
+//! 1. takes file-dialog and screenshot results,
+//! 2. draws the inputs panel, which edits the raw preset ([`inputs`]),
+//! 3. validates the raw preset and, if the parameters changed, re-solves the
+//!    operating point in the same frame ([`compute::solve_operating_point`],
+//!    warm started) and asks the curve set for the curves of the new inputs,
+//! 4. advances the curves that are still being traced within a time budget
+//!    ([`compute::CurveSet::work`]) and asks for another frame if any is left,
+//! 5. draws the numbers panel and the plots from that state ([`plots`]).
+//!
+//! Nothing is recomputed when nothing changed. The same code runs natively
+//! and in the browser: no threads or blocking calls in the UI path (file
+//! dialogs are futures, [`files`]), and the per-frame budget uses
+//! `web_time::Instant`.
+
+pub mod compute;
+pub mod fields;
+pub mod files;
+pub mod inputs;
+pub mod numbers;
+pub mod plots;
+
+use crate::params::{Mode, Params};
+use crate::preset::{self, Preset, RawPreset};
+use crate::solution::OperatingPoint;
+use compute::{CurveSet, OperatingState, Pin};
+use egui::{Color32, RichText, Vec2};
+use files::{FileEvent, Files};
+use inputs::{Inputs, PanelState, Request};
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use web_time::Instant;
+
+/// Time per frame the curve tracers may use, ms (a 60 Hz frame is 16.7 ms;
+/// the operating-point solve and the drawing need the rest).
+pub const CURVE_BUDGET_MS: f64 = 8.0;
+/// Most pins kept at once.
+pub const MAX_PINS: usize = 4;
+
+/// The central area's views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tab {
+    /// The main curves, the side view and the top view at once (projector).
+    Overview,
+    /// All of the paper's figures against outer slip.
+    Curves,
+    /// Side views, contact pressure and shear stresses along the tracks.
+    Tracks,
+    /// The top view, large.
+    TopView,
+}
+
+/// View settings (persisted).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct View {
+    pub tab: Tab,
+    /// Vertical exaggeration of the side views (1 = to scale).
+    pub exaggeration: f64,
+    pub show_numbers: bool,
+}
+
+impl Default for View {
+    fn default() -> Self {
+        View {
+            tab: Tab::Overview,
+            exaggeration: 1.0,
+            show_numbers: true,
+        }
+    }
+}
+
+/// What is saved between sessions (eframe persistence).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Persisted {
+    pub inputs: Inputs,
+    pub view: View,
+}
+
+/// A message for the user (file results, load errors).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    pub text: String,
+    pub error: bool,
+}
+
+/// Frame and compute timings, shown in the numbers panel.
+#[derive(Debug, Default)]
+pub struct Perf {
+    /// Our work per frame (inputs, solve, curves, layout), ms, last 120 frames.
+    pub frame_ms: VecDeque<f64>,
+    pub curve_points_last_frame: usize,
+    /// When the current curve computation started.
+    curves_started: Option<Instant>,
+    /// How long the last complete curve set took to appear, ms.
+    pub last_curve_set_ms: Option<f64>,
+}
+
+impl Perf {
+    fn record(&mut self, ms: f64) {
+        if self.frame_ms.len() == 120 {
+            self.frame_ms.pop_front();
+        }
+        self.frame_ms.push_back(ms);
+    }
+    fn mean_max(&self) -> (f64, f64) {
+        let n = self.frame_ms.len().max(1) as f64;
+        let sum: f64 = self.frame_ms.iter().sum();
+        let max = self.frame_ms.iter().copied().fold(0.0, f64::max);
+        (sum / n, max)
+    }
+}
+
+/// The app.
+pub struct TrackturnApp {
+    pub inputs: Inputs,
+    panel: PanelState,
+    /// The raw preset last validated, and the outcome.
+    validated: Option<(RawPreset, Result<Params, String>)>,
+    /// The result for the current inputs (or, if they are invalid, for the
+    /// last valid ones; the inputs panel says so).
+    op: Option<OperatingState>,
+    /// Last converged point (warm start of the next solve).
+    warm: Option<OperatingPoint>,
+    curves: CurveSet,
+    curves_for: Option<(Params, Vec<f64>)>,
+    pins: Vec<Pin>,
+    pin_counter: usize,
+    files: Files,
+    shots: (
+        Sender<Arc<egui::ColorImage>>,
+        Receiver<Arc<egui::ColorImage>>,
+    ),
+    pub message: Option<Message>,
+    pub view: View,
+    pub perf: Perf,
+    /// The inputs came from the last session.
+    restored: bool,
+}
+
+fn default_inputs() -> Inputs {
+    let raw = preset::load_builtin(preset::DEFAULT_PRESET)
+        .expect("the default preset is valid")
+        .to_raw();
+    Inputs {
+        reference: raw.clone(),
+        raw,
+        source: preset::DEFAULT_PRESET.to_string(),
+        curve_ks: inputs::DEFAULT_CURVE_KS.to_vec(),
+    }
+}
+
+fn validate(raw: &RawPreset) -> Result<Params, String> {
+    Preset::try_from(raw.clone())
+        .map(|p| p.params)
+        .map_err(|e| e.to_string())
+}
+
+impl Default for TrackturnApp {
+    fn default() -> Self {
+        Self::with_inputs(default_inputs(), View::default())
+    }
+}
+
+impl TrackturnApp {
+    /// The app with the last session's state from `storage`, if any and
+    /// still valid, else the default preset.
+    pub fn new(storage: Option<&dyn eframe::Storage>) -> Self {
+        let persisted: Option<Persisted> =
+            storage.and_then(|s| eframe::get_value(s, eframe::APP_KEY));
+        match persisted {
+            Some(p) if validate(&p.inputs.raw).is_ok() => {
+                let mut app = Self::with_inputs(p.inputs, p.view);
+                app.restored = true;
+                app
+            }
+            Some(_) => TrackturnApp {
+                message: Some(Message {
+                    text: "The last session's inputs are no longer valid; the default preset is loaded."
+                        .into(),
+                    error: true,
+                }),
+                ..Self::default()
+            },
+            None => Self::default(),
+        }
+    }
+
+    fn with_inputs(inputs: Inputs, view: View) -> Self {
+        let mut app = TrackturnApp {
+            inputs,
+            panel: PanelState::default(),
+            validated: None,
+            op: None,
+            warm: None,
+            curves: CurveSet::new(),
+            curves_for: None,
+            pins: vec![],
+            pin_counter: 0,
+            files: Files::default(),
+            shots: channel(),
+            message: None,
+            view,
+            perf: Perf::default(),
+            restored: false,
+        };
+        app.refresh();
+        app
+    }
+
+    /// What is saved between sessions.
+    pub fn persisted(&self) -> Persisted {
+        Persisted {
+            inputs: self.inputs.clone(),
+            view: self.view.clone(),
+        }
+    }
+
+    /// The result shown now.
+    pub fn operating_state(&self) -> Option<&OperatingState> {
+        self.op.as_ref()
+    }
+
+    /// The validation error of the current inputs, if any.
+    pub fn input_error(&self) -> Option<&str> {
+        match &self.validated {
+            Some((_, Err(e))) => Some(e),
+            _ => None,
+        }
+    }
+
+    pub fn pins(&self) -> &[Pin] {
+        &self.pins
+    }
+
+    /// Curves wanted now and how many are still being computed.
+    pub fn curve_progress(&self) -> (usize, usize) {
+        (self.curves.curves().len(), self.curves.pending())
+    }
+
+    /// Validate the inputs; re-solve and re-request curves only if the
+    /// parameters (or the curve set) changed.
+    fn refresh(&mut self) {
+        let raw_changed = self
+            .validated
+            .as_ref()
+            .is_none_or(|(r, _)| r != &self.inputs.raw);
+        if raw_changed {
+            let outcome = validate(&self.inputs.raw);
+            self.validated = Some((self.inputs.raw.clone(), outcome));
+        }
+        let Some((_, Ok(params))) = &self.validated else {
+            return;
+        };
+        let params = params.clone();
+        if self.op.as_ref().is_none_or(|o| o.params != params) {
+            let t = Instant::now();
+            let solution = compute::solve_operating_point(&params, self.warm.as_ref());
+            let solve_ms = t.elapsed().as_secs_f64() * 1e3;
+            if let Some(pt) = solution.point.as_ref().filter(|_| solution.converged()) {
+                self.warm = Some(pt.clone());
+            }
+            self.op = Some(OperatingState {
+                params: params.clone(),
+                solution,
+                solve_ms,
+            });
+        }
+        let want = (params, self.inputs.curve_ks.clone());
+        if self.curves_for.as_ref() != Some(&want) {
+            self.curves
+                .request(&want.0, want.0.operation.steering_ratio, &want.1);
+            if self.curves.pending() > 0 && self.perf.curves_started.is_none() {
+                self.perf.curves_started = Some(Instant::now());
+            }
+            self.curves_for = Some(want);
+        }
+    }
+
+    /// Advance the curves within the frame budget.
+    fn work_curves(&mut self) {
+        let start = Instant::now();
+        let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > CURVE_BUDGET_MS;
+        self.perf.curve_points_last_frame = self.curves.work(&mut out_of_time);
+        if self.curves.pending() == 0
+            && let Some(t) = self.perf.curves_started.take()
+        {
+            self.perf.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+
+    /// Load a built-in preset (replaces every input).
+    pub fn load_builtin(&mut self, id: &str) {
+        match preset::load_builtin(id) {
+            Ok(p) => {
+                self.set_preset(p.to_raw(), id.to_string());
+                self.message = None;
+            }
+            Err(e) => self.error(format!("Could not load preset {id}: {e}")),
+        }
+    }
+
+    fn set_preset(&mut self, raw: RawPreset, source: String) {
+        self.inputs.reference = raw.clone();
+        self.inputs.raw = raw;
+        self.inputs.source = source;
+        self.warm = None;
+        self.restored = false;
+    }
+
+    /// Open a preset from RON text (what a file dialog returns). An invalid
+    /// preset shows its error and leaves every input as it was.
+    pub fn open_preset_text(&mut self, name: &str, text: &str) {
+        match preset::parse_preset(text) {
+            Ok(p) => {
+                self.set_preset(p.to_raw(), name.to_string());
+                self.message = Some(Message {
+                    text: format!("Opened {name}: {}", p.name),
+                    error: false,
+                });
+            }
+            Err(e) => self.error(format!(
+                "Could not open {name}: {e}. The inputs are unchanged."
+            )),
+        }
+    }
+
+    fn error(&mut self, text: String) {
+        self.message = Some(Message { text, error: true });
+    }
+
+    /// Pin the current result (operating point, profiles and curves).
+    pub fn pin(&mut self) {
+        let Some(op) = self.op.as_ref().filter(|o| o.solution.converged()) else {
+            self.error("Nothing to pin: the operating point has not converged.".into());
+            return;
+        };
+        if self.input_error().is_some() {
+            self.error("Nothing to pin: the inputs are invalid.".into());
+            return;
+        }
+        self.pin_counter += 1;
+        let pt = op.solution.point.as_ref().expect("converged");
+        let label = format!(
+            "pin {}: K {}, i_o {:.3}",
+            self.pin_counter,
+            plots::fmt_k(op.params.operation.steering_ratio),
+            pt.outer_slip
+        );
+        let pin = Pin {
+            label,
+            params: op.params.clone(),
+            solution: op.solution.clone(),
+            curves: self.curves.curves().into_iter().cloned().collect(),
+        };
+        if self.pins.len() == MAX_PINS {
+            self.pins.remove(0);
+        }
+        self.pins.push(pin);
+    }
+
+    pub fn clear_pins(&mut self) {
+        self.pins.clear();
+    }
+
+    fn handle(&mut self, request: Request) {
+        match request {
+            Request::LoadBuiltin(id) => self.load_builtin(id),
+            Request::Reset => {
+                self.inputs.raw = self.inputs.reference.clone();
+            }
+            Request::SwitchMode(to_slip) => {
+                let pt = self
+                    .op
+                    .as_ref()
+                    .and_then(|o| o.solution.point.as_ref().filter(|_| o.solution.converged()));
+                let op = &mut self.inputs.raw.operation;
+                op.mode = if to_slip {
+                    Mode::OuterSlip(pt.map_or(0.2, |p| (p.outer_slip * 1e4).round() / 1e4))
+                } else {
+                    Mode::DrawbarPull(pt.map_or(0.0, |p| (p.drawbar_pull_n * 10.0).round() / 10.0))
+                };
+            }
+        }
+    }
+
+    fn poll_io(&mut self, ctx: &egui::Context) {
+        for event in self.files.poll() {
+            match event {
+                FileEvent::Opened { name, text } => self.open_preset_text(&name, &text),
+                FileEvent::Saved { name } => {
+                    self.message = Some(Message {
+                        text: format!("Saved {name}"),
+                        error: false,
+                    })
+                }
+                FileEvent::Failed(e) => self.error(e),
+                FileEvent::Cancelled => {}
+            }
+        }
+        let shots: Vec<_> = self.shots.1.try_iter().collect();
+        for image in shots {
+            match files::png_bytes(&image) {
+                Ok(bytes) => self
+                    .files
+                    .save("trackturn.png", ("PNG image", "png"), bytes),
+                Err(e) => self.error(e),
+            }
+        }
+        if self.files.open_dialogs > 0 {
+            // Poll again soon for the dialog's answer.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
+    }
+
+    fn save_preset(&mut self) {
+        match Preset::try_from(self.inputs.raw.clone()) {
+            Ok(p) => {
+                let name = format!("{}.ron", self.inputs.source.trim_end_matches(".ron"));
+                self.files.save(
+                    &name,
+                    ("trackturn preset (RON)", "ron"),
+                    preset::to_ron_string(&p).into_bytes(),
+                );
+            }
+            Err(e) => self.error(format!("Cannot save invalid inputs: {e}")),
+        }
+    }
+
+    fn menu_ui(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("Open preset…").clicked() {
+                    self.files.open_preset();
+                    ui.close();
+                }
+                if ui.button("Save preset…").clicked() {
+                    self.save_preset();
+                    ui.close();
+                }
+                ui.separator();
+                if ui.button("Export curves (CSV)…").clicked() {
+                    let csv = files::curves_csv(&self.curves.curves());
+                    self.files.save("trackturn_curves.csv", ("CSV table", "csv"), csv.into_bytes());
+                    ui.close();
+                }
+                let profiles = self.op.as_ref().filter(|o| o.solution.converged());
+                if ui
+                    .add_enabled(profiles.is_some(), egui::Button::new("Export profiles (CSV)…"))
+                    .clicked()
+                {
+                    if let Some(o) = profiles {
+                        let csv = files::profiles_csv(&o.solution);
+                        self.files.save("trackturn_profiles.csv", ("CSV table", "csv"), csv.into_bytes());
+                    }
+                    ui.close();
+                }
+                if ui.button("Save screenshot (PNG)…").clicked() {
+                    let tx = self.shots.0.clone();
+                    let ctx = ui.ctx().clone();
+                    ui.ctx().request_screenshot(move |image| {
+                        let _ = tx.send(image);
+                        ctx.request_repaint();
+                    });
+                    ui.close();
+                }
+            });
+            ui.menu_button("Presets", |ui| {
+                for id in preset::builtin_ids() {
+                    if ui.button(id).clicked() {
+                        self.load_builtin(id);
+                        ui.close();
+                    }
+                }
+            });
+            ui.menu_button("View", |ui| {
+                ui.checkbox(&mut self.view.show_numbers, "Numbers panel");
+                ui.horizontal(|ui| {
+                    ui.label("Side view vertical scale ×");
+                    ui.add(egui::DragValue::new(&mut self.view.exaggeration).range(1.0..=20.0).speed(0.1));
+                });
+                ui.separator();
+                egui::widgets::global_theme_preference_buttons(ui);
+            });
+            ui.separator();
+            ui.label(RichText::new("trackturn").strong())
+                .on_hover_text("Steady turning of a rigid-suspension tracked vehicle on soft soil (Thai & Muro 1999; MODEL.md)");
+        });
+    }
+
+    /// One line: solver status, the turning radius, curve progress.
+    fn status_ui(&self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            match &self.op {
+                None => {
+                    ui.label("not solved");
+                }
+                Some(op) => {
+                    let sol = &op.solution;
+                    let color = if sol.converged() {
+                        Color32::from_rgb(40, 150, 60)
+                    } else {
+                        ui.visuals().error_fg_color
+                    };
+                    ui.colored_label(color, numbers::status_text(sol));
+                    if let Some(pt) = sol.point.as_ref().filter(|_| sol.converged()) {
+                        ui.separator();
+                        ui.label(
+                            RichText::new(format!(
+                                "Turning radius R = {}",
+                                plots::fmt_radius(pt.turning_radius_cm)
+                            ))
+                            .strong(),
+                        );
+                        ui.label(format!(
+                            "i_o = {:.3}, i_i = {:.3}, T4 = {:.1} N",
+                            pt.outer_slip, pt.inner_slip, pt.drawbar_pull_n
+                        ));
+                    }
+                }
+            }
+            ui.separator();
+            let (n, pending) = self.curve_progress();
+            if pending > 0 {
+                ui.spinner();
+                ui.label(format!("curves: {} of {n} done, computing…", n - pending));
+            } else {
+                ui.label(format!("curves: {n} of {n} done"));
+            }
+        });
+        if let Some(m) = &self.message {
+            let color = if m.error {
+                ui.visuals().error_fg_color
+            } else {
+                ui.visuals().text_color()
+            };
+            ui.colored_label(color, &m.text);
+        }
+    }
+
+    fn toolbar_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (tab, name) in [
+                (Tab::Overview, "Overview"),
+                (Tab::Curves, "Curves vs slip"),
+                (Tab::Tracks, "Tracks: sinkage, pressure, shear"),
+                (Tab::TopView, "Top view"),
+            ] {
+                ui.selectable_value(&mut self.view.tab, tab, name);
+            }
+            ui.separator();
+            if ui
+                .button("Pin")
+                .on_hover_text("Keep the current result as a reference, drawn dashed")
+                .clicked()
+            {
+                self.pin();
+            }
+            if ui
+                .add_enabled(!self.pins.is_empty(), egui::Button::new("Clear pins"))
+                .clicked()
+            {
+                self.clear_pins();
+            }
+            if !self.pins.is_empty() {
+                ui.label(format!("{} pinned", self.pins.len()));
+            }
+        });
+    }
+
+    fn plots_ui(&self, ui: &mut egui::Ui) {
+        let Some(op) = &self.op else { return };
+        let curves = self.curves.curves();
+        let point = op
+            .solution
+            .point
+            .as_ref()
+            .filter(|_| op.solution.converged());
+        let data = PlotData {
+            curves: &curves,
+            current_k: op.params.operation.steering_ratio,
+            point,
+            params: &op.params,
+            pins: &self.pins,
+            exaggeration: self.view.exaggeration,
+        };
+        let avail = ui.available_size();
+        let gap = ui.spacing().item_spacing;
+        let cell = |cols: f32, rows: f32| {
+            Vec2::new(
+                ((avail.x - gap.x * (cols - 1.0)) / cols).max(120.0),
+                ((avail.y - gap.y * (rows - 1.0)) / rows).max(100.0),
+            )
+        };
+        use plots::*;
+        match self.view.tab {
+            Tab::Overview => {
+                let c = cell(3.0, 2.0);
+                ui.horizontal(|ui| {
+                    curve_plot(ui, &DRAWBAR_PULL, None, &data, c);
+                    curve_plot(ui, &RADIUS, None, &data, c);
+                    curve_plot(ui, &MOMENT, None, &data, c);
+                });
+                ui.horizontal(|ui| {
+                    curve_plot(ui, &INNER_SLIP, None, &data, c);
+                    ui.vertical(|ui| {
+                        let half = Vec2::new(c.x, (c.y - gap.y) / 2.0);
+                        side_view(ui, true, &data, half);
+                        side_view(ui, false, &data, half);
+                    });
+                    top_view(ui, &data, c);
+                });
+            }
+            Tab::Curves => {
+                let c = cell(3.0, 2.0);
+                ui.horizontal(|ui| {
+                    curve_plot(ui, &DRAWBAR_PULL, None, &data, c);
+                    curve_plot(ui, &INNER_SLIP, None, &data, c);
+                    curve_plot(ui, &RADIUS, None, &data, c);
+                });
+                ui.horizontal(|ui| {
+                    curve_plot(ui, &MOMENT, None, &data, c);
+                    curve_plot(ui, &SINK_OUTER_FRONT, Some(&SINK_OUTER_REAR), &data, c);
+                    curve_plot(ui, &SINK_INNER_FRONT, Some(&SINK_INNER_REAR), &data, c);
+                });
+                ui.label("Sinkage plots: line = front idler, dots = rear sprocket.");
+            }
+            Tab::Tracks => {
+                let top = cell(2.0, 2.0);
+                ui.horizontal(|ui| {
+                    side_view(ui, true, &data, top);
+                    side_view(ui, false, &data, top);
+                });
+                let c = cell(3.0, 2.0);
+                ui.horizontal(|ui| {
+                    profile_plot(ui, ProfileKind::Pressure, &data, c);
+                    profile_plot(ui, ProfileKind::ShearX, &data, c);
+                    profile_plot(ui, ProfileKind::ShearY, &data, c);
+                });
+            }
+            Tab::TopView => {
+                let c = cell(3.0, 1.0);
+                ui.horizontal(|ui| {
+                    top_view(ui, &data, Vec2::new(2.0 * c.x + gap.x, c.y));
+                    ui.vertical(|ui| {
+                        let half = Vec2::new(c.x, (c.y - gap.y) / 2.0);
+                        curve_plot(ui, &RADIUS, None, &data, half);
+                        curve_plot(ui, &MOMENT, None, &data, half);
+                    });
+                });
+            }
+        }
+    }
+
+    fn perf_ui(&self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Performance")
+            .default_open(false)
+            .show(ui, |ui| {
+                let (mean, max) = self.perf.mean_max();
+                ui.label(format!(
+                    "frame work: mean {mean:.1} ms, max {max:.1} ms (last {} frames)",
+                    self.perf.frame_ms.len()
+                ));
+                ui.label(format!(
+                    "curve points last frame: {}",
+                    self.perf.curve_points_last_frame
+                ));
+                if let Some(ms) = self.perf.last_curve_set_ms {
+                    ui.label(format!("last full curve set: {:.0} ms", ms));
+                }
+            });
+    }
+
+    /// The whole UI inside `ui` (what [`eframe::App::ui`] calls; tests
+    /// drive it on a bare context).
+    pub fn ui_root(&mut self, ui: &mut egui::Ui) {
+        let t0 = Instant::now();
+        let ctx = ui.ctx().clone();
+        self.poll_io(&ctx);
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::left("inputs")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                if self.restored {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.label(RichText::new("Restored from your last session.").italics());
+                        if ui.small_button("Load the default preset").clicked() {
+                            self.load_builtin(preset::DEFAULT_PRESET);
+                        }
+                    });
+                }
+                let error = self.input_error().map(str::to_string);
+                let (_, request) =
+                    inputs::inputs_ui(ui, &mut self.inputs, &mut self.panel, error.as_deref());
+                if let Some(r) = request {
+                    self.handle(r);
+                }
+            });
+        // Same frame: solve what the panel changed, then advance the curves.
+        self.refresh();
+        self.work_curves();
+        if self.view.show_numbers {
+            egui::Panel::right("numbers")
+                .resizable(true)
+                .default_size(270.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        numbers::numbers_ui(ui, self.op.as_ref());
+                        self.perf_ui(ui);
+                    });
+                });
+        }
+        egui::CentralPanel::default().show(ui, |ui| {
+            self.status_ui(ui);
+            self.toolbar_ui(ui);
+            ui.separator();
+            self.plots_ui(ui);
+        });
+        if self.curves.pending() > 0 {
+            ctx.request_repaint();
+        }
+        self.perf.record(t0.elapsed().as_secs_f64() * 1e3);
+    }
+}
+
+impl eframe::App for TrackturnApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.ui_root(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+
+    /// Window state is egui's; parameters are ours ([`Persisted`]).
+    fn persist_egui_memory(&self) -> bool {
+        true
+    }
+}
+
+/// Open the native window.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_native() -> eframe::Result {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("trackturn: steady turning of a tracked vehicle on soft soil")
+            .with_inner_size([1280.0, 720.0])
+            .with_min_inner_size([800.0, 500.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "trackturn",
+        options,
+        Box::new(|cc| Ok(Box::new(TrackturnApp::new(cc.storage)))),
+    )
+}

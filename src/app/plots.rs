@@ -1,0 +1,781 @@
+//! The plots (egui_plot): the paper's curves against outer slip, the side
+//! view of the sunk tracks, the contact pressure and shear stresses along
+//! the tracks, and the top view with the turning centre.
+//!
+//! Each function draws from data it is given (curves, the operating point,
+//! pins) and keeps no state of its own; plot zoom/pan lives in egui memory.
+
+use super::compute::{Curve, Pin};
+use crate::params::Params;
+use crate::solution::{OperatingPoint, Profile};
+use egui::{Color32, RichText, Vec2};
+use egui_plot::{
+    Arrows, Corner, FilledArea, HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, Points,
+    Polygon, Text, VLine,
+};
+
+/// Colours of the steering-ratio set (tab10, colour-blind friendly order).
+const PALETTE: [Color32; 6] = [
+    Color32::from_rgb(31, 119, 180),
+    Color32::from_rgb(255, 127, 14),
+    Color32::from_rgb(44, 160, 44),
+    Color32::from_rgb(148, 103, 189),
+    Color32::from_rgb(140, 86, 75),
+    Color32::from_rgb(227, 119, 194),
+];
+/// The current K and the operating point.
+pub const CURRENT: Color32 = Color32::from_rgb(214, 39, 40);
+/// Outer and inner track in the track views.
+pub const OUTER: Color32 = Color32::from_rgb(31, 119, 180);
+pub const INNER: Color32 = Color32::from_rgb(255, 127, 14);
+const PIN_COLORS: [Color32; 4] = [
+    Color32::from_rgb(23, 190, 207),
+    Color32::from_rgb(188, 189, 34),
+    Color32::from_rgb(127, 127, 127),
+    Color32::from_rgb(140, 86, 75),
+];
+const SOIL: Color32 = Color32::from_rgb(150, 110, 60);
+
+pub fn pin_color(i: usize) -> Color32 {
+    PIN_COLORS[i % PIN_COLORS.len()]
+}
+
+/// A curve quantity: title, axis label with unit, and how to read it.
+pub struct Quantity {
+    pub id: &'static str,
+    pub title: &'static str,
+    pub axis: &'static str,
+    pub get: fn(&OperatingPoint) -> f64,
+    /// Where the legend covers the least of the curves.
+    pub legend: Corner,
+}
+
+pub const DRAWBAR_PULL: Quantity = Quantity {
+    id: "t4",
+    title: "Drawbar pull T4",
+    axis: "T4 (N)",
+    get: |p| p.drawbar_pull_n,
+    legend: Corner::RightBottom,
+};
+pub const INNER_SLIP: Quantity = Quantity {
+    id: "ii",
+    title: "Inner-track slip i_i",
+    axis: "i_i (–)",
+    get: |p| p.inner_slip,
+    legend: Corner::LeftTop,
+};
+pub const RADIUS: Quantity = Quantity {
+    id: "r",
+    title: "Turning radius R",
+    axis: "R (cm)",
+    get: |p| p.turning_radius_cm,
+    legend: Corner::LeftTop,
+};
+pub const MOMENT: Quantity = Quantity {
+    id: "m",
+    title: "Moment of turning resistance M",
+    axis: "M (N·cm)",
+    get: |p| p.turning_moment_ncm,
+    legend: Corner::RightTop,
+};
+pub const SINK_OUTER_FRONT: Quantity = Quantity {
+    id: "sof",
+    title: "Sinkage, outer track",
+    axis: "sinkage (cm)",
+    get: |p| p.outer.sinkage_front_cm,
+    legend: Corner::LeftTop,
+};
+pub const SINK_OUTER_REAR: Quantity = Quantity {
+    id: "sor",
+    title: "Sinkage, outer track",
+    axis: "sinkage (cm)",
+    get: |p| p.outer.sinkage_rear_cm,
+    legend: Corner::LeftTop,
+};
+pub const SINK_INNER_FRONT: Quantity = Quantity {
+    id: "sif",
+    title: "Sinkage, inner track",
+    axis: "sinkage (cm)",
+    get: |p| p.inner.sinkage_front_cm,
+    legend: Corner::LeftTop,
+};
+pub const SINK_INNER_REAR: Quantity = Quantity {
+    id: "sir",
+    title: "Sinkage, inner track",
+    axis: "sinkage (cm)",
+    get: |p| p.inner.sinkage_rear_cm,
+    legend: Corner::LeftTop,
+};
+
+/// What every plot needs to know about the current state.
+pub struct PlotData<'a> {
+    pub curves: &'a [&'a Curve],
+    pub current_k: f64,
+    /// The converged operating point, if any (never a stale one).
+    pub point: Option<&'a OperatingPoint>,
+    pub params: &'a Params,
+    pub pins: &'a [Pin],
+    /// Vertical exaggeration of the side view (1 = to scale).
+    pub exaggeration: f64,
+}
+
+fn curve_color(data: &PlotData, index: usize, k: f64) -> Color32 {
+    if (k - data.current_k).abs() < 1e-9 {
+        CURRENT
+    } else {
+        PALETTE[index % PALETTE.len()]
+    }
+}
+
+fn curve_name(data: &PlotData, c: &Curve) -> String {
+    let mut name = format!("K = {}", fmt_k(c.steering_ratio));
+    if (c.steering_ratio - data.current_k).abs() < 1e-9 {
+        name.push_str(" (current)");
+    }
+    if !c.done {
+        name.push_str(" … computing");
+    }
+    name
+}
+
+/// K with up to 3 decimals, no trailing zeros.
+pub fn fmt_k(k: f64) -> String {
+    let s = format!("{k:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+fn title(ui: &mut egui::Ui, text: &str) {
+    ui.label(RichText::new(text).strong());
+}
+
+fn hover(
+    x_name: &'static str,
+    y_name: &'static str,
+) -> impl Fn(&HoverPosition<'_>) -> Option<String> {
+    move |h| match h {
+        HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => Some(format!(
+            "{plot_name}\n{x_name} = {:.3}\n{y_name} = {:.4}",
+            position.x, position.y
+        )),
+        HoverPosition::Elsewhere { position } => Some(format!(
+            "{x_name} = {:.3}\n{y_name} = {:.4}",
+            position.x, position.y
+        )),
+    }
+}
+
+fn base_plot<'a>(id: &str, size: Vec2, x_axis: &'static str, y_axis: &'static str) -> Plot<'a> {
+    Plot::new(id)
+        .width(size.x)
+        .height(size.y)
+        .x_axis_label(x_axis)
+        .y_axis_label(y_axis)
+        .label_formatter(hover(x_axis_short(x_axis), y_axis_short(y_axis)))
+}
+
+fn legend(corner: Corner) -> Legend {
+    Legend::default().position(corner).background_alpha(0.75)
+}
+
+fn x_axis_short(axis: &'static str) -> &'static str {
+    axis.split(' ').next().unwrap_or(axis)
+}
+fn y_axis_short(axis: &'static str) -> &'static str {
+    axis.split(' ').next().unwrap_or(axis)
+}
+
+/// One of the paper's figures against outer slip: every curve of the set
+/// (in traced order, broken at gaps), pinned curves dashed, the operating
+/// point marked. `second` adds a second quantity per curve drawn with
+/// markers (the sprocket sinkage beside the idler's).
+pub fn curve_plot(
+    ui: &mut egui::Ui,
+    q: &Quantity,
+    second: Option<&Quantity>,
+    data: &PlotData,
+    size: Vec2,
+) {
+    ui.vertical(|ui| {
+        title(ui, q.title);
+        let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
+        base_plot(q.id, size, "i_o (outer slip)", q.axis)
+            .legend(legend(q.legend))
+            .include_x(0.0)
+            .include_x(0.9)
+            .show(ui, |plot| {
+                for (pi, pin) in data.pins.iter().enumerate() {
+                    let color = pin_color(pi);
+                    for c in &pin.curves {
+                        let name = format!("{} · K = {}", pin.label, fmt_k(c.steering_ratio));
+                        for (_, seg) in c.segments(q.get) {
+                            plot.line(
+                                Line::new(name.clone(), seg)
+                                    .color(color)
+                                    .style(LineStyle::dashed_loose())
+                                    .width(1.5),
+                            );
+                        }
+                        if let Some(s) = second {
+                            for (_, seg) in c.segments(s.get) {
+                                plot.line(
+                                    Line::new(name.clone(), seg)
+                                        .color(color)
+                                        .style(LineStyle::dotted_loose())
+                                        .width(1.5),
+                                );
+                            }
+                        }
+                    }
+                    if let Some(pt) = pin.solution.point.as_ref() {
+                        plot.points(
+                            Points::new(pin.label.clone(), vec![[pt.outer_slip, (q.get)(pt)]])
+                                .shape(MarkerShape::Diamond)
+                                .filled(false)
+                                .radius(6.0)
+                                .color(color),
+                        );
+                    }
+                }
+                for (i, c) in data.curves.iter().enumerate() {
+                    let color = curve_color(data, i, c.steering_ratio);
+                    let name = curve_name(data, c);
+                    let width = if color == CURRENT { 2.5 } else { 1.8 };
+                    let flagged_name =
+                        format!("K = {} flagged (§10 check)", fmt_k(c.steering_ratio));
+                    for (sane, seg) in c.segments(q.get) {
+                        if sane {
+                            plot.line(Line::new(name.clone(), seg).color(color).width(width));
+                        } else {
+                            plot.line(
+                                Line::new(flagged_name.clone(), seg)
+                                    .color(color.gamma_multiply(0.35))
+                                    .width(1.0),
+                            );
+                        }
+                    }
+                    if let Some(s) = second {
+                        for (_, seg) in c.segments(s.get) {
+                            plot.points(
+                                Points::new(name.clone(), seg.clone())
+                                    .shape(MarkerShape::Circle)
+                                    .radius(2.0)
+                                    .color(color),
+                            );
+                            plot.line(
+                                Line::new(name.clone(), seg)
+                                    .color(color)
+                                    .width(1.0)
+                                    .style(LineStyle::dotted_dense()),
+                            );
+                        }
+                    }
+                }
+                if let Some(pt) = data.point {
+                    plot.points(
+                        Points::new("operating point", vec![[pt.outer_slip, (q.get)(pt)]])
+                            .shape(MarkerShape::Diamond)
+                            .radius(7.0)
+                            .color(CURRENT),
+                    );
+                    if let Some(s) = second {
+                        plot.points(
+                            Points::new("operating point", vec![[pt.outer_slip, (s.get)(pt)]])
+                                .shape(MarkerShape::Circle)
+                                .radius(6.0)
+                                .color(CURRENT),
+                        );
+                    }
+                }
+            });
+    });
+}
+
+/// Track geometry needed by the side view.
+struct SideGeometry {
+    half_d: f64,
+    rollers: Vec<f64>,
+    r_idler: f64,
+    r_sprocket: f64,
+    r_roller: f64,
+}
+
+impl SideGeometry {
+    fn of(p: &Params) -> SideGeometry {
+        let v = &p.vehicle;
+        SideGeometry {
+            half_d: v.contact_length_cm / 2.0,
+            rollers: v.road_roller_x_cm.clone(),
+            r_idler: v.idler_radius_cm,
+            r_sprocket: v.sprocket_radius_cm,
+            r_roller: v.road_roller_radius_cm,
+        }
+    }
+}
+
+/// Sinkage of `profile` at `x` (linear between nodes).
+fn sinkage_at(profile: &Profile, x: f64) -> f64 {
+    let xs = &profile.x_cm;
+    let s = &profile.sinkage_cm;
+    if xs.is_empty() {
+        return 0.0;
+    }
+    // Nodes run front (largest x) to rear.
+    for i in 1..xs.len() {
+        if x >= xs[i] {
+            let t = (x - xs[i]) / (xs[i - 1] - xs[i]).max(1e-12);
+            return s[i] + t * (s[i - 1] - s[i]);
+        }
+    }
+    *s.last().unwrap_or(&0.0)
+}
+
+fn circle(cx: f64, cz: f64, r: f64, ez: f64) -> Vec<[f64; 2]> {
+    (0..=48)
+        .map(|i| {
+            let a = i as f64 / 48.0 * std::f64::consts::TAU;
+            [cx + r * a.cos(), (cz + r * a.sin()) * ez]
+        })
+        .collect()
+}
+
+/// Side view of one track, to scale (or with the vertical exaggeration):
+/// the soil surface and rut, the sunk track line, the slip-sinkage band,
+/// idler, road rollers and sprocket; pinned profiles dashed.
+pub fn side_view(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2) {
+    let name = if outer { "outer" } else { "inner" };
+    let ez = data.exaggeration;
+    let g = SideGeometry::of(data.params);
+    let label = if ez == 1.0 {
+        format!("Side view, {name} track (to scale)")
+    } else {
+        format!("Side view, {name} track (vertical ×{})", fmt_k(ez))
+    };
+    let track_of = |pt: &'_ OperatingPoint| -> Option<Profile> {
+        let t = if outer { &pt.outer } else { &pt.inner };
+        t.profile.clone()
+    };
+    let ink = ui.visuals().text_color();
+    ui.vertical(|ui| {
+        title(ui, &label);
+        ui.small("dark: track bottom (sinkage S) · red band: slip sinkage S_sl · brown: soil");
+        let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
+        let id = format!("side_{name}");
+        base_plot(&id, size, "x (cm, forward +)", "z (cm)")
+            .data_aspect(1.0)
+            .show(ui, |plot| {
+                let Some(prof) = data.point.and_then(track_of) else {
+                    plot.text(Text::new(
+                        "none",
+                        [0.0, 0.0].into(),
+                        "no converged operating point",
+                    ));
+                    return;
+                };
+                let left = -g.half_d - 2.0 * g.r_sprocket;
+                let right = g.half_d + 2.0 * g.r_idler;
+                let s_front = prof.sinkage_cm.first().copied().unwrap_or(0.0);
+                let s_rear = prof.sinkage_cm.last().copied().unwrap_or(0.0);
+                let s_max = prof.sinkage_cm.iter().copied().fold(0.0, f64::max);
+                let depth = -(s_max + 0.15 * (2.0 * g.half_d)) * ez;
+                // Soil: undisturbed ahead, the track's rut under it, the rut
+                // left behind (no elastic rebound drawn).
+                let mut soil: Vec<[f64; 2]> = vec![[right, 0.0], [g.half_d, 0.0]];
+                for (x, s) in prof.x_cm.iter().zip(&prof.sinkage_cm) {
+                    soil.push([*x, -s * ez]);
+                }
+                soil.push([left, -s_rear * ez]);
+                let xs: Vec<f64> = soil.iter().map(|p| p[0]).rev().collect();
+                let top: Vec<f64> = soil.iter().map(|p| p[1]).rev().collect();
+                let bottom = vec![depth; xs.len()];
+                plot.add(
+                    FilledArea::new("soil", &xs, &bottom, &top)
+                        .fill_color(SOIL.gamma_multiply(0.35)),
+                );
+                plot.line(Line::new("soil surface", soil).color(SOIL).width(1.5));
+                // Slip sinkage: the band between the static (pressure only)
+                // sinkage and the total.
+                let xs: Vec<f64> = prof.x_cm.iter().rev().copied().collect();
+                let total: Vec<f64> = prof.sinkage_cm.iter().rev().map(|s| -s * ez).collect();
+                let stat: Vec<f64> = prof
+                    .sinkage_cm
+                    .iter()
+                    .zip(&prof.slip_sinkage_cm)
+                    .rev()
+                    .map(|(s, sl)| -(s - sl) * ez)
+                    .collect();
+                plot.add(
+                    FilledArea::new("slip sinkage S_sl", &xs, &total, &stat)
+                        .fill_color(Color32::from_rgb(230, 80, 40).gamma_multiply(0.7)),
+                );
+                let track: Vec<[f64; 2]> = prof
+                    .x_cm
+                    .iter()
+                    .zip(&prof.sinkage_cm)
+                    .map(|(x, s)| [*x, -s * ez])
+                    .collect();
+                plot.line(Line::new("track (sinkage S)", track).color(ink).width(3.0));
+                // Running gear.
+                let gear = Color32::from_gray(90);
+                let idler_c = -s_front + g.r_idler;
+                let sprocket_c = -s_rear + g.r_sprocket;
+                plot.line(
+                    Line::new(
+                        "idler, rollers, sprocket",
+                        circle(g.half_d, idler_c, g.r_idler, ez),
+                    )
+                    .color(gear)
+                    .width(1.5),
+                );
+                plot.line(
+                    Line::new(
+                        "idler, rollers, sprocket",
+                        circle(-g.half_d, sprocket_c, g.r_sprocket, ez),
+                    )
+                    .color(gear)
+                    .width(1.5),
+                );
+                for &x in &g.rollers {
+                    let s = sinkage_at(&prof, x);
+                    plot.line(
+                        Line::new(
+                            "idler, rollers, sprocket",
+                            circle(x, -s + g.r_roller, g.r_roller, ez),
+                        )
+                        .color(gear)
+                        .width(1.2),
+                    );
+                }
+                plot.line(
+                    Line::new(
+                        "idler, rollers, sprocket",
+                        vec![
+                            [g.half_d, (idler_c + g.r_idler) * ez],
+                            [-g.half_d, (sprocket_c + g.r_sprocket) * ez],
+                        ],
+                    )
+                    .color(gear)
+                    .width(1.5),
+                );
+                plot.text(Text::new(
+                    "labels",
+                    [g.half_d, (idler_c + g.r_idler) * ez + 1.5].into(),
+                    "idler",
+                ));
+                plot.text(Text::new(
+                    "labels",
+                    [-g.half_d, (sprocket_c + g.r_sprocket) * ez + 1.5].into(),
+                    "sprocket",
+                ));
+                for (pi, pin) in data.pins.iter().enumerate() {
+                    if let Some(pp) = pin.solution.point.as_ref().and_then(track_of) {
+                        let line: Vec<[f64; 2]> = pp
+                            .x_cm
+                            .iter()
+                            .zip(&pp.sinkage_cm)
+                            .map(|(x, s)| [*x, -s * ez])
+                            .collect();
+                        plot.line(
+                            Line::new(format!("{} track", pin.label), line)
+                                .color(pin_color(pi))
+                                .style(LineStyle::dashed_loose())
+                                .width(2.0),
+                        );
+                    }
+                }
+            });
+    });
+}
+
+/// Which profile a track plot shows.
+#[derive(Clone, Copy)]
+pub enum ProfileKind {
+    Pressure,
+    ShearX,
+    ShearY,
+}
+
+impl ProfileKind {
+    fn title(self) -> &'static str {
+        match self {
+            ProfileKind::Pressure => "Contact pressure p (paper Fig. 11)",
+            ProfileKind::ShearX => "Longitudinal shear stress τx (on the track)",
+            ProfileKind::ShearY => "Lateral shear stress τy (on the track)",
+        }
+    }
+    fn axis(self) -> &'static str {
+        match self {
+            ProfileKind::Pressure => "p (N/cm²)",
+            ProfileKind::ShearX => "τx (N/cm²)",
+            ProfileKind::ShearY => "τy (N/cm²)",
+        }
+    }
+    fn id(self) -> &'static str {
+        match self {
+            ProfileKind::Pressure => "pressure",
+            ProfileKind::ShearX => "tau_x",
+            ProfileKind::ShearY => "tau_y",
+        }
+    }
+    fn values(self, p: &Profile) -> &[f64] {
+        match self {
+            ProfileKind::Pressure => &p.pressure_n_per_cm2,
+            ProfileKind::ShearX => &p.shear_x_n_per_cm2,
+            ProfileKind::ShearY => &p.shear_y_n_per_cm2,
+        }
+    }
+}
+
+fn profile_line(p: &Profile, kind: ProfileKind) -> Vec<[f64; 2]> {
+    p.x_cm
+        .iter()
+        .zip(kind.values(p))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(x, y)| [*x, *y])
+        .collect()
+}
+
+/// A profile of both tracks along x; road roller positions marked.
+pub fn profile_plot(ui: &mut egui::Ui, kind: ProfileKind, data: &PlotData, size: Vec2) {
+    ui.vertical(|ui| {
+        title(ui, kind.title());
+        let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
+        let half_d = data.params.vehicle.contact_length_cm / 2.0;
+        base_plot(kind.id(), size, "x (cm, forward +)", kind.axis())
+            .legend(legend(Corner::LeftTop))
+            .include_x(-half_d)
+            .include_x(half_d)
+            .include_y(0.0)
+            .show(ui, |plot| {
+                for &x in &data.params.vehicle.road_roller_x_cm {
+                    plot.vline(
+                        VLine::new("road rollers", x)
+                            .color(Color32::from_gray(160))
+                            .style(LineStyle::dotted_dense()),
+                    );
+                }
+                for (pi, pin) in data.pins.iter().enumerate() {
+                    if let Some(pt) = pin.solution.point.as_ref() {
+                        for (t, name) in [(&pt.outer, "outer"), (&pt.inner, "inner")] {
+                            if let Some(p) = &t.profile {
+                                plot.line(
+                                    Line::new(
+                                        format!("{} {name}", pin.label),
+                                        profile_line(p, kind),
+                                    )
+                                    .color(pin_color(pi))
+                                    .style(if name == "outer" {
+                                        LineStyle::dashed_loose()
+                                    } else {
+                                        LineStyle::dotted_loose()
+                                    })
+                                    .width(1.5),
+                                );
+                            }
+                        }
+                    }
+                }
+                let Some(pt) = data.point else {
+                    plot.text(Text::new(
+                        "none",
+                        [0.0, 0.0].into(),
+                        "no converged operating point",
+                    ));
+                    return;
+                };
+                for (t, name, color) in [
+                    (&pt.outer, "outer track", OUTER),
+                    (&pt.inner, "inner track", INNER),
+                ] {
+                    if let Some(p) = &t.profile {
+                        plot.line(
+                            Line::new(name, profile_line(p, kind))
+                                .color(color)
+                                .width(2.0),
+                        );
+                    }
+                }
+            });
+    });
+}
+
+/// Top view in the body frame, forward up: tracks, the turning centre O
+/// at (x_p, R), the radius to the vehicle centre, the pole line, and the
+/// shear stress on each track as arrows (it opposes the sliding).
+pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
+    let v = &data.params.vehicle;
+    let (half_d, half_c, half_b) = (
+        v.contact_length_cm / 2.0,
+        v.track_gauge_cm / 2.0,
+        v.track_width_cm / 2.0,
+    );
+    ui.vertical(|ui| {
+        title(ui, "Top view (forward up, turning left)");
+        ui.small("arrows: shear stress on the track (opposes sliding) · red: R to centre O · dashed: pole x_p");
+        let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
+        // Plot axes: X = −y (right positive), Y = x (forward).
+        base_plot("top", size, "-y (cm, right +)", "x (cm, forward +)")
+            .data_aspect(1.0)
+            .show(ui, |plot| {
+                for (x_c, name, color) in [(half_c, "outer track", OUTER), (-half_c, "inner track", INNER)] {
+                    plot.polygon(
+                        Polygon::new(
+                            name,
+                            vec![
+                                [x_c - half_b, -half_d],
+                                [x_c + half_b, -half_d],
+                                [x_c + half_b, half_d],
+                                [x_c - half_b, half_d],
+                            ],
+                        )
+                        .fill_color(color.gamma_multiply(0.25))
+                        .stroke(egui::Stroke::new(1.5, color)),
+                    );
+                }
+                let body = half_c - half_b;
+                plot.polygon(
+                    Polygon::new(
+                        "hull",
+                        vec![
+                            [-body, -half_d * 0.8],
+                            [body, -half_d * 0.8],
+                            [body, half_d * 0.9],
+                            [0.0, half_d * 1.05],
+                            [-body, half_d * 0.9],
+                        ],
+                    )
+                    .fill_color(Color32::from_gray(128).gamma_multiply(0.2))
+                    .stroke(egui::Stroke::new(1.0, Color32::from_gray(110))),
+                );
+                let Some(pt) = data.point else {
+                    plot.text(Text::new("none", [0.0, 0.0].into(), "no converged operating point"));
+                    return;
+                };
+                // Shear arrows: τ in body axes drawn as (−τy, τx).
+                let tau_max = [&pt.outer, &pt.inner]
+                    .iter()
+                    .filter_map(|t| t.profile.as_ref())
+                    .flat_map(|p| p.shear_x_n_per_cm2.iter().zip(&p.shear_y_n_per_cm2))
+                    .map(|(x, y)| x.hypot(*y))
+                    .filter(|m| m.is_finite())
+                    .fold(0.0, f64::max);
+                if tau_max > 0.0 {
+                    let scale = 0.6 * half_d / tau_max;
+                    for (t, x_c, color) in [(&pt.outer, half_c, OUTER), (&pt.inner, -half_c, INNER)] {
+                        let Some(p) = &t.profile else { continue };
+                        let step = (p.x_cm.len() / 12).max(1);
+                        let mut origins = vec![];
+                        let mut tips = vec![];
+                        for i in (step / 2..p.x_cm.len()).step_by(step) {
+                            let (tx, ty) = (p.shear_x_n_per_cm2[i], p.shear_y_n_per_cm2[i]);
+                            if !(tx.is_finite() && ty.is_finite()) {
+                                continue;
+                            }
+                            origins.push([x_c, p.x_cm[i]]);
+                            tips.push([x_c - ty * scale, p.x_cm[i] + tx * scale]);
+                        }
+                        plot.arrows(
+                            Arrows::new("shear stress on track", origins, tips)
+                                .color(color.linear_multiply(1.2)),
+                        );
+                    }
+                }
+                // Turning centre O = (x_p, R) → plot (−R, x_p).
+                let r = pt.turning_radius_cm;
+                let o = [-r, pt.pole_x_cm];
+                let far = !r.is_finite() || r > 30.0 * half_d.max(half_c);
+                if far {
+                    plot.text(Text::new(
+                        "O",
+                        [-half_c * 2.5, 0.0].into(),
+                        format!("O far to the left\nR = {}", fmt_radius(r)),
+                    ));
+                } else {
+                    plot.points(
+                        Points::new("turning centre O", vec![o])
+                            .shape(MarkerShape::Plus)
+                            .radius(8.0)
+                            .color(CURRENT),
+                    );
+                    plot.text(Text::new("O", [o[0], o[1] + 0.06 * r.max(half_d)].into(), "O"));
+                    plot.line(
+                        Line::new(format!("R = {:.1} cm", r), vec![o, [0.0, 0.0]])
+                            .color(CURRENT)
+                            .width(1.5),
+                    );
+                    // The path of the vehicle centre: an arc about O.
+                    let arc: Vec<[f64; 2]> = (-20..=20)
+                        .map(|i| {
+                            let a = i as f64 / 20.0 * 0.6;
+                            [o[0] + r * a.cos(), o[1] + r * a.sin()]
+                        })
+                        .collect();
+                    plot.line(
+                        Line::new("path of the centre", arc)
+                            .color(CURRENT.gamma_multiply(0.6))
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+                // Pole line x = x_p across the tracks.
+                plot.line(
+                    Line::new(
+                        format!("pole x_p = {:.2} cm", pt.pole_x_cm),
+                        vec![[half_c + 2.0 * half_b, pt.pole_x_cm], [-(half_c + 2.0 * half_b), pt.pole_x_cm]],
+                    )
+                    .color(Color32::from_rgb(120, 60, 160))
+                    .style(LineStyle::dashed_dense()),
+                );
+                for (pi, pin) in data.pins.iter().enumerate() {
+                    if let Some(pp) = pin.solution.point.as_ref() {
+                        let r = pp.turning_radius_cm;
+                        if r.is_finite() && r <= 30.0 * half_d.max(half_c) {
+                            plot.line(
+                                Line::new(
+                                    format!("{}: R = {:.1} cm", pin.label, r),
+                                    vec![[-r, pp.pole_x_cm], [0.0, 0.0]],
+                                )
+                                .color(pin_color(pi))
+                                .style(LineStyle::dashed_loose()),
+                            );
+                        }
+                    }
+                }
+            });
+    });
+}
+
+/// A turning radius for display: "∞" for straight running.
+pub fn fmt_radius(r: f64) -> String {
+    if r.is_finite() {
+        format!("{r:.2} cm")
+    } else {
+        "∞ (straight)".to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sinkage_interpolates_between_nodes_front_to_rear() {
+        let p = Profile {
+            x_cm: vec![10.0, 0.0, -10.0],
+            sinkage_cm: vec![1.0, 2.0, 4.0],
+            ..Default::default()
+        };
+        assert!((sinkage_at(&p, 5.0) - 1.5).abs() < 1e-12);
+        assert!((sinkage_at(&p, -5.0) - 3.0).abs() < 1e-12);
+        assert!((sinkage_at(&p, 10.0) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn k_is_shown_without_trailing_zeros() {
+        assert_eq!(fmt_k(1.6), "1.6");
+        assert_eq!(fmt_k(2.0), "2");
+        assert_eq!(fmt_k(1.2345), "1.234");
+    }
+}

@@ -1,0 +1,288 @@
+//! The interactive app, driven by accessibility labels with egui_kittest on
+//! a bare egui context (no window, no GPU): sliders, mode switch, presets,
+//! an invalid preset, pins, persistence, and a smoke run of every view on
+//! every built-in preset.
+
+#![cfg(feature = "gui")]
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+use trackturn::app::{Tab, TrackturnApp};
+use trackturn::params::Mode;
+
+fn harness(app: TrackturnApp) -> Harness<'static, TrackturnApp> {
+    Harness::builder()
+        .with_size(egui::Vec2::new(1280.0, 720.0))
+        .build_ui_state(|ui, app: &mut TrackturnApp| app.ui_root(ui), app)
+}
+
+/// The turning radius as the status line shows it ("Turning radius R = 65.73 cm").
+fn shown_radius(h: &Harness<'_, TrackturnApp>) -> f64 {
+    let text = text_of(&h.get_by_label_contains("Turning radius R = "));
+    let number = text
+        .trim_start_matches("Turning radius R = ")
+        .trim_end_matches(" cm");
+    number
+        .parse()
+        .unwrap_or_else(|_| panic!("not a radius: {text:?}"))
+}
+
+/// The text of a label node (egui puts it in the accessible value or label).
+fn text_of(node: &egui_kittest::Node<'_>) -> String {
+    node.accesskit_node()
+        .label()
+        .filter(|l| !l.is_empty())
+        .or_else(|| node.value())
+        .unwrap_or_default()
+}
+
+fn converged_point(app: &TrackturnApp) -> &trackturn::OperatingPoint {
+    let op = app.operating_state().expect("solved");
+    assert!(op.solution.converged(), "{:?}", op.solution.report);
+    op.solution.point.as_ref().unwrap()
+}
+
+#[test]
+fn steering_ratio_slider_changes_the_turning_radius_shown() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let before = shown_radius(&h);
+    assert!(
+        (before - 65.73).abs() < 0.01,
+        "model bulldozer at K = 1.6: {before}"
+    );
+    h.get_by_role_and_label(Role::Slider, "Steering ratio K")
+        .set_value_accesskit(2.2);
+    h.run_steps(2);
+    let after = shown_radius(&h);
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 2.2);
+    // The CLI's figure set: K = 2.2, i_o = 0.2 gives R = 38.32 cm.
+    assert!((after - 38.32).abs() < 0.01, "{after}");
+    assert!((converged_point(h.state()).turning_radius_cm - after).abs() < 0.005);
+    // The curve of the new K is being traced or done, and listed.
+    let (n, _) = h.state().curve_progress();
+    assert_eq!(n, 3, "K = 2.2 is in the set already: 1.6, 2.2, 3.2");
+}
+
+#[test]
+fn drawbar_pull_mode_solves_for_the_outer_slip() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let t4_before = converged_point(h.state()).drawbar_pull_n;
+    h.get_by_role_and_label(Role::RadioButton, "drawbar pull T4")
+        .click();
+    h.run_steps(2);
+    // Switching keeps the operating point: T4 is seeded from the result.
+    match h.state().inputs.raw.operation.mode {
+        Mode::DrawbarPull(t4) => assert!((t4 - t4_before).abs() < 0.06, "{t4} vs {t4_before}"),
+        m => panic!("mode is {m:?}"),
+    }
+    h.get_by_role_and_label(Role::Slider, "Drawbar pull T4")
+        .set_value_accesskit(170.0);
+    h.run_steps(2);
+    let pt = converged_point(h.state());
+    assert!(
+        (pt.drawbar_pull_n - 170.0).abs() < 1e-6,
+        "{}",
+        pt.drawbar_pull_n
+    );
+    // More pull needs more slip than the 0.2 we started from (F2).
+    assert!(
+        pt.outer_slip > 0.25 && pt.outer_slip < 0.4,
+        "{}",
+        pt.outer_slip
+    );
+    let label = format!("i_o = {:.3}", pt.outer_slip);
+    h.get_by_label_contains(&label);
+}
+
+#[test]
+fn loading_a_preset_changes_the_inputs() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let w_before = h.state().inputs.raw.vehicle.weight_n;
+    h.get_by_label("Presets").click();
+    h.run_steps(2);
+    h.get_by_label("m113_dry_sand").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.inputs.source, "m113_dry_sand");
+    assert_ne!(app.inputs.raw.vehicle.weight_n, w_before);
+    let want = trackturn::preset::load_builtin("m113_dry_sand")
+        .unwrap()
+        .to_raw();
+    assert_eq!(app.inputs.raw, want);
+    // The solve followed the new inputs.
+    let solved = &app.operating_state().unwrap().params;
+    assert_eq!(solved.vehicle.weight_n, want.vehicle.weight_n);
+    // The K slider shows the preset's K.
+    let k = h
+        .get_by_role_and_label(Role::Slider, "Steering ratio K")
+        .accesskit_node()
+        .numeric_value()
+        .unwrap();
+    assert_eq!(k, want.operation.steering_ratio);
+}
+
+#[test]
+fn an_invalid_preset_shows_its_error_and_keeps_the_previous_state() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let raw_before = h.state().inputs.raw.clone();
+    let r_before = shown_radius(&h);
+    let cases = [
+        ("broken.ron", "(name: \"x\", vehicle: (", "broken.ron"),
+        (
+            "negative.ron",
+            &trackturn::preset::builtin()[0]
+                .source
+                .replace("weight_n: 582.0", "weight_n: -5.0"),
+            "vehicle.weight_n = -5",
+        ),
+    ];
+    for (name, text, expect) in cases {
+        h.state_mut().open_preset_text(name, text);
+        h.run_steps(2);
+        let msg = text_of(&h.get_by_label_contains("Could not open"));
+        assert!(msg.contains(expect), "{msg}");
+        assert!(msg.contains("The inputs are unchanged"), "{msg}");
+        assert_eq!(h.state().inputs.raw, raw_before);
+        assert_eq!(shown_radius(&h), r_before);
+    }
+}
+
+#[test]
+fn an_invalid_value_is_shown_and_the_last_good_result_kept() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let r_before = shown_radius(&h);
+    // A road roller outside the contact length: a cross-field rule.
+    h.state_mut().inputs.raw.vehicle.road_roller_x_cm[0] = 40.0;
+    h.run_steps(2);
+    let err = h.state().input_error().expect("invalid").to_string();
+    assert!(err.contains("road_roller_x_cm"), "{err}");
+    h.get_by_label_contains("Invalid input:");
+    h.get_by_label_contains("Showing the result of the last valid input");
+    assert_eq!(shown_radius(&h), r_before);
+    // Fixing it solves again.
+    h.state_mut().inputs.raw.vehicle.road_roller_x_cm[0] = 6.0;
+    h.run_steps(2);
+    assert!(h.state().input_error().is_none());
+    assert!(h.query_by_label_contains("Invalid input:").is_none());
+}
+
+#[test]
+fn pin_then_clear() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Button, "Pin").click();
+    h.run_steps(2);
+    assert_eq!(h.state().pins().len(), 1);
+    assert!(h.state().pins()[0].label.starts_with("pin 1: K 1.6"));
+    h.get_by_label("1 pinned");
+    // Move on; the pin stays as it was.
+    h.get_by_role_and_label(Role::Slider, "Steering ratio K")
+        .set_value_accesskit(3.0);
+    h.run_steps(2);
+    let pinned_r = h.state().pins()[0]
+        .solution
+        .point
+        .as_ref()
+        .unwrap()
+        .turning_radius_cm;
+    assert!((pinned_r - 65.73).abs() < 0.01);
+    assert!(shown_radius(&h) < 50.0);
+    h.get_by_role_and_label(Role::Button, "Clear pins").click();
+    h.run_steps(2);
+    assert!(h.state().pins().is_empty());
+    assert!(h.query_by_label("1 pinned").is_none());
+}
+
+/// An in-memory eframe storage.
+#[derive(Default)]
+struct Memory(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Memory {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_string(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn the_last_session_is_restored_with_a_way_back() {
+    let mut app = TrackturnApp::default();
+    app.inputs.raw.operation.steering_ratio = 2.7;
+    app.inputs.curve_ks = vec![1.5, 2.5];
+    app.view.tab = Tab::Tracks;
+    let mut storage = Memory::default();
+    eframe::App::save(&mut app, &mut storage);
+
+    let restored = TrackturnApp::new(Some(&storage));
+    assert_eq!(restored.persisted(), app.persisted());
+    let mut h = harness(restored);
+    h.run_steps(2);
+    h.get_by_label("Restored from your last session.");
+    h.get_by_label("Load the default preset").click();
+    h.run_steps(2);
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 1.6);
+    assert!(
+        h.query_by_label("Restored from your last session.")
+            .is_none()
+    );
+
+    // A stored state that no longer validates falls back to the default.
+    let mut bad = app.persisted();
+    bad.inputs.raw.vehicle.weight_n = -1.0;
+    let mut storage = Memory::default();
+    eframe::set_value(&mut storage, eframe::APP_KEY, &bad);
+    let fallback = TrackturnApp::new(Some(&storage));
+    assert_eq!(fallback.inputs.source, "model_bulldozer");
+    assert!(fallback.message.as_ref().is_some_and(|m| m.error));
+}
+
+#[test]
+fn curves_are_spread_over_frames_and_finish() {
+    let mut h = harness(TrackturnApp::default());
+    h.step();
+    let (n, pending) = h.state().curve_progress();
+    assert_eq!(n, 3);
+    assert!(pending > 0, "one frame does not trace three curves");
+    h.get_by_label_contains("done, computing");
+    let mut frames = 1;
+    while h.state().curve_progress().1 > 0 {
+        h.step();
+        frames += 1;
+        assert!(frames < 2000, "curves never finished");
+    }
+    assert!(frames > 3, "{frames}");
+    h.step();
+    h.get_by_label("curves: 3 of 3 done");
+    // Nothing changed: nothing is recomputed.
+    h.step();
+    assert_eq!(h.state().perf.curve_points_last_frame, 0);
+}
+
+#[test]
+fn smoke_every_view_on_every_builtin_preset() {
+    for id in trackturn::preset::builtin_ids() {
+        let mut h = harness(TrackturnApp::default());
+        h.state_mut().load_builtin(id);
+        for tab in [Tab::Overview, Tab::Curves, Tab::Tracks, Tab::TopView] {
+            h.state_mut().view.tab = tab;
+            h.run_steps(8);
+        }
+        let app = h.state();
+        assert_eq!(app.inputs.source, id);
+        let op = app.operating_state().expect("solved");
+        assert!(op.solution.converged(), "{id}: {:?}", op.solution.report);
+        h.get_by_label_contains("Turning radius R = ");
+    }
+}
