@@ -129,7 +129,43 @@ pub struct Tracer {
     steps: usize,
     /// Current traced path ([`SweepPoint::path`]).
     path: u32,
+    /// Unknowns of a nearby converged point to start from.
+    hint: Option<Vector>,
+    /// Start search in progress.
+    init: Option<InitSearch>,
+    /// Downward trace in progress.
+    down: Option<Box<DownTrace>>,
     done: bool,
+}
+
+/// What [`Tracer::poll`] returns.
+#[derive(Debug)]
+pub enum Poll {
+    /// The next point (boxed: a point is large, the other variants empty).
+    Ready(Box<SweepPoint>),
+    /// A step was taken; no point is ready yet.
+    Pending,
+    /// The curve is finished.
+    Done,
+}
+
+/// State of the search for a starting point.
+struct InitSearch {
+    /// Grid indices to try, nearest the anchor first.
+    order: Vec<usize>,
+    next: usize,
+    hint_tried: bool,
+    fallback: Option<(usize, NewtonOutcome)>,
+}
+
+/// State of the downward trace from the starting point.
+struct DownTrace {
+    first: SweepPoint,
+    /// The start and its upward tangent (where the upward trace begins).
+    start: (OnCurve, Vec7),
+    state: (OnCurve, Vec7),
+    points: Vec<SweepPoint>,
+    lowest: f64,
 }
 
 const MAX_STEPS: usize = 2000;
@@ -190,6 +226,9 @@ impl Tracer {
             tiny_steps: 0,
             steps: 0,
             path: 0,
+            hint: None,
+            init: None,
+            down: None,
             done: false,
         }
     }
@@ -395,19 +434,18 @@ impl Tracer {
         self.state = None;
     }
 
-    /// Find a physically plausible starting point (cold solves at grid values
-    /// nearest the anchor, or the middle of the range, first; MODEL.md §10:
-    /// "continuation from a good point"), trace the curve down from it to the low end of
-    /// the grid, and queue that part reversed, so the emitted order is one
-    /// traced path from low λ upward.
-    fn initialise(&mut self) {
+    /// Begin the search for a physically plausible starting point: grid
+    /// values nearest the anchor (the base operating point), or the middle
+    /// of the range, first (MODEL.md §10: "continuation from a good point").
+    /// The search, the downward trace from the start and the upward trace
+    /// then proceed one solver step per [`Tracer::advance`], so a caller
+    /// that polls ([`Tracer::poll`]) is never blocked for long.
+    fn begin(&mut self) {
         let n = self.grid.len();
         if n == 0 {
             self.done = true;
             return;
         }
-        // Start nearest the anchor (the base operating point) when it lies in
-        // the grid's range, else nearest the middle of the range.
         let mid = match self.anchor {
             Some(a) if a >= self.grid[0] && a <= self.grid[n - 1] => a,
             _ => 0.5 * (self.grid[0] + self.grid[n - 1]),
@@ -418,25 +456,59 @@ impl Tracer {
                 .abs()
                 .total_cmp(&(self.grid[b] - mid).abs())
         });
-        let mut fallback: Option<(usize, NewtonOutcome)> = None;
-        let mut chosen: Option<(usize, NewtonOutcome)> = None;
-        for &idx in order.iter().take(8) {
+        order.truncate(8);
+        self.init = Some(InitSearch {
+            order,
+            next: 0,
+            hint_tried: self.hint.is_none(),
+            fallback: None,
+        });
+    }
+
+    /// One trial of the start search: Newton from the hint (a converged
+    /// point of nearby parameters) at the grid value nearest the anchor,
+    /// then cold solves in order.
+    fn init_step(&mut self, mut s: InitSearch) {
+        let idx = s.order[0];
+        if !s.hint_tried {
+            s.hint_tried = true;
+            let lambda = self.grid[idx];
+            let guess = self.hint.take().expect("hint present");
+            let out = self.natural(guess, lambda);
+            if out.converged() && solver::plausible(&self.model, &out.u) {
+                self.begin_down(idx, out);
+            } else {
+                self.init = Some(s);
+            }
+            return;
+        }
+        if s.next < s.order.len() {
+            let idx = s.order[s.next];
+            s.next += 1;
             let lambda = self.grid[idx];
             let out = solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts);
             if out.converged() && solver::plausible(&self.model, &out.u) {
-                chosen = Some((idx, out));
-                break;
+                self.begin_down(idx, out);
+                return;
             }
-            if out.converged() && fallback.is_none() {
-                fallback = Some((idx, out));
+            if out.converged() && s.fallback.is_none() {
+                s.fallback = Some((idx, out));
+            }
+            self.init = Some(s);
+            return;
+        }
+        match s.fallback {
+            Some((idx, out)) => self.begin_down(idx, out),
+            None => {
+                // Nothing converged near the middle: try every value in order.
+                self.highest = f64::NEG_INFINITY;
+                self.start();
             }
         }
-        let Some((idx, out)) = chosen.or(fallback) else {
-            // Nothing converged near the middle: try every value in order.
-            self.highest = f64::NEG_INFINITY;
-            self.start();
-            return;
-        };
+    }
+
+    /// Set up the downward trace from the chosen start.
+    fn begin_down(&mut self, idx: usize, out: NewtonOutcome) {
         let lambda = self.grid[idx];
         let Some(pt0) = Self::on_curve(&out, lambda) else {
             self.done = true;
@@ -452,28 +524,38 @@ impl Tracer {
             return;
         };
         let first = self.solution_at(lambda, out);
-        // Downward trace, collected then reversed.
-        let mut down: Vec<SweepPoint> = vec![];
-        let mut state = (pt0.clone(), t_down);
-        let mut lowest = lambda;
-        loop {
-            self.steps += 1;
-            if self.steps > MAX_STEPS {
-                break;
+        self.down = Some(Box::new(DownTrace {
+            first,
+            start: (pt0.clone(), t_up),
+            state: (pt0, t_down),
+            points: vec![],
+            lowest: lambda,
+        }));
+    }
+
+    /// One step of the downward trace; at its end, the values below the
+    /// lowest reached are tried afresh, and the downward part is queued
+    /// reversed, so the emitted order is one traced path from low λ upward.
+    fn down_step(&mut self, mut d: Box<DownTrace>) {
+        self.steps += 1;
+        if self.steps <= MAX_STEPS
+            && let Step::Moved(points, next) = self.step(&d.state.0, &d.state.1)
+        {
+            for p in points {
+                d.lowest = d.lowest.min(p.given);
+                d.points.push(p);
             }
-            match self.step(&state.0, &state.1) {
-                Step::Moved(points, next) => {
-                    for p in points {
-                        lowest = lowest.min(p.given);
-                        down.push(p);
-                    }
-                    state = *next;
-                }
-                Step::Exit => break,
-                Step::Lost(_) => break,
-            }
+            d.state = *next;
+            self.down = Some(d);
+            return;
         }
-        // Values below the lowest reached: tried afresh, each reported.
+        let DownTrace {
+            first,
+            start,
+            state,
+            mut points,
+            lowest,
+        } = *d;
         let eps = 1e-12 * (1.0 + lowest.abs());
         let below: Vec<f64> = self
             .grid
@@ -489,13 +571,13 @@ impl Tracer {
                 guess = o.u;
             }
             let p = self.solution_at(g, o);
-            down.push(p);
+            points.push(p);
         }
-        for p in down.into_iter().rev() {
+        for p in points.into_iter().rev() {
             self.queue.push_back(p);
         }
         self.emit(first);
-        self.state = Some((pt0, t_up));
+        self.state = Some(start);
     }
 
     /// The next grid value strictly beyond `lambda` in the direction of `dir`.
@@ -603,11 +685,20 @@ impl Tracer {
         Step::Lost(target)
     }
 
-    /// Advance along the curve until at least one point is queued.
+    /// Advance by one solver step (a start trial, a continuation step or
+    /// a restart); it may or may not queue points.
     fn advance(&mut self) {
         if !self.started {
             self.started = true;
-            self.initialise();
+            self.begin();
+            return;
+        }
+        if let Some(s) = self.init.take() {
+            self.init_step(s);
+            return;
+        }
+        if let Some(d) = self.down.take() {
+            self.down_step(d);
             return;
         }
         let Some((pt, t)) = self.state.clone() else {
@@ -650,6 +741,28 @@ impl Tracer {
                 self.start();
             }
         }
+    }
+
+    /// Advance by at most one solver step and return a point if one is
+    /// ready: what a GUI calls until its frame budget is spent. The points
+    /// and their order are those of [`Tracer::next_point`].
+    pub fn poll(&mut self) -> Poll {
+        if self.queue.is_empty() && !self.done {
+            self.advance();
+        }
+        match self.queue.pop_front() {
+            Some(p) => Poll::Ready(Box::new(p)),
+            None if self.done => Poll::Done,
+            None => Poll::Pending,
+        }
+    }
+
+    /// Start the search for the first point from `pt`, a converged point of
+    /// nearby parameters (the GUI's current operating point): Newton from
+    /// it usually replaces the cold solves. The curve is the same.
+    pub fn with_hint(mut self, pt: &crate::solution::OperatingPoint) -> Tracer {
+        self.hint = Some(solver::unknowns_from(&self.model, pt));
+        self
     }
 
     /// The next point of the curve, or `None` when the curve is finished.

@@ -10,7 +10,7 @@
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::SolveOptions;
-use crate::sweep::{SweepPoint, SweepVariable, Tracer};
+use crate::sweep::{Poll, SweepPoint, SweepVariable, Tracer};
 
 /// Outer-slip grid of the curves: 0.02, 0.04, …, 0.90 (the paper's range).
 pub fn slip_grid() -> Vec<f64> {
@@ -174,7 +174,15 @@ impl CurveSet {
     /// Ask for the curves of `params` at `current_k` (first) and each of
     /// `set_ks`. Curves already computed or in progress are kept; tracers
     /// of curves no longer wanted are dropped (their partial points too).
-    pub fn request(&mut self, params: &Params, current_k: f64, set_ks: &[f64]) {
+    /// `hint`, the converged operating point of `params`, starts the current
+    /// K's curve without cold solves.
+    pub fn request(
+        &mut self,
+        params: &Params,
+        current_k: f64,
+        set_ks: &[f64],
+        hint: Option<&OperatingPoint>,
+    ) {
         self.tick += 1;
         let mut ks = vec![current_k];
         for &k in set_ks {
@@ -189,6 +197,10 @@ impl CurveSet {
                 Some(e) => e.used = self.tick,
                 None => {
                     let grid = slip_grid();
+                    let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &grid);
+                    if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
+                        tracer = tracer.with_hint(pt);
+                    }
                     self.entries.push(Entry {
                         key: key.clone(),
                         curve: Curve {
@@ -196,7 +208,7 @@ impl CurveSet {
                             points: vec![],
                             done: false,
                         },
-                        tracer: Some(Tracer::new(params, k, SweepVariable::OuterSlip, &grid)),
+                        tracer: Some(tracer),
                         used: self.tick,
                     });
                 }
@@ -223,25 +235,29 @@ impl CurveSet {
         }
     }
 
-    /// Advance the wanted curves, the current K first, one point at a time
-    /// until `out_of_time()` says stop (at least one point is computed if
-    /// any is pending). Returns the number of points computed.
+    /// Advance the wanted curves, the current K first, one solver step at
+    /// a time ([`Tracer::poll`]) until `out_of_time()` says stop (at least
+    /// one step is taken if any curve is pending). Returns the number of
+    /// points computed.
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
         let mut n = 0;
+        let mut steps = 0;
         for key in self.wanted.clone() {
             let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
                 continue;
             };
             while let Some(tracer) = e.tracer.as_mut() {
-                if n > 0 && out_of_time() {
+                if steps > 0 && out_of_time() {
                     return n;
                 }
-                match tracer.next_point() {
-                    Some(p) => {
-                        e.curve.points.push(p);
+                steps += 1;
+                match tracer.poll() {
+                    Poll::Ready(p) => {
+                        e.curve.points.push(*p);
                         n += 1;
                     }
-                    None => {
+                    Poll::Pending => {}
+                    Poll::Done => {
                         e.tracer = None;
                         e.curve.done = true;
                     }
@@ -289,7 +305,7 @@ mod tests {
     fn curves_are_cached_by_what_they_depend_on() {
         let p = base();
         let mut set = CurveSet::new();
-        set.request(&p, 1.6, &[1.6, 2.2]);
+        set.request(&p, 1.6, &[1.6, 2.2], None);
         assert_eq!(set.curves().len(), 2, "K = 1.6 is not traced twice");
         while set.pending() > 0 {
             set.work(&mut || false);
@@ -299,31 +315,40 @@ mod tests {
         // A new operating slip changes no curve: nothing to recompute.
         let mut q = p.clone();
         q.operation.mode = Mode::OuterSlip(0.5);
-        set.request(&q, 1.6, &[1.6, 2.2]);
+        set.request(&q, 1.6, &[1.6, 2.2], None);
         assert_eq!(set.pending(), 0);
         assert_eq!(set.work(&mut || false), 0);
         // A new K adds one curve; the set's curves stay.
         q.operation.steering_ratio = 1.9;
-        set.request(&q, 1.9, &[1.6, 2.2]);
+        set.request(&q, 1.9, &[1.6, 2.2], None);
         assert_eq!(set.pending(), 1);
         assert_eq!(set.curves()[0].steering_ratio, 1.9);
         // A soil change invalidates all of them.
         q.soil.k1 *= 1.1;
-        set.request(&q, 1.9, &[1.6, 2.2]);
+        set.request(&q, 1.9, &[1.6, 2.2], None);
         assert_eq!(set.pending(), 3);
     }
 
     #[test]
     fn work_stops_when_out_of_time_but_always_progresses() {
         let mut set = CurveSet::new();
-        set.request(&base(), 1.6, &[]);
+        set.request(&base(), 1.6, &[], None);
         let mut calls = 0;
-        let n = set.work(&mut || {
-            calls += 1;
-            true
-        });
-        assert_eq!(n, 1, "one point even with no time left");
-        assert_eq!(calls, 1);
+        let mut total = 0;
+        let mut frames = 0;
+        while set.pending() > 0 {
+            total += set.work(&mut || {
+                calls += 1;
+                true
+            });
+            frames += 1;
+        }
+        // One solver step per call when out of time: more calls than points.
+        assert_eq!(calls, frames - 1, "asked once per frame but the last");
+        assert!(
+            total >= 45 && frames > total,
+            "{total} points in {frames} frames"
+        );
     }
 
     #[test]

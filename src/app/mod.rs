@@ -37,7 +37,7 @@ use web_time::Instant;
 
 /// Time per frame the curve tracers may use, ms (a 60 Hz frame is 16.7 ms;
 /// the operating-point solve and the drawing need the rest).
-pub const CURVE_BUDGET_MS: f64 = 8.0;
+pub const CURVE_BUDGET_MS: f64 = 6.0;
 /// Most pins kept at once.
 pub const MAX_PINS: usize = 4;
 
@@ -271,8 +271,12 @@ impl TrackturnApp {
         }
         let want = (params, self.inputs.curve_ks.clone());
         if self.curves_for.as_ref() != Some(&want) {
+            let hint = self
+                .op
+                .as_ref()
+                .and_then(|o| o.solution.point.as_ref().filter(|_| o.solution.converged()));
             self.curves
-                .request(&want.0, want.0.operation.steering_ratio, &want.1);
+                .request(&want.0, want.0.operation.steering_ratio, &want.1, hint);
             if self.curves.pending() > 0 && self.perf.curves_started.is_none() {
                 self.perf.curves_started = Some(Instant::now());
             }

@@ -1,0 +1,110 @@
+//! Frame-time benchmarks of the app on a bare egui context (egui_kittest,
+//! no GPU: the numbers are our work per frame, layout and tessellation
+//! included, without the rasterising). `cargo bench --bench gui`.
+//!
+//! - a frame after an outer-slip slider step: the operating point is
+//!   re-solved, the curves are cached (nothing else recomputes);
+//! - a frame after a steering-ratio slider step: the operating point is
+//!   re-solved and the new K's curve starts tracing within the budget;
+//! - the whole curve set of the model bulldozer appearing, frame by frame.
+//!
+//! A drag is also replayed once and its worst frame printed (criterion
+//! reports means; a drag is felt by its worst frame).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use egui_kittest::Harness;
+use std::time::{Duration, Instant};
+use trackturn::app::TrackturnApp;
+use trackturn::params::Mode;
+
+fn harness() -> Harness<'static, TrackturnApp> {
+    Harness::builder()
+        .with_size(egui::Vec2::new(1280.0, 720.0))
+        .build_ui_state(
+            |ui, app: &mut TrackturnApp| app.ui_root(ui),
+            TrackturnApp::default(),
+        )
+}
+
+fn settled() -> Harness<'static, TrackturnApp> {
+    let mut h = harness();
+    while h.state().curve_progress().1 > 0 {
+        h.step();
+    }
+    h.step();
+    h
+}
+
+fn frames(c: &mut Criterion) {
+    let mut g = c.benchmark_group("gui");
+    g.sample_size(30).measurement_time(Duration::from_secs(8));
+
+    let mut h = settled();
+    let mut k = 0usize;
+    g.bench_function(
+        "frame, outer-slip slider step (operating point only)",
+        |b| {
+            b.iter(|| {
+                k += 1;
+                let io = 0.2 + 0.002 * (k % 50) as f64;
+                h.state_mut().inputs.raw.operation.mode = Mode::OuterSlip(io);
+                h.step();
+            })
+        },
+    );
+
+    let mut h = settled();
+    let mut k = 0usize;
+    g.bench_function(
+        "frame, steering-ratio slider step (curve recomputing)",
+        |b| {
+            b.iter(|| {
+                k += 1;
+                // A new K every frame (never cached), as while dragging.
+                h.state_mut().inputs.raw.operation.steering_ratio = 1.6 + 1e-4 * k as f64;
+                h.step();
+            })
+        },
+    );
+
+    let mut h = settled();
+    g.bench_function("frame, nothing changed", |b| b.iter(|| h.step()));
+
+    g.sample_size(10);
+    g.bench_function("full curve set appears (3 K, 45 points each)", |b| {
+        b.iter(|| {
+            let mut h = harness();
+            while h.state().curve_progress().1 > 0 {
+                h.step();
+            }
+        })
+    });
+    g.finish();
+
+    // One replayed drag of K from 1.6 to 2.6 over 100 frames, then release.
+    let mut h = settled();
+    let mut worst = 0.0f64;
+    let mut total = 0.0;
+    for i in 1..=100 {
+        h.state_mut().inputs.raw.operation.steering_ratio = 1.6 + 0.01 * i as f64;
+        let t = Instant::now();
+        h.step();
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        worst = worst.max(ms);
+        total += ms;
+    }
+    let t = Instant::now();
+    let mut n = 0;
+    while h.state().curve_progress().1 > 0 {
+        h.step();
+        n += 1;
+    }
+    eprintln!(
+        "drag K 1.6 -> 2.6 over 100 frames: mean {:.1} ms, worst {worst:.1} ms; after release the K = 2.6 curve took {n} frames, {:.0} ms",
+        total / 100.0,
+        t.elapsed().as_secs_f64() * 1e3
+    );
+}
+
+criterion_group!(benches, frames);
+criterion_main!(benches);
