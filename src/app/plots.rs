@@ -361,7 +361,7 @@ pub fn side_view(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2) {
     let ink = ui.visuals().text_color();
     ui.vertical(|ui| {
         title(ui, &label);
-        ui.small("dark: track bottom (sinkage S) · red band: slip sinkage S_sl · brown: soil");
+        ui.small("track bottom S · red: slip sinkage S_sl · brown: soil");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         let id = format!("side_{name}");
         base_plot(&id, size, "x (cm, forward +)", "z (cm)")
@@ -613,14 +613,17 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
         v.track_width_cm / 2.0,
     );
     ui.vertical(|ui| {
-        title(ui, "Top view (forward up, turning left)");
-        ui.small("arrows: shear stress on the track (opposes sliding) · red: R to centre O · dashed: pole x_p");
+        title(ui, "Top view (forward up, left turn)");
+        ui.small("arrows: shear on track · red: R to O · dashed: pole");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         // Plot axes: X = −y (right positive), Y = x (forward).
         base_plot("top", size, "-y (cm, right +)", "x (cm, forward +)")
             .data_aspect(1.0)
             .show(ui, |plot| {
-                for (x_c, name, color) in [(half_c, "outer track", OUTER), (-half_c, "inner track", INNER)] {
+                for (x_c, name, color) in [
+                    (half_c, "outer track", OUTER),
+                    (-half_c, "inner track", INNER),
+                ] {
                     plot.polygon(
                         Polygon::new(
                             name,
@@ -651,7 +654,11 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                     .stroke(egui::Stroke::new(1.0, Color32::from_gray(110))),
                 );
                 let Some(pt) = data.point else {
-                    plot.text(Text::new("none", [0.0, 0.0].into(), "no converged operating point"));
+                    plot.text(Text::new(
+                        "none",
+                        [0.0, 0.0].into(),
+                        "no converged operating point",
+                    ));
                     return;
                 };
                 // Shear arrows: τ in body axes drawn as (−τy, τx).
@@ -664,7 +671,8 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                     .fold(0.0, f64::max);
                 if tau_max > 0.0 {
                     let scale = 0.6 * half_d / tau_max;
-                    for (t, x_c, color) in [(&pt.outer, half_c, OUTER), (&pt.inner, -half_c, INNER)] {
+                    for (t, x_c, color) in [(&pt.outer, half_c, OUTER), (&pt.inner, -half_c, INNER)]
+                    {
                         let Some(p) = &t.profile else { continue };
                         let step = (p.x_cm.len() / 12).max(1);
                         let mut origins = vec![];
@@ -700,7 +708,11 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                             .radius(8.0)
                             .color(CURRENT),
                     );
-                    plot.text(Text::new("O", [o[0], o[1] + 0.06 * r.max(half_d)].into(), "O"));
+                    plot.text(Text::new(
+                        "O",
+                        [o[0], o[1] + 0.06 * r.max(half_d)].into(),
+                        "O",
+                    ));
                     plot.line(
                         Line::new(format!("R = {:.1} cm", r), vec![o, [0.0, 0.0]])
                             .color(CURRENT)
@@ -723,7 +735,10 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                 plot.line(
                     Line::new(
                         format!("pole x_p = {:.2} cm", pt.pole_x_cm),
-                        vec![[half_c + 2.0 * half_b, pt.pole_x_cm], [-(half_c + 2.0 * half_b), pt.pole_x_cm]],
+                        vec![
+                            [half_c + 2.0 * half_b, pt.pole_x_cm],
+                            [-(half_c + 2.0 * half_b), pt.pole_x_cm],
+                        ],
                     )
                     .color(Color32::from_rgb(120, 60, 160))
                     .style(LineStyle::dashed_dense()),
