@@ -17,6 +17,15 @@ pub fn slip_grid() -> Vec<f64> {
     (1..=45).map(|k| k as f64 * 0.02).collect()
 }
 
+/// The coarse grid a curve is traced on first (12 points, denser at low
+/// slip where the curves bend), so a whole curve appears in a few frames
+/// before the fine one replaces it.
+pub fn coarse_slip_grid() -> Vec<f64> {
+    vec![
+        0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9,
+    ]
+}
+
 /// Solver options of the operating point: profiles for the views; the
 /// continuation fall-back only when the fast paths fail.
 const FAST: SolveOptions = SolveOptions {
@@ -26,29 +35,90 @@ const FAST: SolveOptions = SolveOptions {
     continuation: false,
 };
 
-/// Solve the operating point of `params`: warm from `previous` when there
-/// is one, else cold; if neither converges to a sane point, the full
-/// [`crate::solve_with`] with continuation along the curve (slower, rare).
-pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
-    let first = match previous {
+/// Whether a solution converged to a point that passes the §10 check.
+pub fn is_sane(sol: &Solution) -> bool {
+    sol.converged() && sol.point.as_ref().is_some_and(|p| p.warnings.is_empty())
+}
+
+/// The fast solve of the operating point, in the frame an input changed:
+/// Newton warm from `previous` when there is one, else the cold path
+/// (static guess, then the K homotopy), no continuation.
+pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
+    match previous {
         Some(prev) => crate::solve_warm(params, prev, &FAST),
         None => crate::solve_with(params, &FAST),
-    };
-    let sane = first.point.as_ref().is_some_and(|p| p.warnings.is_empty());
-    if first.converged() && sane {
+    }
+}
+
+/// The continuation fall-back of the operating point (the GUI's version of
+/// [`crate::driver`]'s): trace the curve of the same K through the requested
+/// value, from a sane start, one solver step per poll, so the search is
+/// spread over frames instead of freezing one.
+pub struct Rescue {
+    params: Params,
+    lambda: f64,
+    tracer: Tracer,
+}
+
+impl Rescue {
+    pub fn new(params: &Params) -> Rescue {
+        let (variable, lambda, mut grid) = match params.operation.mode {
+            Mode::OuterSlip(io) => (SweepVariable::OuterSlip, io, slip_grid()),
+            Mode::DrawbarPull(t4) => (
+                SweepVariable::DrawbarPull,
+                t4,
+                (0..=10).map(|k| t4 * k as f64 / 10.0).collect(),
+            ),
+        };
+        grid.push(lambda);
+        Rescue {
+            params: params.clone(),
+            lambda,
+            tracer: Tracer::new(params, params.operation.steering_ratio, variable, &grid),
+        }
+    }
+
+    /// The parameters being rescued.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Advance until `out_of_time()`; `Some(result)` when the search ended:
+    /// the sane solution found (with profiles), or `None` if the curve
+    /// never passes the value sanely.
+    pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> Option<Option<Solution>> {
+        loop {
+            match self.tracer.poll() {
+                Poll::Ready(p) => {
+                    let hit = (p.given - self.lambda).abs() <= 1e-12 * (1.0 + self.lambda.abs());
+                    if hit && is_sane(&p.solution) {
+                        let pt = p.solution.point.as_ref().expect("sane");
+                        let full = crate::solve_warm(&self.params, pt, &FAST);
+                        return Some(is_sane(&full).then_some(full));
+                    }
+                }
+                Poll::Pending => {}
+                Poll::Done => return Some(None),
+            }
+            if out_of_time() {
+                return None;
+            }
+        }
+    }
+}
+
+/// Solve the operating point to the end: the fast solve and, if it gives
+/// no sane point, the continuation search (blocking; tests and tools).
+pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
+    let first = solve_fast(params, previous);
+    if is_sane(&first) {
         return first;
     }
-    let full = crate::solve_with(
-        params,
-        &SolveOptions {
-            continuation: true,
-            ..FAST
-        },
-    );
-    if full.converged() || !first.converged() {
-        full
-    } else {
-        first
+    let mut rescue = Rescue::new(params);
+    loop {
+        if let Some(found) = rescue.work(&mut || false) {
+            return found.unwrap_or(first);
+        }
     }
 }
 
@@ -67,8 +137,10 @@ pub struct OperatingState {
 pub struct Curve {
     pub steering_ratio: f64,
     pub points: Vec<SweepPoint>,
-    /// The tracer has finished.
+    /// The fine curve is finished.
     pub done: bool,
+    /// `points` is the finished coarse curve; the fine one is being traced.
+    pub refining: bool,
 }
 
 impl Curve {
@@ -138,19 +210,28 @@ fn curve_key(params: &Params, k: f64) -> String {
 struct Entry {
     key: String,
     curve: Curve,
-    tracer: Option<Tracer>,
-    /// Last time (frame counter) the entry was wanted.
+    /// The coarse tracer (its points go to `curve` as they come).
+    coarse: Option<Tracer>,
+    /// The fine tracer and its points so far (they replace the coarse
+    /// curve when it finishes).
+    fine: Option<(Tracer, Vec<SweepPoint>)>,
+    /// Last time (request counter) the entry was wanted.
     used: u64,
 }
 
 /// The curves for a set of steering ratios plus the current K, computed a
 /// few points at a time and kept in a small cache (dragging a slider back
-/// reuses finished curves).
+/// reuses finished curves). Each curve is traced twice: on a coarse grid
+/// first (it appears within a few frames), then on the fine grid, which
+/// replaces it when complete. All coarse curves come before any fine one.
 pub struct CurveSet {
     entries: Vec<Entry>,
     /// Keys wanted now, in priority order (the current K first).
     wanted: Vec<String>,
     tick: u64,
+    /// The current K's curve of the previous request, shown faded until
+    /// the new current curve has its coarse points.
+    previous_current: Option<Curve>,
 }
 
 /// Finished curves kept beyond those wanted now.
@@ -168,6 +249,7 @@ impl CurveSet {
             entries: vec![],
             wanted: vec![],
             tick: 0,
+            previous_current: None,
         }
     }
 
@@ -183,6 +265,10 @@ impl CurveSet {
         set_ks: &[f64],
         hint: Option<&OperatingPoint>,
     ) {
+        // Remember the current curve being replaced, if it had something.
+        if let Some(c) = self.current().filter(|c| c.done || c.refining) {
+            self.previous_current = Some(c.clone());
+        }
         self.tick += 1;
         let mut ks = vec![current_k];
         for &k in set_ks {
@@ -196,19 +282,23 @@ impl CurveSet {
             match self.entries.iter_mut().find(|e| e.key == key) {
                 Some(e) => e.used = self.tick,
                 None => {
-                    let grid = slip_grid();
-                    let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &grid);
-                    if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
-                        tracer = tracer.with_hint(pt);
-                    }
+                    let tracer = |grid: &[f64]| {
+                        let t = Tracer::new(params, k, SweepVariable::OuterSlip, grid);
+                        match hint.filter(|_| k == params.operation.steering_ratio) {
+                            Some(pt) => t.with_hint(pt),
+                            None => t,
+                        }
+                    };
                     self.entries.push(Entry {
                         key: key.clone(),
                         curve: Curve {
                             steering_ratio: k,
                             points: vec![],
                             done: false,
+                            refining: false,
                         },
-                        tracer: Some(tracer),
+                        coarse: Some(tracer(&coarse_slip_grid())),
+                        fine: Some((tracer(&slip_grid()), vec![])),
                         used: self.tick,
                     });
                 }
@@ -235,36 +325,72 @@ impl CurveSet {
         }
     }
 
-    /// Advance the wanted curves, the current K first, one solver step at
-    /// a time ([`Tracer::poll`]) until `out_of_time()` says stop (at least
+    /// Advance the wanted curves one solver step at a time
+    /// ([`Tracer::poll`]): every coarse curve first (the current K's
+    /// first), then the fine ones, until `out_of_time()` says stop (at least
     /// one step is taken if any curve is pending). Returns the number of
     /// points computed.
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
         let mut n = 0;
         let mut steps = 0;
-        for key in self.wanted.clone() {
-            let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
-                continue;
-            };
-            while let Some(tracer) = e.tracer.as_mut() {
-                if steps > 0 && out_of_time() {
-                    return n;
-                }
-                steps += 1;
-                match tracer.poll() {
-                    Poll::Ready(p) => {
-                        e.curve.points.push(*p);
-                        n += 1;
+        for fine in [false, true] {
+            for key in self.wanted.clone() {
+                let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
+                    continue;
+                };
+                loop {
+                    let active = if fine {
+                        e.coarse.is_none() && e.fine.is_some()
+                    } else {
+                        e.coarse.is_some()
+                    };
+                    if !active {
+                        break;
                     }
-                    Poll::Pending => {}
-                    Poll::Done => {
-                        e.tracer = None;
-                        e.curve.done = true;
+                    if steps > 0 && out_of_time() {
+                        return n;
+                    }
+                    steps += 1;
+                    if fine {
+                        let (tracer, points) = e.fine.as_mut().expect("active");
+                        match tracer.poll() {
+                            Poll::Ready(p) => {
+                                points.push(*p);
+                                n += 1;
+                            }
+                            Poll::Pending => {}
+                            Poll::Done => {
+                                let (_, points) = e.fine.take().expect("active");
+                                e.curve.points = points;
+                                e.curve.done = true;
+                                e.curve.refining = false;
+                            }
+                        }
+                    } else {
+                        match e.coarse.as_mut().expect("active").poll() {
+                            Poll::Ready(p) => {
+                                e.curve.points.push(*p);
+                                n += 1;
+                            }
+                            Poll::Pending => {}
+                            Poll::Done => {
+                                e.coarse = None;
+                                e.curve.refining = true;
+                            }
+                        }
                     }
                 }
             }
         }
         n
+    }
+
+    fn current(&self) -> Option<&Curve> {
+        let key = self.wanted.first()?;
+        self.entries
+            .iter()
+            .find(|e| &e.key == key)
+            .map(|e| &e.curve)
     }
 
     /// The wanted curves, in request order (the current K first).
@@ -276,9 +402,30 @@ impl CurveSet {
             .collect()
     }
 
-    /// Wanted curves still being computed.
+    /// The previous current-K curve, while the new one has not yet got its
+    /// coarse points (a slider being dragged): drawn faded so the plot does
+    /// not flicker empty.
+    pub fn ghost(&self) -> Option<&Curve> {
+        let current = self.current()?;
+        if current.done || current.refining {
+            return None;
+        }
+        self.previous_current
+            .as_ref()
+            .filter(|g| !g.points.is_empty())
+    }
+
+    /// Wanted curves whose fine version is not finished.
     pub fn pending(&self) -> usize {
         self.curves().iter().filter(|c| !c.done).count()
+    }
+
+    /// Wanted curves not even coarsely traced yet.
+    pub fn pending_coarse(&self) -> usize {
+        self.curves()
+            .iter()
+            .filter(|c| !c.done && !c.refining)
+            .count()
     }
 }
 
@@ -330,6 +477,65 @@ mod tests {
     }
 
     #[test]
+    fn a_coarse_curve_comes_first_then_the_fine_one_replaces_it() {
+        let mut set = CurveSet::new();
+        set.request(&base(), 1.6, &[2.2], None);
+        while set.pending_coarse() > 0 {
+            set.work(&mut || true);
+            // Never a fine point before every coarse curve is done.
+            if set.pending_coarse() > 0 {
+                assert!(set.curves().iter().all(|c| !c.done));
+            }
+        }
+        for c in set.curves() {
+            assert!(c.refining && !c.done);
+            assert_eq!(
+                c.points.len(),
+                coarse_slip_grid().len(),
+                "K = {}",
+                c.steering_ratio
+            );
+        }
+        while set.pending() > 0 {
+            set.work(&mut || true);
+        }
+        for c in set.curves() {
+            assert!(c.done && !c.refining);
+            assert!(c.points.len() >= slip_grid().len());
+        }
+        // The current K moves: its new curve starts empty and the old one
+        // is offered as a ghost until the new one has its coarse points.
+        let mut q = base();
+        q.operation.steering_ratio = 1.7;
+        set.request(&q, 1.7, &[2.2], None);
+        let ghost = set.ghost().expect("previous current curve");
+        assert_eq!(ghost.steering_ratio, 1.6);
+        while set.pending_coarse() > 0 {
+            set.work(&mut || true);
+        }
+        assert!(set.ghost().is_none());
+    }
+
+    #[test]
+    fn rescue_finds_the_same_point_as_the_blocking_driver() {
+        let p = base();
+        let mut rescue = Rescue::new(&p);
+        let mut frames = 0;
+        let found = loop {
+            frames += 1;
+            if let Some(found) = rescue.work(&mut || true) {
+                break found;
+            }
+        };
+        assert!(frames > 3, "spread over frames: {frames}");
+        let found = found.expect("sane point on the curve");
+        let direct = crate::solve(&p);
+        let (a, b) = (found.point.unwrap(), direct.point.unwrap());
+        assert!((a.turning_radius_cm - b.turning_radius_cm).abs() < 1e-6);
+        assert!(a.outer.profile.is_some());
+    }
+
+    #[test]
     fn work_stops_when_out_of_time_but_always_progresses() {
         let mut set = CurveSet::new();
         set.request(&base(), 1.6, &[], None);
@@ -367,6 +573,7 @@ mod tests {
             steering_ratio: 1.6,
             points: vec![ok(0.1, 0), ok(0.2, 0), failed, ok(0.4, 0), ok(0.5, 1)],
             done: true,
+            refining: false,
         };
         let segs = curve.segments(|pt| pt.drawbar_pull_n);
         let lens: Vec<usize> = segs.iter().map(|(_, s)| s.len()).collect();
@@ -381,6 +588,7 @@ mod tests {
             steering_ratio: 1.6,
             points: vec![ok(0.1, 0), ok(0.2, 0), flagged, ok(0.4, 0)],
             done: true,
+            refining: false,
         };
         let segs = curve.segments(|pt| pt.drawbar_pull_n);
         let shape: Vec<(bool, usize)> = segs.iter().map(|(s, v)| (*s, v.len())).collect();

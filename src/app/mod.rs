@@ -25,7 +25,7 @@ pub mod plots;
 use crate::params::{Mode, Params};
 use crate::preset::{self, Preset, RawPreset};
 use crate::solution::OperatingPoint;
-use compute::{CurveSet, OperatingState, Pin};
+use compute::{CurveSet, OperatingState, Pin, Rescue};
 use egui::{Color32, RichText, Vec2};
 use files::{FileEvent, Files};
 use inputs::{Inputs, PanelState, Request};
@@ -97,6 +97,9 @@ pub struct Perf {
     curves_started: Option<Instant>,
     /// How long the last complete curve set took to appear, ms.
     pub last_curve_set_ms: Option<f64>,
+    coarse_started: Option<Instant>,
+    /// How long the last coarse curve set took to appear, ms.
+    pub last_coarse_set_ms: Option<f64>,
 }
 
 impl Perf {
@@ -125,6 +128,9 @@ pub struct TrackturnApp {
     op: Option<OperatingState>,
     /// Last converged point (warm start of the next solve).
     warm: Option<OperatingPoint>,
+    /// Continuation search for a sane operating point, when the fast solve
+    /// gave none (spread over frames, before the curves).
+    rescue: Option<Rescue>,
     curves: CurveSet,
     curves_for: Option<(Params, Vec<f64>)>,
     pins: Vec<Pin>,
@@ -196,6 +202,7 @@ impl TrackturnApp {
             validated: None,
             op: None,
             warm: None,
+            rescue: None,
             curves: CurveSet::new(),
             curves_for: None,
             pins: vec![],
@@ -258,11 +265,13 @@ impl TrackturnApp {
         let params = params.clone();
         if self.op.as_ref().is_none_or(|o| o.params != params) {
             let t = Instant::now();
-            let solution = compute::solve_operating_point(&params, self.warm.as_ref());
+            let solution = compute::solve_fast(&params, self.warm.as_ref());
             let solve_ms = t.elapsed().as_secs_f64() * 1e3;
             if let Some(pt) = solution.point.as_ref().filter(|_| solution.converged()) {
                 self.warm = Some(pt.clone());
             }
+            // No sane point from Newton: search along the curve, over frames.
+            self.rescue = (!compute::is_sane(&solution)).then(|| Rescue::new(&params));
             self.op = Some(OperatingState {
                 params: params.clone(),
                 solution,
@@ -274,26 +283,61 @@ impl TrackturnApp {
             let hint = self
                 .op
                 .as_ref()
-                .and_then(|o| o.solution.point.as_ref().filter(|_| o.solution.converged()));
+                .filter(|o| compute::is_sane(&o.solution))
+                .and_then(|o| o.solution.point.as_ref());
             self.curves
                 .request(&want.0, want.0.operation.steering_ratio, &want.1, hint);
             if self.curves.pending() > 0 && self.perf.curves_started.is_none() {
                 self.perf.curves_started = Some(Instant::now());
             }
+            if self.curves.pending_coarse() > 0 && self.perf.coarse_started.is_none() {
+                self.perf.coarse_started = Some(Instant::now());
+            }
             self.curves_for = Some(want);
         }
     }
 
-    /// Advance the curves within the frame budget.
+    /// Advance the continuation search (if any), then the curves, within
+    /// the frame budget.
     fn work_curves(&mut self) {
         let start = Instant::now();
         let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > CURVE_BUDGET_MS;
+        if let Some(rescue) = self.rescue.as_mut()
+            && let Some(found) = rescue.work(&mut out_of_time)
+        {
+            let params = rescue.params().clone();
+            self.rescue = None;
+            match found {
+                Some(solution) if self.op.as_ref().is_some_and(|o| o.params == params) => {
+                    self.warm = solution.point.clone();
+                    if let Some(op) = self.op.as_mut() {
+                        op.solution = solution;
+                        op.solve_ms += start.elapsed().as_secs_f64() * 1e3;
+                    }
+                }
+                _ => {}
+            }
+        }
+        if self.rescue.is_some() {
+            self.perf.curve_points_last_frame = 0;
+            return;
+        }
         self.perf.curve_points_last_frame = self.curves.work(&mut out_of_time);
         if self.curves.pending() == 0
             && let Some(t) = self.perf.curves_started.take()
         {
             self.perf.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
         }
+        if self.curves.pending_coarse() == 0
+            && let Some(t) = self.perf.coarse_started.take()
+        {
+            self.perf.last_coarse_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+
+    /// A continuation search for the operating point is running.
+    pub fn searching(&self) -> bool {
+        self.rescue.is_some()
     }
 
     /// Load a built-in preset (replaces every input).
@@ -510,6 +554,10 @@ impl TrackturnApp {
                         ui.visuals().error_fg_color
                     };
                     ui.colored_label(color, numbers::status_text(sol));
+                    if self.rescue.is_some() {
+                        ui.spinner();
+                        ui.label("searching along the curve for a sane solution…");
+                    }
                     if let Some(pt) = sol.point.as_ref().filter(|_| sol.converged()) {
                         ui.separator();
                         ui.label(
@@ -585,6 +633,7 @@ impl TrackturnApp {
             .filter(|_| op.solution.converged());
         let data = PlotData {
             curves: &curves,
+            ghost: self.curves.ghost(),
             current_k: op.params.operation.steering_ratio,
             point,
             params: &op.params,
@@ -724,7 +773,7 @@ impl TrackturnApp {
             ui.separator();
             self.plots_ui(ui);
         });
-        if self.curves.pending() > 0 {
+        if self.curves.pending() > 0 || self.rescue.is_some() {
             ctx.request_repaint();
         }
         self.perf.record(t0.elapsed().as_secs_f64() * 1e3);

@@ -110,6 +110,8 @@ pub const SINK_INNER_REAR: Quantity = Quantity {
 /// What every plot needs to know about the current state.
 pub struct PlotData<'a> {
     pub curves: &'a [&'a Curve],
+    /// The previous current-K curve while the new one is not traced yet.
+    pub ghost: Option<&'a Curve>,
     pub current_k: f64,
     /// The converged operating point, if any (never a stale one).
     pub point: Option<&'a OperatingPoint>,
@@ -132,7 +134,9 @@ fn curve_name(data: &PlotData, c: &Curve) -> String {
     if (c.steering_ratio - data.current_k).abs() < 1e-9 {
         name.push_str(" (current)");
     }
-    if !c.done {
+    if c.refining {
+        name.push_str(" … refining");
+    } else if !c.done {
         name.push_str(" … computing");
     }
     name
@@ -237,6 +241,16 @@ pub fn curve_plot(
                                 .filled(false)
                                 .radius(6.0)
                                 .color(color),
+                        );
+                    }
+                }
+                if let Some(g) = data.ghost {
+                    let name = format!("K = {} (previous)", fmt_k(g.steering_ratio));
+                    for (_, seg) in g.segments(q.get) {
+                        plot.line(
+                            Line::new(name.clone(), seg)
+                                .color(CURRENT.gamma_multiply(0.3))
+                                .width(1.5),
                         );
                     }
                 }
