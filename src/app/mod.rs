@@ -243,9 +243,14 @@ impl TrackturnApp {
         &self.pins
     }
 
-    /// Curves wanted now and how many are still being computed.
-    pub fn curve_progress(&self) -> (usize, usize) {
-        (self.curves.curves().len(), self.curves.pending())
+    /// Curves wanted now, how many are not finished, and how many have
+    /// not even their coarse version yet.
+    pub fn curve_progress(&self) -> (usize, usize, usize) {
+        (
+            self.curves.curves().len(),
+            self.curves.pending(),
+            self.curves.pending_coarse(),
+        )
     }
 
     /// Validate the inputs; re-solve and re-request curves only if the
@@ -575,10 +580,16 @@ impl TrackturnApp {
                 }
             }
             ui.separator();
-            let (n, pending) = self.curve_progress();
-            if pending > 0 {
+            let (n, pending, coarse) = self.curve_progress();
+            if coarse > 0 {
                 ui.spinner();
                 ui.label(format!("curves: {} of {n} done, computing…", n - pending));
+            } else if pending > 0 {
+                ui.spinner();
+                ui.label(format!(
+                    "curves: {} of {n} done, refining {pending}…",
+                    n - pending
+                ));
             } else {
                 ui.label(format!("curves: {n} of {n} done"));
             }
