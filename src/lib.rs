@@ -14,6 +14,7 @@
 //! - [`solver`]: damped Newton with a report ([`solution`]) (§10);
 //! - [`sweep`]: pseudo-arclength continuation over outer slip or drawbar pull;
 //! - [`driver`]: `solve` / `solve_warm`, with continuation as the last resort;
+//! - [`share`]: a parameter set in a URL fragment (share links of the web build);
 //! - [`output`]: JSON / CSV rows of solutions with units in the names;
 //! - `app` (feature `gui`): the interactive eframe/egui app on top of all this.
 //!
@@ -48,9 +49,12 @@ pub mod model;
 pub mod output;
 pub mod params;
 pub mod preset;
+pub mod share;
 pub mod solution;
 pub mod solver;
 pub mod sweep;
+#[cfg(all(feature = "gui", target_arch = "wasm32"))]
+pub mod web;
 
 pub use driver::{solve, solve_warm, solve_with};
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};

@@ -4,6 +4,7 @@
 //! trackturn solve   [--preset FILE|NAME] [--steering-ratio K] [--outer-slip I | --drawbar-pull N] ...
 //! trackturn sweep   [--preset FILE|NAME] [--steering-ratio LIST] (--outer-slip RANGE | --drawbar-pull RANGE) ...
 //! trackturn presets
+//! trackturn link    [--preset FILE|NAME] [--steering-ratio K] ... [--base-url URL]
 //! trackturn [gui]       # the interactive app (feature `gui`, the default)
 //! ```
 //!
@@ -56,6 +57,36 @@ enum Command {
     Presets,
     /// Open the interactive app (also what `trackturn` alone does).
     Gui,
+    /// Print a link that opens this case in the browser build.
+    Link(LinkArgs),
+    /// Time the reference curve (model bulldozer, K = 1.6, 45 points), ms:
+    /// the native side of the browser/native solver ratio.
+    #[command(hide = true)]
+    BenchCurve,
+}
+
+/// Options of `link`.
+#[derive(Debug, Args)]
+struct LinkArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Steering ratio K = V_to/V_ti, 1 to 20
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    steering_ratio: Option<f64>,
+    /// Given outer-track slip i_o in (-1, 1)
+    #[arg(
+        long,
+        value_name = "I",
+        allow_negative_numbers = true,
+        conflicts_with = "drawbar_pull"
+    )]
+    outer_slip: Option<f64>,
+    /// Given drawbar pull T4 in N
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    drawbar_pull: Option<f64>,
+    /// Address of the served web build; the link is printed as URL#p=…
+    #[arg(long, value_name = "URL", default_value = "")]
+    base_url: String,
 }
 
 /// Options shared by `solve` and `sweep`; each overrides the preset's value.
@@ -172,6 +203,16 @@ fn run() -> Result<ExitCode> {
         Some(Command::Solve(args)) => cmd_solve(&args),
         Some(Command::Sweep(args)) => cmd_sweep(&args),
         Some(Command::Presets) => cmd_presets(),
+        Some(Command::Link(args)) => cmd_link(&args),
+        Some(Command::BenchCurve) => {
+            let t = std::time::Instant::now();
+            let n = trackturn::sweep::reference_curve_points();
+            emit(&format!(
+                "{:.1} ms ({n} points)\n",
+                t.elapsed().as_secs_f64() * 1e3
+            ))?;
+            Ok(ExitCode::SUCCESS)
+        }
         Some(Command::Gui) | None => open_gui(),
     }
 }
@@ -273,6 +314,25 @@ fn apply_common(raw: &mut RawOperation, c: &Common) {
 
 // ---------------------------------------------------------------------------
 // solve
+
+fn cmd_link(args: &LinkArgs) -> Result<ExitCode> {
+    let mut preset = load_preset(args.common.preset.as_deref())?;
+    let mut raw = RawOperation::from(&preset.params.operation);
+    apply_common(&mut raw, &args.common);
+    if let Some(k) = args.steering_ratio {
+        raw.steering_ratio = k;
+    }
+    if let Some(i) = args.outer_slip {
+        raw.mode = Mode::OuterSlip(i);
+    }
+    if let Some(t) = args.drawbar_pull {
+        raw.mode = Mode::DrawbarPull(t);
+    }
+    preset.params.operation = validate_operation(&preset.params, &raw)?;
+    let fragment = trackturn::share::encode(&preset.to_raw());
+    emit(&format!("{}#{fragment}\n", args.base_url))?;
+    Ok(ExitCode::SUCCESS)
+}
 
 fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
     let preset = load_preset(args.common.preset.as_deref())?;

@@ -367,3 +367,32 @@ fn sweep_json_is_an_array_of_curves() {
         assert!(p["converged"].is_boolean());
     }
 }
+
+#[test]
+fn link_prints_a_fragment_that_decodes_to_the_case() {
+    let o = trackturn(&[
+        "link",
+        "--steering-ratio",
+        "2.2",
+        "--outer-slip",
+        "0.3",
+        "--base-url",
+        "http://127.0.0.1:8000/",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let link = out.trim();
+    let fragment = link
+        .strip_prefix("http://127.0.0.1:8000/#")
+        .unwrap_or_else(|| panic!("{link}"));
+    let p = trackturn::share::decode(fragment).unwrap().params;
+    assert_eq!(p.operation.steering_ratio, 2.2);
+    assert_eq!(p.operation.mode, trackturn::Mode::OuterSlip(0.3));
+    let bad = trackturn(&["link", "--steering-ratio", "0.5"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("--steering-ratio"),
+        "{}",
+        stderr(&bad)
+    );
+}

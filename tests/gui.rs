@@ -297,3 +297,32 @@ fn smoke_every_view_on_every_builtin_preset() {
         h.get_by_label_contains("Turning radius R = ");
     }
 }
+
+#[test]
+fn a_share_link_opens_its_case_and_a_bad_one_falls_back() {
+    let mut raw = trackturn::preset::load_builtin("m113_dry_sand")
+        .unwrap()
+        .to_raw();
+    raw.operation.steering_ratio = 2.5;
+    let link = format!("#{}", trackturn::share::encode(&raw));
+    let mut h = harness(TrackturnApp::new_with_link(None, Some(&link)));
+    h.run_steps(2);
+    assert_eq!(h.state().inputs.raw, raw);
+    assert_eq!(h.state().inputs.source, "shared link");
+    assert!(h.state().share_error.is_none());
+    // The app's own link is the case's.
+    assert_eq!(
+        h.state().share_fragment().as_deref(),
+        Some(&link[1..]),
+        "the link reproduces itself"
+    );
+
+    let mut h = harness(TrackturnApp::new_with_link(None, Some("#p=%%%")));
+    h.run_steps(2);
+    assert_eq!(h.state().inputs.source, "model_bulldozer");
+    assert!(h.state().share_error.is_some());
+    h.get_by_label_contains("This link could not be opened");
+    // No fragment: the normal start.
+    let app = TrackturnApp::new_with_link(None, Some("#"));
+    assert!(app.share_error.is_none() && app.message.is_none());
+}

@@ -38,6 +38,17 @@ use web_time::Instant;
 /// Time per frame the curve tracers may use, ms (a 60 Hz frame is 16.7 ms;
 /// the operating-point solve and the drawing need the rest).
 pub const CURVE_BUDGET_MS: f64 = 6.0;
+/// Where frames are slow to draw (software WebGL, a weak GPU), the tracers
+/// may use this fraction of the measured frame interval instead, up to
+/// [`MAX_CURVE_BUDGET_MS`]: the curves then appear in a similar number of
+/// frames, and the share of each frame left to input and drawing is kept.
+pub const CURVE_BUDGET_FRACTION: f64 = 0.4;
+pub const MAX_CURVE_BUDGET_MS: f64 = 40.0;
+
+/// The curve budget for a frame interval of `dt_ms`.
+pub fn curve_budget_ms(dt_ms: f64) -> f64 {
+    (CURVE_BUDGET_FRACTION * dt_ms).clamp(CURVE_BUDGET_MS, MAX_CURVE_BUDGET_MS)
+}
 /// Most pins kept at once.
 pub const MAX_PINS: usize = 4;
 
@@ -145,6 +156,11 @@ pub struct TrackturnApp {
     pub perf: Perf,
     /// The inputs came from the last session.
     restored: bool,
+    /// Why the page's share link could not be opened (web).
+    pub share_error: Option<String>,
+    /// What was last mirrored to the web page (URL fragment, data- attributes).
+    #[cfg(target_arch = "wasm32")]
+    page: crate::web::PageSync,
 }
 
 fn default_inputs() -> Inputs {
@@ -195,6 +211,47 @@ impl TrackturnApp {
         }
     }
 
+    /// The app for a page opened with a URL `fragment` (a share link): the
+    /// link's case if it decodes, else the default preset with the reason;
+    /// without a fragment, as [`TrackturnApp::new`].
+    pub fn new_with_link(storage: Option<&dyn eframe::Storage>, fragment: Option<&str>) -> Self {
+        let Some(fragment) = fragment.filter(|f| !f.trim_start_matches('#').is_empty()) else {
+            return Self::new(storage);
+        };
+        let view = storage
+            .and_then(|s| eframe::get_value::<Persisted>(s, eframe::APP_KEY))
+            .map(|p| p.view)
+            .unwrap_or_default();
+        match crate::share::decode(fragment) {
+            Ok(p) => {
+                let raw = p.to_raw();
+                let inputs = Inputs {
+                    reference: raw.clone(),
+                    raw,
+                    source: "shared link".to_string(),
+                    curve_ks: inputs::DEFAULT_CURVE_KS.to_vec(),
+                };
+                Self::with_inputs(inputs, view)
+            }
+            Err(e) => {
+                let mut app = Self::with_inputs(default_inputs(), view);
+                app.error(format!(
+                    "This link could not be opened: {e}. The default preset is loaded."
+                ));
+                app.share_error = Some(e.to_string());
+                app
+            }
+        }
+    }
+
+    /// The URL fragment of the current inputs (a share link), if valid.
+    pub fn share_fragment(&self) -> Option<String> {
+        match &self.validated {
+            Some((raw, Ok(_))) => Some(crate::share::encode(raw)),
+            _ => None,
+        }
+    }
+
     fn with_inputs(inputs: Inputs, view: View) -> Self {
         let mut app = TrackturnApp {
             inputs,
@@ -213,6 +270,9 @@ impl TrackturnApp {
             view,
             perf: Perf::default(),
             restored: false,
+            share_error: None,
+            #[cfg(target_arch = "wasm32")]
+            page: Default::default(),
         };
         app.refresh();
         app
@@ -303,10 +363,11 @@ impl TrackturnApp {
     }
 
     /// Advance the continuation search (if any), then the curves, within
-    /// the frame budget.
-    fn work_curves(&mut self) {
+    /// the frame budget ([`curve_budget_ms`] of the frame interval `dt_ms`).
+    fn work_curves(&mut self, dt_ms: f64) {
         let start = Instant::now();
-        let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > CURVE_BUDGET_MS;
+        let budget = curve_budget_ms(dt_ms);
+        let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > budget;
         if let Some(rescue) = self.rescue.as_mut()
             && let Some(found) = rescue.work(&mut out_of_time)
         {
@@ -631,6 +692,24 @@ impl TrackturnApp {
             if !self.pins.is_empty() {
                 ui.label(format!("{} pinned", self.pins.len()));
             }
+            #[cfg(target_arch = "wasm32")]
+            {
+                ui.separator();
+                if ui
+                    .button("Copy link")
+                    .on_hover_text(
+                        "Copy a link that opens this case (the parameters are in the address)",
+                    )
+                    .clicked()
+                    && let Some(href) = self.page.href()
+                {
+                    ui.ctx().copy_text(href);
+                    self.message = Some(Message {
+                        text: "Link copied: it opens this case.".into(),
+                        error: false,
+                    });
+                }
+            }
         });
     }
 
@@ -766,7 +845,8 @@ impl TrackturnApp {
             });
         // Same frame: solve what the panel changed, then advance the curves.
         self.refresh();
-        self.work_curves();
+        let dt_ms = f64::from(ctx.input(|i| i.stable_dt)) * 1e3;
+        self.work_curves(dt_ms);
         if self.view.show_numbers {
             egui::Panel::right("numbers")
                 .resizable(true)
@@ -787,7 +867,44 @@ impl TrackturnApp {
         if self.curves.pending() > 0 || self.rescue.is_some() {
             ctx.request_repaint();
         }
+        #[cfg(target_arch = "wasm32")]
+        self.sync_page();
         self.perf.record(t0.elapsed().as_secs_f64() * 1e3);
+    }
+
+    /// Mirror the state to the web page: the share link in the URL, and
+    /// `data-` attributes on `<body>` with the solver's result.
+    #[cfg(target_arch = "wasm32")]
+    fn sync_page(&mut self) {
+        if let Some(f) = self.share_fragment() {
+            self.page.fragment(f);
+        }
+        let mut attrs = vec![];
+        if let Some(op) = &self.op {
+            let sol = &op.solution;
+            attrs.push((
+                "data-solver-status",
+                sol.report.termination.code().to_string(),
+            ));
+            attrs.push((
+                "data-steering-ratio",
+                format!("{}", op.params.operation.steering_ratio),
+            ));
+            let r = sol
+                .point
+                .as_ref()
+                .filter(|_| sol.converged())
+                .map(|p| format!("{:.4}", p.turning_radius_cm))
+                .unwrap_or_default();
+            attrs.push(("data-turning-radius-cm", r));
+        }
+        let (n, pending, _) = self.curve_progress();
+        attrs.push(("data-curves-done", format!("{}", n - pending)));
+        attrs.push((
+            "data-share-error",
+            self.share_error.clone().unwrap_or_default(),
+        ));
+        self.page.attributes(attrs);
     }
 }
 
@@ -821,4 +938,17 @@ pub fn run_native() -> eframe::Result {
         options,
         Box::new(|cc| Ok(Box::new(TrackturnApp::new(cc.storage)))),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_curve_budget_follows_slow_frames_within_bounds() {
+        use super::*;
+        assert_eq!(curve_budget_ms(10.0), CURVE_BUDGET_MS);
+        assert!((curve_budget_ms(16.7) - 6.68).abs() < 1e-9);
+        assert_eq!(curve_budget_ms(0.0), CURVE_BUDGET_MS);
+        assert!((curve_budget_ms(50.0) - 20.0).abs() < 1e-12);
+        assert_eq!(curve_budget_ms(1000.0), MAX_CURVE_BUDGET_MS);
+    }
 }

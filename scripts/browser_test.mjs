@@ -1,0 +1,188 @@
+// Browser test of the web build (run by .ci/run; see README "Web build").
+//
+//   node scripts/browser_test.mjs URL EXPECT.json [SCREENSHOT.png]
+//
+// URL: where dist/ is served. EXPECT.json (written by .ci/run from the
+// native CLI): { "default_radius_cm": R0, "link": "#p=…", "link_radius_cm": R1,
+// "native_curve_ms": T }.
+//
+// Drives Debian's chromium (headless) with playwright-core and fails on a
+// panic, a console error or a page error; checks that the app starts, the
+// canvas is not blank, a solve happened (data-turning-radius-cm), the curves
+// finish without freezing the tab, the app writes a share link that opens
+// the same case in a new tab, a given link opens its case, a malformed link
+// falls back to the default preset with an error, and a CSV export
+// downloads. Prints the load time and the browser/native solver ratio.
+
+import { chromium } from "playwright-core";
+import { readFileSync, writeFileSync, mkdtempSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+
+const [url, expectPath, shotPath] = process.argv.slice(2);
+if (!url || !expectPath) {
+  console.error("usage: node scripts/browser_test.mjs URL EXPECT.json [SCREENSHOT.png]");
+  process.exit(2);
+}
+const expect = JSON.parse(readFileSync(expectPath, "utf8"));
+const TIMEOUT = 180_000; // software rendering (SwiftShader) on 2 cores is slow
+
+// A fresh profile directory per run (playwright passes it as --user-data-dir).
+const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), "trackturn-chromium-")), {
+  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  headless: true,
+  viewport: { width: 1280, height: 720 },
+  acceptDownloads: true,
+  args: [
+    "--headless=new",
+    "--no-sandbox",
+    "--enable-unsafe-swiftshader",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+  ],
+});
+const browser = context;
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures++;
+}
+
+
+/** Open a page, collecting console errors and page errors. */
+async function open(address) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on("console", (m) => {
+    if (m.type() === "error") errors.push(`console: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => errors.push(`page error: ${e.message}`));
+  const t0 = Date.now();
+  await page.goto(address);
+  await page.waitForFunction(
+    () => document.body.dataset.appStarted === "true" || document.body.dataset.startError,
+    null,
+    { timeout: TIMEOUT },
+  );
+  const startError = await page.evaluate(() => document.body.dataset.startError ?? "");
+  const started = Date.now() - t0;
+  if (startError) {
+    return { page, errors, started, solved: NaN, startError };
+  }
+  await page.waitForFunction(() => (document.body.dataset.turningRadiusCm ?? "") !== "", null, {
+    timeout: TIMEOUT,
+  });
+  const solved = Date.now() - t0;
+  return { page, errors, started, solved, startError };
+}
+
+const radius = (page) => page.evaluate(() => Number(document.body.dataset.turningRadiusCm));
+const attr = (page, name) => page.evaluate((n) => document.body.dataset[n] ?? "", name);
+
+// 1. The default case.
+const first = await open(url);
+check(!first.startError, `app starts (${first.startError || `${first.started} ms to start`})`);
+if (first.startError) {
+  await browser.close();
+  process.exit(1);
+}
+console.log(`     page load: app running after ${first.started} ms, first solve shown after ${first.solved} ms`);
+const r0 = await radius(first.page);
+check(Math.abs(r0 - expect.default_radius_cm) < 0.01, `solved turning radius ${r0} cm = native ${expect.default_radius_cm} cm`);
+check((await attr(first.page, "solverStatus")) === "converged", "solver status converged");
+
+// The curves finish while the tab stays responsive (sweeps spread over frames).
+const tCurves = Date.now();
+let longest = 0;
+for (;;) {
+  const t = Date.now();
+  const done = await first.page.evaluate(() => Number(document.body.dataset.curvesDone ?? 0));
+  longest = Math.max(longest, Date.now() - t);
+  if (done >= 3) break;
+  if (Date.now() - tCurves > TIMEOUT) break;
+  await first.page.waitForTimeout(100);
+}
+const curvesMs = Date.now() - tCurves;
+check((await attr(first.page, "curvesDone")) === "3", `3 curves finished (${curvesMs} ms after the first solve)`);
+check(longest < 2000, `the page answered every poll during the sweep (slowest ${longest} ms)`);
+
+// Not blank: the screenshot's pixels vary.
+const shot = await first.page.screenshot();
+if (shotPath) writeFileSync(shotPath, shot);
+const spread = await first.page.evaluate(async (b64) => {
+  const img = new Image();
+  img.src = `data:image/png;base64,${b64}`;
+  await img.decode();
+  const c = document.createElement("canvas");
+  c.width = img.width;
+  c.height = img.height;
+  const g = c.getContext("2d");
+  g.drawImage(img, 0, 0);
+  const d = g.getImageData(0, 0, c.width, c.height).data;
+  const seen = new Set();
+  let sum = 0, sum2 = 0, n = 0;
+  for (let i = 0; i < d.length; i += 4 * 7) {
+    const v = d[i] + d[i + 1] + d[i + 2];
+    sum += v; sum2 += v * v; n++;
+    seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+  }
+  const mean = sum / n;
+  return { colors: seen.size, std: Math.sqrt(sum2 / n - mean * mean) };
+}, shot.toString("base64"));
+check(spread.colors > 50 && spread.std > 10, `canvas not blank (${spread.colors} colours, std ${spread.std.toFixed(1)})`);
+
+// Solver speed in the browser vs native: the same reference curve.
+const browserMs = await first.page.evaluate(() => window.trackturn_bench_curve_ms());
+const ratio = browserMs / expect.native_curve_ms;
+console.log(`     reference curve (K = 1.6, 45 points): browser ${browserMs.toFixed(0)} ms, native ${expect.native_curve_ms} ms, ratio ${ratio.toFixed(2)}`);
+check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
+
+// 2. The app keeps the case in the address: the same URL in a new tab opens it.
+const own = first.page.url();
+check(own.includes("#p="), "the app writes a share link into the address");
+const again = await open(own);
+check(Math.abs((await radius(again.page)) - r0) < 1e-6, "the copied link opens the same case in a new tab");
+
+// 3. A given link opens its case.
+const linked = await open(url + expect.link);
+const r1 = await radius(linked.page);
+check(Math.abs(r1 - expect.link_radius_cm) < 0.01, `link opens its case: R = ${r1} cm = native ${expect.link_radius_cm} cm`);
+check(Number(await attr(linked.page, "steeringRatio")) === expect.link_steering_ratio, "link's steering ratio");
+
+// 4. A malformed link: an error and the default preset.
+const broken = await open(url + "#p=this-is-not-a-preset");
+check((await attr(broken.page, "shareError")) !== "", `malformed link reported: ${await attr(broken.page, "shareError")}`);
+check(Math.abs((await radius(broken.page)) - expect.default_radius_cm) < 0.01, "malformed link falls back to the default preset");
+
+// 5. CSV export downloads (File ▸ Export curves (CSV)…, then rfd's download link).
+const page = first.page;
+await page.mouse.click(19, 12);
+await page.waitForTimeout(500);
+const menuShot = await page.screenshot();
+if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_menu.png"), menuShot);
+// "Export curves (CSV)…" in the File menu (layout as in the README screenshot).
+await page.mouse.click(79, 93);
+let downloaded = "";
+try {
+  const link = page.getByText("click here to download your file");
+  await link.waitFor({ timeout: 20_000 });
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 20_000 }), link.click()]);
+  const path = await download.path();
+  downloaded = readFileSync(path, "utf8");
+  console.log(`     downloaded ${download.suggestedFilename()}: ${downloaded.split("\n").length - 1} lines`);
+} catch (e) {
+  console.log(`     download failed: ${e.message.split("\n")[0]}`);
+}
+check(downloaded.startsWith("steering_ratio,given,converged"), "curves CSV downloads");
+
+for (const p of [first, again, linked, broken]) {
+  check(p.errors.length === 0, `no console or page errors (${p.errors.join(" | ") || "none"})`);
+}
+
+await browser.close();
+console.log(failures === 0 ? "browser test passed" : `browser test: ${failures} check(s) failed`);
+process.exit(failures === 0 ? 0 : 1);

@@ -1,0 +1,114 @@
+//! The browser entry point (wasm32, feature `gui`): `WebHandle` starts the
+//! app on a canvas with `eframe::WebRunner`; the app's state is mirrored to
+//! the page: the current parameters into the URL fragment (a shareable
+//! link, [`crate::share`]), and the solver's result into `data-`
+//! attributes of `<body>` for tests and embedding pages.
+
+use crate::app::TrackturnApp;
+use wasm_bindgen::prelude::*;
+
+/// The handle `index.html` creates and starts.
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::new_without_default)]
+    pub fn new() -> WebHandle {
+        WebHandle {
+            runner: eframe::WebRunner::new(),
+        }
+    }
+
+    /// Start the app on `canvas`, with the case of the page's URL fragment
+    /// if there is one.
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let fragment = location_hash();
+        self.runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| {
+                    Ok(Box::new(TrackturnApp::new_with_link(
+                        cc.storage,
+                        fragment.as_deref(),
+                    )))
+                }),
+            )
+            .await
+    }
+
+    pub fn destroy(&self) {
+        self.runner.destroy();
+    }
+
+    /// Whether the app has panicked (the page then shows the message).
+    pub fn has_panicked(&self) -> bool {
+        self.runner.has_panicked()
+    }
+
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+}
+
+/// Time, in ms, of one outer-slip curve of the model bulldozer (K = 1.6, 45
+/// points): the browser side of the browser/native solver ratio (the
+/// native side is `trackturn bench-curve`).
+#[wasm_bindgen]
+pub fn bench_curve_ms() -> f64 {
+    let t = web_time::Instant::now();
+    let n = crate::sweep::reference_curve_points();
+    assert!(n >= 45);
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+fn location_hash() -> Option<String> {
+    let hash = web_sys::window()?.location().hash().ok()?;
+    (!hash.is_empty()).then_some(hash)
+}
+
+/// What was last written to the page, so it is written only on change.
+#[derive(Default)]
+pub struct PageSync {
+    fragment: Option<String>,
+    attributes: Vec<(&'static str, String)>,
+}
+
+impl PageSync {
+    /// Write the URL fragment (if changed) without adding history entries.
+    pub fn fragment(&mut self, fragment: String) {
+        if self.fragment.as_ref() == Some(&fragment) {
+            return;
+        }
+        if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {
+            let url = format!("#{fragment}");
+            let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&url));
+        }
+        self.fragment = Some(fragment);
+    }
+
+    /// Set `data-*` attributes of `<body>` (if changed).
+    pub fn attributes(&mut self, attrs: Vec<(&'static str, String)>) {
+        if self.attributes == attrs {
+            return;
+        }
+        if let Some(body) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.body())
+        {
+            for (name, value) in &attrs {
+                let _ = body.set_attribute(name, value);
+            }
+        }
+        self.attributes = attrs;
+    }
+
+    /// The page's full address with the current fragment, for "Copy link".
+    pub fn href(&self) -> Option<String> {
+        web_sys::window()?.location().href().ok()
+    }
+}
