@@ -73,14 +73,19 @@ async function open(address) {
   if (startError) {
     return { page, errors, started, solved: NaN, startError };
   }
-  await page.waitForFunction(() => (document.body.dataset.turningRadiusCm ?? "") !== "", null, {
+  await page.waitForFunction(() => (document.body.dataset.solverStatus ?? "") !== "", null, {
     timeout: TIMEOUT,
   });
   const solved = Date.now() - t0;
   return { page, errors, started, solved, startError };
 }
 
-const radius = (page) => page.evaluate(() => Number(document.body.dataset.turningRadiusCm));
+// The solved radius, NaN when the solve did not converge (empty attribute).
+const radius = (page) =>
+  page.evaluate(() => {
+    const r = document.body.dataset.turningRadiusCm ?? "";
+    return r === "" ? NaN : Number(r);
+  });
 const attr = (page, name) => page.evaluate((n) => document.body.dataset[n] ?? "", name);
 
 // 1. The default case.
@@ -141,11 +146,36 @@ const ratio = browserMs / expect.native_curve_ms;
 console.log(`     reference curve (K = 1.6, 45 points): browser ${browserMs.toFixed(0)} ms, native ${expect.native_curve_ms} ms, ratio ${ratio.toFixed(2)}`);
 check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
 
+// Dragging the steering-ratio slider re-solves and the curves follow.
+{
+  const page = first.page;
+  const k0 = Number(await attr(page, "steeringRatio"));
+  await page.mouse.move(27, 116);
+  await page.mouse.down();
+  // The slider spans K = 1…5 over ~100 px: x = 37 is about K = 2.
+  for (let x = 28; x <= 37; x += 1) {
+    await page.mouse.move(x, 116);
+    await page.waitForTimeout(30);
+  }
+  await page.mouse.up();
+  await page.waitForFunction((k) => Number(document.body.dataset.steeringRatio) > k, k0, { timeout: 30_000 }).catch(() => {});
+  const k1 = Number(await attr(page, "steeringRatio"));
+  const r1 = await radius(page);
+  const converged = (await attr(page, "solverStatus")) === "converged";
+  check(k1 > k0 && converged && r1 < r0, `dragging K: ${k0} -> ${k1}, R ${r0} -> ${r1} cm (${await attr(page, "solverStatus")})`);
+  const allDone = () => document.body.dataset.curvesDone === document.body.dataset.curvesWanted;
+  await page.waitForFunction(allDone, null, { timeout: TIMEOUT }).catch(() => {});
+  check(await page.evaluate(allDone), `the curves of the new K finish (${await attr(page, "curvesDone")} of ${await attr(page, "curvesWanted")})`);
+  if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_dragged.png"), await page.screenshot());
+}
+
 // 2. The app keeps the case in the address: the same URL in a new tab opens it.
 const own = first.page.url();
 check(own.includes("#p="), "the app writes a share link into the address");
 const again = await open(own);
-check(Math.abs((await radius(again.page)) - r0) < 1e-6, "the copied link opens the same case in a new tab");
+const rOwn = await radius(first.page);
+const rAgain = await radius(again.page);
+check(Math.abs(rAgain - rOwn) < 1e-6, `the copied link opens the same case in a new tab (R = ${rAgain} vs ${rOwn} cm)`);
 
 // 3. A given link opens its case.
 const linked = await open(url + expect.link);
@@ -178,6 +208,22 @@ try {
   console.log(`     download failed: ${e.message.split("\n")[0]}`);
 }
 check(downloaded.startsWith("steering_ratio,given,converged"), "curves CSV downloads");
+
+// 6. Without WebGL the page says so instead of failing silently.
+{
+  const noGl = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), "trackturn-chromium-")), {
+    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    headless: true,
+    args: ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-webgl", "--disable-3d-apis",
+           "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+  const page = await noGl.newPage();
+  await page.goto(url);
+  await page.waitForFunction(() => document.body.dataset.startError || document.body.dataset.appStarted, null, { timeout: 60_000 });
+  const message = await page.evaluate(() => document.body.dataset.startError ?? "");
+  check(message.includes("no WebGL"), `without WebGL the page explains: "${message}"`);
+  await noGl.close();
+}
 
 for (const p of [first, again, linked, broken]) {
   check(p.errors.length === 0, `no console or page errors (${p.errors.join(" | ") || "none"})`);

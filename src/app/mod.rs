@@ -724,6 +724,7 @@ impl TrackturnApp {
         let data = PlotData {
             curves: &curves,
             ghost: self.curves.ghost(),
+            set_ks: &self.inputs.curve_ks,
             current_k: op.params.operation.steering_ratio,
             point,
             params: &op.params,
@@ -900,6 +901,7 @@ impl TrackturnApp {
         }
         let (n, pending, _) = self.curve_progress();
         attrs.push(("data-curves-done", format!("{}", n - pending)));
+        attrs.push(("data-curves-wanted", format!("{n}")));
         attrs.push((
             "data-share-error",
             self.share_error.clone().unwrap_or_default(),

@@ -112,6 +112,8 @@ pub struct PlotData<'a> {
     pub curves: &'a [&'a Curve],
     /// The previous current-K curve while the new one is not traced yet.
     pub ghost: Option<&'a Curve>,
+    /// The steering-ratio set (each K keeps its colour while K moves).
+    pub set_ks: &'a [f64],
     pub current_k: f64,
     /// The converged operating point, if any (never a stale one).
     pub point: Option<&'a OperatingPoint>,
@@ -121,12 +123,16 @@ pub struct PlotData<'a> {
     pub exaggeration: f64,
 }
 
-fn curve_color(data: &PlotData, index: usize, k: f64) -> Color32 {
+fn curve_color(data: &PlotData, k: f64) -> Color32 {
     if (k - data.current_k).abs() < 1e-9 {
-        CURRENT
-    } else {
-        PALETTE[index % PALETTE.len()]
+        return CURRENT;
     }
+    let index = data
+        .set_ks
+        .iter()
+        .position(|&q| (q - k).abs() < 1e-9)
+        .unwrap_or(data.set_ks.len());
+    PALETTE[index % PALETTE.len()]
 }
 
 fn curve_name(data: &PlotData, c: &Curve) -> String {
@@ -182,7 +188,10 @@ fn base_plot<'a>(id: &str, size: Vec2, x_axis: &'static str, y_axis: &'static st
 }
 
 fn legend(corner: Corner) -> Legend {
-    Legend::default().position(corner).background_alpha(0.75)
+    Legend::default()
+        .position(corner)
+        .background_alpha(0.75)
+        .text_style(egui::TextStyle::Small)
 }
 
 fn x_axis_short(axis: &'static str) -> &'static str {
@@ -254,8 +263,8 @@ pub fn curve_plot(
                         );
                     }
                 }
-                for (i, c) in data.curves.iter().enumerate() {
-                    let color = curve_color(data, i, c.steering_ratio);
+                for c in data.curves.iter() {
+                    let color = curve_color(data, c.steering_ratio);
                     let name = curve_name(data, c);
                     let width = if color == CURRENT { 2.5 } else { 1.8 };
                     let flagged_name =
