@@ -61,7 +61,7 @@ fn steering_ratio_slider_changes_the_turning_radius_shown() {
     assert!((after - 38.32).abs() < 0.01, "{after}");
     assert!((converged_point(h.state()).turning_radius_cm - after).abs() < 0.005);
     // The curve of the new K is being traced or done, and listed.
-    let (n, _, _) = h.state().curve_progress();
+    let (n, _) = h.state().curve_progress();
     assert_eq!(n, 3, "K = 2.2 is in the set already: 1.6, 2.2, 3.2");
 }
 
@@ -252,27 +252,16 @@ fn the_last_session_is_restored_with_a_way_back() {
 fn curves_are_spread_over_frames_and_finish() {
     let mut h = harness(TrackturnApp::default());
     h.step();
-    let (n, pending, _) = h.state().curve_progress();
+    let (n, pending) = h.state().curve_progress();
     assert_eq!(n, 3);
     assert!(pending > 0, "one frame does not trace three curves");
     h.get_by_label_contains("done, computing");
     let mut frames = 1;
-    let mut coarse_frames = None;
     while h.state().curve_progress().1 > 0 {
         h.step();
         frames += 1;
         assert!(frames < 2000, "curves never finished");
-        if coarse_frames.is_none() && h.state().curve_progress().2 == 0 {
-            coarse_frames = Some(frames);
-            if h.state().curve_progress().1 > 0 {
-                h.step();
-                frames += 1;
-                h.get_by_label_contains("done, refining");
-            }
-        }
     }
-    let coarse_frames = coarse_frames.expect("coarse set before the fine one");
-    assert!(coarse_frames < frames, "{coarse_frames} vs {frames}");
     assert!(frames > 3, "{frames}");
     h.step();
     h.get_by_label("curves: 3 of 3 done");

@@ -17,15 +17,6 @@ pub fn slip_grid() -> Vec<f64> {
     (1..=45).map(|k| k as f64 * 0.02).collect()
 }
 
-/// The coarse grid a curve is traced on first (12 points, denser at low
-/// slip where the curves bend), so a whole curve appears in a few frames
-/// before the fine one replaces it.
-pub fn coarse_slip_grid() -> Vec<f64> {
-    vec![
-        0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9,
-    ]
-}
-
 /// Solver options of the operating point: profiles for the views; the
 /// continuation fall-back only when the fast paths fail.
 const FAST: SolveOptions = SolveOptions {
@@ -137,10 +128,8 @@ pub struct OperatingState {
 pub struct Curve {
     pub steering_ratio: f64,
     pub points: Vec<SweepPoint>,
-    /// The fine curve is finished.
+    /// The tracer has finished.
     pub done: bool,
-    /// `points` is the finished coarse curve; the fine one is being traced.
-    pub refining: bool,
 }
 
 impl Curve {
@@ -210,27 +199,28 @@ fn curve_key(params: &Params, k: f64) -> String {
 struct Entry {
     key: String,
     curve: Curve,
-    /// The coarse tracer (its points go to `curve` as they come).
-    coarse: Option<Tracer>,
-    /// The fine tracer and its points so far (they replace the coarse
-    /// curve when it finishes).
-    fine: Option<(Tracer, Vec<SweepPoint>)>,
+    /// The tracer, until the curve is finished (its points go to `curve`
+    /// as they come).
+    tracer: Option<Tracer>,
     /// Last time (request counter) the entry was wanted.
     used: u64,
 }
 
 /// The curves for a set of steering ratios plus the current K, computed a
 /// few points at a time and kept in a small cache (dragging a slider back
-/// reuses finished curves). Each curve is traced twice: on a coarse grid
-/// first (it appears within a few frames), then on the fine grid, which
-/// replaces it when complete. All coarse curves come before any fine one.
+/// reuses finished curves).
+///
+/// (A coarse-then-fine scheme was tried and measured: tracing a 12-point
+/// grid costs about as much as the 45-point one, because the continuation's
+/// step length, not the grid, sets the work; it doubled the time to the
+/// full set, so curves are traced once.)
 pub struct CurveSet {
     entries: Vec<Entry>,
     /// Keys wanted now, in priority order (the current K first).
     wanted: Vec<String>,
     tick: u64,
     /// The current K's curve of the previous request, shown faded until
-    /// the new current curve has its coarse points.
+    /// the new current curve is finished.
     previous_current: Option<Curve>,
 }
 
@@ -266,7 +256,7 @@ impl CurveSet {
         hint: Option<&OperatingPoint>,
     ) {
         // Remember the current curve being replaced, if it had something.
-        if let Some(c) = self.current().filter(|c| c.done || c.refining) {
+        if let Some(c) = self.current().filter(|c| c.done) {
             self.previous_current = Some(c.clone());
         }
         self.tick += 1;
@@ -282,23 +272,18 @@ impl CurveSet {
             match self.entries.iter_mut().find(|e| e.key == key) {
                 Some(e) => e.used = self.tick,
                 None => {
-                    let tracer = |grid: &[f64]| {
-                        let t = Tracer::new(params, k, SweepVariable::OuterSlip, grid);
-                        match hint.filter(|_| k == params.operation.steering_ratio) {
-                            Some(pt) => t.with_hint(pt),
-                            None => t,
-                        }
-                    };
+                    let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &slip_grid());
+                    if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
+                        tracer = tracer.with_hint(pt);
+                    }
                     self.entries.push(Entry {
                         key: key.clone(),
                         curve: Curve {
                             steering_ratio: k,
                             points: vec![],
                             done: false,
-                            refining: false,
                         },
-                        coarse: Some(tracer(&coarse_slip_grid())),
-                        fine: Some((tracer(&slip_grid()), vec![])),
+                        tracer: Some(tracer),
                         used: self.tick,
                     });
                 }
@@ -325,59 +310,31 @@ impl CurveSet {
         }
     }
 
-    /// Advance the wanted curves one solver step at a time
-    /// ([`Tracer::poll`]): every coarse curve first (the current K's
-    /// first), then the fine ones, until `out_of_time()` says stop (at least
+    /// Advance the wanted curves, the current K first, one solver step at
+    /// a time ([`Tracer::poll`]) until `out_of_time()` says stop (at least
     /// one step is taken if any curve is pending). Returns the number of
     /// points computed.
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
         let mut n = 0;
         let mut steps = 0;
-        for fine in [false, true] {
-            for key in self.wanted.clone() {
-                let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
-                    continue;
-                };
-                loop {
-                    let active = if fine {
-                        e.coarse.is_none() && e.fine.is_some()
-                    } else {
-                        e.coarse.is_some()
-                    };
-                    if !active {
-                        break;
+        for key in self.wanted.clone() {
+            let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
+                continue;
+            };
+            while let Some(tracer) = e.tracer.as_mut() {
+                if steps > 0 && out_of_time() {
+                    return n;
+                }
+                steps += 1;
+                match tracer.poll() {
+                    Poll::Ready(p) => {
+                        e.curve.points.push(*p);
+                        n += 1;
                     }
-                    if steps > 0 && out_of_time() {
-                        return n;
-                    }
-                    steps += 1;
-                    if fine {
-                        let (tracer, points) = e.fine.as_mut().expect("active");
-                        match tracer.poll() {
-                            Poll::Ready(p) => {
-                                points.push(*p);
-                                n += 1;
-                            }
-                            Poll::Pending => {}
-                            Poll::Done => {
-                                let (_, points) = e.fine.take().expect("active");
-                                e.curve.points = points;
-                                e.curve.done = true;
-                                e.curve.refining = false;
-                            }
-                        }
-                    } else {
-                        match e.coarse.as_mut().expect("active").poll() {
-                            Poll::Ready(p) => {
-                                e.curve.points.push(*p);
-                                n += 1;
-                            }
-                            Poll::Pending => {}
-                            Poll::Done => {
-                                e.coarse = None;
-                                e.curve.refining = true;
-                            }
-                        }
+                    Poll::Pending => {}
+                    Poll::Done => {
+                        e.tracer = None;
+                        e.curve.done = true;
                     }
                 }
             }
@@ -402,12 +359,11 @@ impl CurveSet {
             .collect()
     }
 
-    /// The previous current-K curve, while the new one has not yet got its
-    /// coarse points (a slider being dragged): drawn faded so the plot does
-    /// not flicker empty.
+    /// The previous current-K curve, while the new one is being traced (a
+    /// slider being dragged): drawn faded so the plot does not flicker empty.
     pub fn ghost(&self) -> Option<&Curve> {
         let current = self.current()?;
-        if current.done || current.refining {
+        if current.done {
             return None;
         }
         self.previous_current
@@ -415,17 +371,9 @@ impl CurveSet {
             .filter(|g| !g.points.is_empty())
     }
 
-    /// Wanted curves whose fine version is not finished.
+    /// Wanted curves still being computed.
     pub fn pending(&self) -> usize {
         self.curves().iter().filter(|c| !c.done).count()
-    }
-
-    /// Wanted curves not even coarsely traced yet.
-    pub fn pending_coarse(&self) -> usize {
-        self.curves()
-            .iter()
-            .filter(|c| !c.done && !c.refining)
-            .count()
     }
 }
 
@@ -477,41 +425,23 @@ mod tests {
     }
 
     #[test]
-    fn a_coarse_curve_comes_first_then_the_fine_one_replaces_it() {
+    fn the_previous_current_curve_is_a_ghost_while_the_new_one_is_traced() {
         let mut set = CurveSet::new();
         set.request(&base(), 1.6, &[2.2], None);
-        while set.pending_coarse() > 0 {
-            set.work(&mut || true);
-            // Never a fine point before every coarse curve is done.
-            if set.pending_coarse() > 0 {
-                assert!(set.curves().iter().all(|c| !c.done));
-            }
-        }
-        for c in set.curves() {
-            assert!(c.refining && !c.done);
-            assert_eq!(
-                c.points.len(),
-                coarse_slip_grid().len(),
-                "K = {}",
-                c.steering_ratio
-            );
-        }
+        assert!(set.ghost().is_none(), "nothing before the first curve");
         while set.pending() > 0 {
-            set.work(&mut || true);
+            set.work(&mut || false);
         }
-        for c in set.curves() {
-            assert!(c.done && !c.refining);
-            assert!(c.points.len() >= slip_grid().len());
-        }
-        // The current K moves: its new curve starts empty and the old one
-        // is offered as a ghost until the new one has its coarse points.
         let mut q = base();
         q.operation.steering_ratio = 1.7;
         set.request(&q, 1.7, &[2.2], None);
         let ghost = set.ghost().expect("previous current curve");
         assert_eq!(ghost.steering_ratio, 1.6);
-        while set.pending_coarse() > 0 {
-            set.work(&mut || true);
+        assert!(ghost.done && ghost.points.len() >= 45);
+        set.work(&mut || true);
+        assert!(set.ghost().is_some(), "still tracing K = 1.7");
+        while set.pending() > 0 {
+            set.work(&mut || false);
         }
         assert!(set.ghost().is_none());
     }
@@ -573,7 +503,6 @@ mod tests {
             steering_ratio: 1.6,
             points: vec![ok(0.1, 0), ok(0.2, 0), failed, ok(0.4, 0), ok(0.5, 1)],
             done: true,
-            refining: false,
         };
         let segs = curve.segments(|pt| pt.drawbar_pull_n);
         let lens: Vec<usize> = segs.iter().map(|(_, s)| s.len()).collect();
@@ -588,7 +517,6 @@ mod tests {
             steering_ratio: 1.6,
             points: vec![ok(0.1, 0), ok(0.2, 0), flagged, ok(0.4, 0)],
             done: true,
-            refining: false,
         };
         let segs = curve.segments(|pt| pt.drawbar_pull_n);
         let shape: Vec<(bool, usize)> = segs.iter().map(|(s, v)| (*s, v.len())).collect();

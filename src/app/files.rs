@@ -187,7 +187,6 @@ mod tests {
             steering_ratio: 1.6,
             points,
             done: true,
-            refining: false,
         };
         let csv = curves_csv(&[&c]);
         let lines: Vec<&str> = csv.lines().collect();

@@ -108,9 +108,6 @@ pub struct Perf {
     curves_started: Option<Instant>,
     /// How long the last complete curve set took to appear, ms.
     pub last_curve_set_ms: Option<f64>,
-    coarse_started: Option<Instant>,
-    /// How long the last coarse curve set took to appear, ms.
-    pub last_coarse_set_ms: Option<f64>,
 }
 
 impl Perf {
@@ -303,14 +300,9 @@ impl TrackturnApp {
         &self.pins
     }
 
-    /// Curves wanted now, how many are not finished, and how many have
-    /// not even their coarse version yet.
-    pub fn curve_progress(&self) -> (usize, usize, usize) {
-        (
-            self.curves.curves().len(),
-            self.curves.pending(),
-            self.curves.pending_coarse(),
-        )
+    /// Curves wanted now and how many are still being computed.
+    pub fn curve_progress(&self) -> (usize, usize) {
+        (self.curves.curves().len(), self.curves.pending())
     }
 
     /// Validate the inputs; re-solve and re-request curves only if the
@@ -355,9 +347,6 @@ impl TrackturnApp {
             if self.curves.pending() > 0 && self.perf.curves_started.is_none() {
                 self.perf.curves_started = Some(Instant::now());
             }
-            if self.curves.pending_coarse() > 0 && self.perf.coarse_started.is_none() {
-                self.perf.coarse_started = Some(Instant::now());
-            }
             self.curves_for = Some(want);
         }
     }
@@ -393,11 +382,6 @@ impl TrackturnApp {
             && let Some(t) = self.perf.curves_started.take()
         {
             self.perf.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
-        }
-        if self.curves.pending_coarse() == 0
-            && let Some(t) = self.perf.coarse_started.take()
-        {
-            self.perf.last_coarse_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
         }
     }
 
@@ -641,16 +625,10 @@ impl TrackturnApp {
                 }
             }
             ui.separator();
-            let (n, pending, coarse) = self.curve_progress();
-            if coarse > 0 {
+            let (n, pending) = self.curve_progress();
+            if pending > 0 {
                 ui.spinner();
                 ui.label(format!("curves: {} of {n} done, computing…", n - pending));
-            } else if pending > 0 {
-                ui.spinner();
-                ui.label(format!(
-                    "curves: {} of {n} done, refining {pending}…",
-                    n - pending
-                ));
             } else {
                 ui.label(format!("curves: {n} of {n} done"));
             }
@@ -899,7 +877,7 @@ impl TrackturnApp {
                 .unwrap_or_default();
             attrs.push(("data-turning-radius-cm", r));
         }
-        let (n, pending, _) = self.curve_progress();
+        let (n, pending) = self.curve_progress();
         attrs.push(("data-curves-done", format!("{}", n - pending)));
         attrs.push(("data-curves-wanted", format!("{n}")));
         attrs.push((

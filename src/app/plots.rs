@@ -140,9 +140,7 @@ fn curve_name(data: &PlotData, c: &Curve) -> String {
     if (c.steering_ratio - data.current_k).abs() < 1e-9 {
         name.push_str(" (current)");
     }
-    if c.refining {
-        name.push_str(" … refining");
-    } else if !c.done {
+    if !c.done {
         name.push_str(" … computing");
     }
     name

@@ -71,14 +71,6 @@ fn frames(c: &mut Criterion) {
     g.bench_function("frame, nothing changed", |b| b.iter(|| h.step()));
 
     g.sample_size(10);
-    g.bench_function("coarse curve set appears (3 K, 12 points each)", |b| {
-        b.iter(|| {
-            let mut h = harness();
-            while h.state().curve_progress().2 > 0 {
-                h.step();
-            }
-        })
-    });
     g.bench_function("full curve set appears (3 K, 45 points each)", |b| {
         b.iter(|| {
             let mut h = harness();
@@ -103,20 +95,13 @@ fn frames(c: &mut Criterion) {
     }
     let t = Instant::now();
     let mut n = 0;
-    while h.state().curve_progress().2 > 0 {
-        h.step();
-        n += 1;
-    }
-    let coarse = (n, t.elapsed().as_secs_f64() * 1e3);
     while h.state().curve_progress().1 > 0 {
         h.step();
         n += 1;
     }
     eprintln!(
-        "drag K 1.6 -> 2.6 over 100 frames: mean {:.1} ms, worst {worst:.1} ms; after release the K = 2.6 curve: coarse after {} frames ({:.0} ms), fine after {n} frames ({:.0} ms)",
+        "drag K 1.6 -> 2.6 over 100 frames: mean {:.1} ms, worst {worst:.1} ms; after release the K = 2.6 curve took {n} frames, {:.0} ms",
         total / 100.0,
-        coarse.0,
-        coarse.1,
         t.elapsed().as_secs_f64() * 1e3
     );
 }
