@@ -18,8 +18,10 @@ use trackturn::app::TrackturnApp;
 use trackturn::params::Mode;
 
 fn harness() -> Harness<'static, TrackturnApp> {
+    // A 60 Hz display: the frame interval the app's curve budget follows.
     Harness::builder()
         .with_size(egui::Vec2::new(1280.0, 720.0))
+        .with_step_dt(1.0 / 60.0)
         .build_ui_state(
             |ui, app: &mut TrackturnApp| app.ui_root(ui),
             TrackturnApp::default(),
