@@ -209,6 +209,29 @@ try {
 }
 check(downloaded.startsWith("steering_ratio,given,converged"), "curves CSV downloads");
 
+// And a PNG of the view (File ▸ Save screenshot (PNG)…), once rfd's card of
+// the CSV is gone; the menu is tried twice (a first click may only focus
+// the canvas again).
+await page.getByText("click here to download your file").waitFor({ state: "detached", timeout: 10_000 }).catch(() => {});
+let png = null;
+for (let attempt = 1; attempt <= 2 && png === null; attempt++) {
+  await page.waitForTimeout(500);
+  await page.mouse.click(19, 12);
+  await page.waitForTimeout(700);
+  await page.mouse.click(88, 140);
+  try {
+    const link = page.getByText("click here to download your file");
+    await link.waitFor({ timeout: 20_000 });
+    const [download] = await Promise.all([page.waitForEvent("download", { timeout: 20_000 }), link.click()]);
+    png = readFileSync(await download.path());
+    console.log(`     downloaded ${download.suggestedFilename()}: ${png.length} bytes (attempt ${attempt})`);
+  } catch (e) {
+    console.log(`     PNG download attempt ${attempt} failed: ${e.message.split("\n")[0]}`);
+    if (shotPath) writeFileSync(shotPath.replace(/\.png$/, `_png_attempt${attempt}.png`), await page.screenshot());
+  }
+}
+check(png !== null && png.subarray(1, 4).toString() === "PNG" && png.length > 10_000, "PNG screenshot downloads");
+
 // 6. Without WebGL the page says so instead of failing silently.
 {
   const noGl = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), "trackturn-chromium-")), {
