@@ -312,43 +312,59 @@ fn apply_common(raw: &mut RawOperation, c: &Common) {
     }
 }
 
+/// The preset's operating point with the common options, then K and the
+/// given quantity, applied and re-validated by the preset's rules.
+fn operation_with(
+    params: &Params,
+    common: &Common,
+    k: Option<f64>,
+    outer_slip: Option<f64>,
+    drawbar_pull: Option<f64>,
+) -> Result<trackturn::Operation> {
+    let mut raw = RawOperation::from(&params.operation);
+    apply_common(&mut raw, common);
+    if let Some(k) = k {
+        raw.steering_ratio = k;
+    }
+    if let Some(i) = outer_slip {
+        raw.mode = Mode::OuterSlip(i);
+    }
+    if let Some(t) = drawbar_pull {
+        raw.mode = Mode::DrawbarPull(t);
+    }
+    validate_operation(params, &raw)
+}
+
 // ---------------------------------------------------------------------------
-// solve
+// link
 
 fn cmd_link(args: &LinkArgs) -> Result<ExitCode> {
     let mut preset = load_preset(args.common.preset.as_deref())?;
-    let mut raw = RawOperation::from(&preset.params.operation);
-    apply_common(&mut raw, &args.common);
-    if let Some(k) = args.steering_ratio {
-        raw.steering_ratio = k;
-    }
-    if let Some(i) = args.outer_slip {
-        raw.mode = Mode::OuterSlip(i);
-    }
-    if let Some(t) = args.drawbar_pull {
-        raw.mode = Mode::DrawbarPull(t);
-    }
-    preset.params.operation = validate_operation(&preset.params, &raw)?;
+    preset.params.operation = operation_with(
+        &preset.params,
+        &args.common,
+        args.steering_ratio,
+        args.outer_slip,
+        args.drawbar_pull,
+    )?;
     let fragment = trackturn::share::encode(&preset.to_raw());
     emit(&format!("{}#{fragment}\n", args.base_url))?;
     Ok(ExitCode::SUCCESS)
 }
 
+// ---------------------------------------------------------------------------
+// solve
+
 fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
     let preset = load_preset(args.common.preset.as_deref())?;
     let mut params = preset.params.clone();
-    let mut raw = RawOperation::from(&params.operation);
-    apply_common(&mut raw, &args.common);
-    if let Some(k) = args.steering_ratio {
-        raw.steering_ratio = k;
-    }
-    if let Some(i) = args.outer_slip {
-        raw.mode = Mode::OuterSlip(i);
-    }
-    if let Some(t) = args.drawbar_pull {
-        raw.mode = Mode::DrawbarPull(t);
-    }
-    params.operation = validate_operation(&params, &raw)?;
+    params.operation = operation_with(
+        &params,
+        &args.common,
+        args.steering_ratio,
+        args.outer_slip,
+        args.drawbar_pull,
+    )?;
     if args.profiles && args.format == SolveFormat::Text {
         bail!("--profiles: per-node profiles are printed only with --format json");
     }
