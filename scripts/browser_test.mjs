@@ -210,11 +210,11 @@ try {
 check(downloaded.startsWith("steering_ratio,given,converged"), "curves CSV downloads");
 
 // And a PNG of the view (File ▸ Save screenshot (PNG)…), once rfd's card of
-// the CSV is gone; the menu is tried twice (a first click may only focus
+// the CSV is gone; the menu is tried up to three times (a first click may only focus
 // the canvas again).
 await page.getByText("click here to download your file").waitFor({ state: "detached", timeout: 10_000 }).catch(() => {});
 let png = null;
-for (let attempt = 1; attempt <= 2 && png === null; attempt++) {
+for (let attempt = 1; attempt <= 3 && png === null; attempt++) {
   await page.waitForTimeout(500);
   await page.mouse.click(19, 12);
   await page.waitForTimeout(700);
