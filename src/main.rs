@@ -431,7 +431,7 @@ fn solve_text(preset: &preset::Preset, params: &Params, sol: &Solution) -> Strin
         op.sections
     );
     let r = &sol.report;
-    let Some(p) = sol.point.as_ref().filter(|_| sol.converged()) else {
+    let Some(p) = sol.converged_point() else {
         let _ = writeln!(
             s,
             "NOT CONVERGED    {} after {} iterations (scaled residual norm {})",

@@ -113,7 +113,7 @@ fn track_json(t: Option<&TrackResult>, profiles: bool) -> Value {
 /// [`solution_json_given`] to keep the given one.
 pub fn solution_json(sol: &Solution, profiles: bool) -> Value {
     let converged = sol.converged();
-    let pt: Option<&OperatingPoint> = if converged { sol.point.as_ref() } else { None };
+    let pt: Option<&OperatingPoint> = sol.converged_point();
     let r = &sol.report;
     let when = |x: f64| if converged { num(x) } else { Value::Null };
 
@@ -271,7 +271,7 @@ fn text_cell(s: &str) -> String {
 /// filled. Warnings are joined with `"; "`.
 pub fn csv_row(curve_k: f64, given: f64, sol: &Solution) -> String {
     let converged = sol.converged();
-    let pt = if converged { sol.point.as_ref() } else { None };
+    let pt = sol.converged_point();
     let r = &sol.report;
     let mut cells: Vec<String> = Vec::with_capacity(CSV_COLUMNS.len());
     cells.push(cell(curve_k));
@@ -317,7 +317,7 @@ pub fn profile_csv(sol: &Solution) -> String {
     let mut out = String::from("track,");
     out.push_str(&PROFILE_COLUMNS.join(","));
     out.push('\n');
-    let Some(pt) = sol.point.as_ref().filter(|_| sol.converged()) else {
+    let Some(pt) = sol.converged_point() else {
         return out;
     };
     for (name, track) in [("outer", &pt.outer), ("inner", &pt.inner)] {

@@ -152,4 +152,10 @@ impl Solution {
     pub fn converged(&self) -> bool {
         self.report.converged() && self.point.is_some()
     }
+
+    /// The operating point if the solve converged (never a point of a
+    /// failed solve).
+    pub fn converged_point(&self) -> Option<&OperatingPoint> {
+        self.point.as_ref().filter(|_| self.converged())
+    }
 }

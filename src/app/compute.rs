@@ -28,7 +28,7 @@ const FAST: SolveOptions = SolveOptions {
 
 /// Whether a solution converged to a point that passes the §10 check.
 pub fn is_sane(sol: &Solution) -> bool {
-    sol.converged() && sol.point.as_ref().is_some_and(|p| p.warnings.is_empty())
+    sol.converged_point().is_some_and(|p| p.warnings.is_empty())
 }
 
 /// The fast solve of the operating point, in the frame an input changed:
@@ -144,7 +144,7 @@ impl Curve {
         let mut current_sane = true;
         let mut last_path = None;
         for p in &self.points {
-            let point = p.solution.point.as_ref().filter(|_| p.solution.converged());
+            let point = p.solution.converged_point();
             let joined = last_path == Some(p.path);
             match point {
                 Some(pt) => {

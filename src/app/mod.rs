@@ -324,7 +324,7 @@ impl TrackturnApp {
             let t = Instant::now();
             let solution = compute::solve_fast(&params, self.warm.as_ref());
             let solve_ms = t.elapsed().as_secs_f64() * 1e3;
-            if let Some(pt) = solution.point.as_ref().filter(|_| solution.converged()) {
+            if let Some(pt) = solution.converged_point() {
                 self.warm = Some(pt.clone());
             }
             // No sane point from Newton: search along the curve, over frames.
@@ -471,10 +471,7 @@ impl TrackturnApp {
                 self.inputs.raw = self.inputs.reference.clone();
             }
             Request::SwitchMode(to_slip) => {
-                let pt = self
-                    .op
-                    .as_ref()
-                    .and_then(|o| o.solution.point.as_ref().filter(|_| o.solution.converged()));
+                let pt = self.op.as_ref().and_then(|o| o.solution.converged_point());
                 let op = &mut self.inputs.raw.operation;
                 op.mode = if to_slip {
                     Mode::OuterSlip(pt.map_or(0.2, |p| (p.outer_slip * 1e4).round() / 1e4))
@@ -608,7 +605,7 @@ impl TrackturnApp {
                         ui.spinner();
                         ui.label("searching along the curve for a sane solution…");
                     }
-                    if let Some(pt) = sol.point.as_ref().filter(|_| sol.converged()) {
+                    if let Some(pt) = sol.converged_point() {
                         ui.separator();
                         ui.label(
                             RichText::new(format!(
@@ -694,11 +691,7 @@ impl TrackturnApp {
     fn plots_ui(&self, ui: &mut egui::Ui) {
         let Some(op) = &self.op else { return };
         let curves = self.curves.curves();
-        let point = op
-            .solution
-            .point
-            .as_ref()
-            .filter(|_| op.solution.converged());
+        let point = op.solution.converged_point();
         let data = PlotData {
             curves: &curves,
             ghost: self.curves.ghost(),
@@ -870,9 +863,7 @@ impl TrackturnApp {
                 format!("{}", op.params.operation.steering_ratio),
             ));
             let r = sol
-                .point
-                .as_ref()
-                .filter(|_| sol.converged())
+                .converged_point()
                 .map(|p| format!("{:.4}", p.turning_radius_cm))
                 .unwrap_or_default();
             attrs.push(("data-turning-radius-cm", r));

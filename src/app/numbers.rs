@@ -106,7 +106,7 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>) {
     };
     ui.colored_label(color, status_text(sol));
     ui.label(format!("solve time {:.1} ms", state.solve_ms));
-    let Some(pt) = sol.point.as_ref().filter(|_| good) else {
+    let Some(pt) = sol.converged_point() else {
         ui.label(
             "No operating point for these inputs: no number is shown rather than a stale one.",
         );
