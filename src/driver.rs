@@ -12,7 +12,7 @@ use crate::model::{Given, Model, Workspace};
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::{self, NewtonOutcome, SolveOptions};
-use crate::sweep::{SweepVariable, Tracer};
+use crate::sweep::{self, SweepVariable, Tracer};
 
 /// Solve the operating point of `params` from a cold start.
 pub fn solve(params: &Params) -> Solution {
@@ -57,7 +57,7 @@ fn settle(
     let sane = out.converged() && solver::plausible(model, &out.u);
     if !sane
         && opts.continuation
-        && let Some(traced) = by_continuation(params, lambda, opts)
+        && let Some(traced) = by_continuation(params, opts)
     {
         let traced_sane = traced.point.as_ref().is_some_and(|p| p.warnings.is_empty());
         if traced_sane || !out.converged() {
@@ -67,24 +67,29 @@ fn settle(
     solver::finish(model, lambda, out, ws, opts)
 }
 
-/// The requested point as reached by a [`Tracer`] over a grid through it:
-/// outer slip in steps of 0.02 over [0.02, 0.9] (or drawbar pull in tenths
-/// of the requested value from 0), plus the requested value. Prefers a sane
-/// point if the curve passes the value more than once. `None` if the curve
-/// never converges there.
-fn by_continuation(params: &Params, lambda: f64, opts: &SolveOptions) -> Option<Solution> {
-    let (variable, mut grid) = match params.operation.mode {
-        Mode::OuterSlip(_) => (
-            SweepVariable::OuterSlip,
-            (1..=45).map(|k| k as f64 * 0.02).collect::<Vec<_>>(),
-        ),
-        Mode::DrawbarPull(_) => (
+/// The tracer of the continuation fall-back, and the requested value λ:
+/// the curve of `params`'s K over a grid through λ, outer slip on
+/// [`sweep::slip_grid`] (or drawbar pull in tenths of λ from 0), plus λ.
+/// Used by [`by_continuation`] and by the GUI's frame-spread version.
+pub fn continuation_tracer(params: &Params) -> (Tracer, f64) {
+    let (variable, lambda, mut grid) = match params.operation.mode {
+        Mode::OuterSlip(io) => (SweepVariable::OuterSlip, io, sweep::slip_grid()),
+        Mode::DrawbarPull(t4) => (
             SweepVariable::DrawbarPull,
-            (0..=10).map(|k| lambda * k as f64 / 10.0).collect(),
+            t4,
+            (0..=10).map(|k| t4 * k as f64 / 10.0).collect(),
         ),
     };
     grid.push(lambda);
-    let mut tracer = Tracer::new(params, params.operation.steering_ratio, variable, &grid);
+    let tracer = Tracer::new(params, params.operation.steering_ratio, variable, &grid);
+    (tracer, lambda)
+}
+
+/// The requested point as reached by the [`continuation_tracer`]. Prefers a
+/// sane point if the curve passes the value more than once. `None` if the
+/// curve never converges there.
+fn by_continuation(params: &Params, opts: &SolveOptions) -> Option<Solution> {
+    let (mut tracer, lambda) = continuation_tracer(params);
     let mut best: Option<Solution> = None;
     while let Some(point) = tracer.next_point() {
         if point.given != lambda || !point.solution.converged() {

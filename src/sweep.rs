@@ -86,15 +86,19 @@ pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
         .collect()
 }
 
+/// The paper's outer-slip range as a grid: 0.02, 0.04, …, 0.90 (45 values).
+pub fn slip_grid() -> Vec<f64> {
+    (1..=45).map(|k| k as f64 * 0.02).collect()
+}
+
 /// A fixed workload for comparing environments (native vs browser): the
-/// model bulldozer's K = 1.6 curve over i_o = 0.02…0.90 (45 points).
+/// model bulldozer's K = 1.6 curve over [`slip_grid`] (45 points).
 /// Returns the number of points (so the work cannot be optimised away).
 pub fn reference_curve_points() -> usize {
     let base = crate::preset::load_builtin(crate::preset::DEFAULT_PRESET)
         .expect("the default preset is valid")
         .params;
-    let grid: Vec<f64> = (1..=45).map(|k| k as f64 * 0.02).collect();
-    let mut tracer = Tracer::new(&base, 1.6, SweepVariable::OuterSlip, &grid);
+    let mut tracer = Tracer::new(&base, 1.6, SweepVariable::OuterSlip, &slip_grid());
     let mut n = 0;
     while tracer.next_point().is_some() {
         n += 1;

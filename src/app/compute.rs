@@ -10,12 +10,7 @@
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::SolveOptions;
-use crate::sweep::{Poll, SweepPoint, SweepVariable, Tracer};
-
-/// Outer-slip grid of the curves: 0.02, 0.04, …, 0.90 (the paper's range).
-pub fn slip_grid() -> Vec<f64> {
-    (1..=45).map(|k| k as f64 * 0.02).collect()
-}
+use crate::sweep::{Poll, SweepPoint, SweepVariable, Tracer, slip_grid};
 
 /// Solver options of the operating point: profiles for the views; the
 /// continuation fall-back only when the fast paths fail.
@@ -42,9 +37,10 @@ pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solutio
 }
 
 /// The continuation fall-back of the operating point (the GUI's version of
-/// [`crate::driver`]'s): trace the curve of the same K through the requested
-/// value, from a sane start, one solver step per poll, so the search is
-/// spread over frames instead of freezing one.
+/// [`crate::driver`]'s, on the same [`crate::driver::continuation_tracer`]):
+/// trace the curve of the same K through the requested value, from a sane
+/// start, one solver step per poll, so the search is spread over frames
+/// instead of freezing one.
 pub struct Rescue {
     params: Params,
     lambda: f64,
@@ -53,19 +49,11 @@ pub struct Rescue {
 
 impl Rescue {
     pub fn new(params: &Params) -> Rescue {
-        let (variable, lambda, mut grid) = match params.operation.mode {
-            Mode::OuterSlip(io) => (SweepVariable::OuterSlip, io, slip_grid()),
-            Mode::DrawbarPull(t4) => (
-                SweepVariable::DrawbarPull,
-                t4,
-                (0..=10).map(|k| t4 * k as f64 / 10.0).collect(),
-            ),
-        };
-        grid.push(lambda);
+        let (tracer, lambda) = crate::driver::continuation_tracer(params);
         Rescue {
             params: params.clone(),
             lambda,
-            tracer: Tracer::new(params, params.operation.steering_ratio, variable, &grid),
+            tracer,
         }
     }
 
