@@ -165,14 +165,6 @@ impl Curve {
         }
         out
     }
-
-    /// Number of converged points.
-    pub fn converged(&self) -> usize {
-        self.points
-            .iter()
-            .filter(|p| p.solution.converged())
-            .count()
-    }
 }
 
 /// The cache key of a curve: everything it depends on (the parameters with

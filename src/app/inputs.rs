@@ -66,45 +66,42 @@ fn fmt_ks(ks: &[f64]) -> String {
     ks.iter().map(|&k| fmt_k(k)).collect::<Vec<_>>().join(", ")
 }
 
-fn number_row(ui: &mut egui::Ui, raw: &mut RawPreset, f: &Field) -> bool {
+fn number_row(ui: &mut egui::Ui, raw: &mut RawPreset, f: &Field) {
     let value = (f.get)(raw);
     let label = ui.label(f.label).on_hover_text(f.tooltip());
     let speed = (value.abs() * 0.005).max(1e-4);
-    let r = ui
-        .add(
-            egui::DragValue::new(value)
-                .range(f.range.clone())
-                .speed(speed)
-                .max_decimals(4)
-                .suffix(f.unit),
-        )
-        .labelled_by(label.id)
-        .on_hover_text(f.tooltip());
+    ui.add(
+        egui::DragValue::new(value)
+            .range(f.range.clone())
+            .speed(speed)
+            .max_decimals(4)
+            .suffix(f.unit),
+    )
+    .labelled_by(label.id)
+    .on_hover_text(f.tooltip());
     ui.end_row();
-    r.changed()
 }
 
-fn table(ui: &mut egui::Ui, id: &str, raw: &mut RawPreset, table: &[Field]) -> bool {
-    let mut changed = false;
+fn table(ui: &mut egui::Ui, id: &str, raw: &mut RawPreset, table: &[Field]) {
     egui::Grid::new(id)
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
             for f in table {
-                changed |= number_row(ui, raw, f);
+                number_row(ui, raw, f);
             }
         });
-    changed
 }
 
-/// The panel. Returns whether `inputs.raw` changed and any request.
+/// The panel. It edits `inputs` in place (the app sees a change by
+/// comparing the raw preset with the last one it validated) and returns
+/// what else the user asked for.
 pub fn inputs_ui(
     ui: &mut egui::Ui,
     inputs: &mut Inputs,
     state: &mut PanelState,
     validation_error: Option<&str>,
-) -> (bool, Option<Request>) {
-    let mut changed = false;
+) -> Option<Request> {
     let mut request = None;
     ui.heading("Inputs");
     // Preset picker.
@@ -146,14 +143,13 @@ pub fn inputs_ui(
 
     // Operating point.
     let op = &mut inputs.raw.operation;
-    changed |= ui
+    ui
         .add(
             Slider::new(&mut op.steering_ratio, 1.0..=5.0)
                 .text("Steering ratio K")
                 .max_decimals(3),
         )
-        .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1")
-        .changed();
+        .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1");
     let is_slip = matches!(op.mode, Mode::OuterSlip(_));
     ui.horizontal(|ui| {
         ui.label("Given:");
@@ -178,45 +174,39 @@ pub fn inputs_ui(
     let op = &mut inputs.raw.operation;
     match &mut op.mode {
         Mode::OuterSlip(i) => {
-            changed |= ui
-                .add(
-                    Slider::new(i, -0.5..=0.95)
-                        .text("Outer slip i_o")
-                        .max_decimals(3),
-                )
-                .on_hover_text("i_o = 1 − V_o/V_to, slip of the outer track (MODEL.md §2, K2)")
-                .changed();
+            ui.add(
+                Slider::new(i, -0.5..=0.95)
+                    .text("Outer slip i_o")
+                    .max_decimals(3),
+            )
+            .on_hover_text("i_o = 1 − V_o/V_to, slip of the outer track (MODEL.md §2, K2)");
         }
         Mode::DrawbarPull(t4) => {
             let hi = (0.8 * weight).max(1.0);
-            changed |= ui
-                .add(
-                    Slider::new(t4, -0.3 * weight..=hi)
-                        .text("Drawbar pull T4")
-                        .suffix(" N")
-                        .max_decimals(1),
-                )
-                .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)")
-                .changed();
+            ui.add(
+                Slider::new(t4, -0.3 * weight..=hi)
+                    .text("Drawbar pull T4")
+                    .suffix(" N")
+                    .max_decimals(1),
+            )
+            .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)");
         }
     }
-    changed |= ui
-        .add(
-            Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
-                .text("Traction angle α")
-                .suffix(" °")
-                .max_decimals(1),
-        )
-        .on_hover_text(
-            "α, angle of the drawbar pull, positive toward the turning centre (MODEL.md §1, §8)",
-        )
-        .changed();
+    ui.add(
+        Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
+            .text("Traction angle α")
+            .suffix(" °")
+            .max_decimals(1),
+    )
+    .on_hover_text(
+        "α, angle of the drawbar pull, positive toward the turning centre (MODEL.md §1, §8)",
+    );
     ui.horizontal(|ui| {
         ui.label("Closure:").on_hover_text(
             "The sixth equation (MODEL.md §8, eq. 6): full = rigid-body pitch balance (6b), paper = pole at the mean eccentricity (6a)",
         );
-        changed |= ui.radio_value(&mut op.closure, Closure::Full, "full (6b)").changed();
-        changed |= ui.radio_value(&mut op.closure, Closure::Paper, "paper (6a)").changed();
+        ui.radio_value(&mut op.closure, Closure::Full, "full (6b)");
+        ui.radio_value(&mut op.closure, Closure::Paper, "paper (6a)");
     });
 
     // Steering-ratio set of the curves.
@@ -248,36 +238,34 @@ pub fn inputs_ui(
     egui::ScrollArea::vertical().show(ui, |ui| {
         egui::CollapsingHeader::new("Soil").default_open(false).show(ui, |ui| {
             ui.label(RichText::new("Pressure–sinkage").italics());
-            changed |= table(ui, "soil_sinkage", &mut inputs.raw, fields::SOIL_SINKAGE);
+            table(ui, "soil_sinkage", &mut inputs.raw, fields::SOIL_SINKAGE);
             ui.label(RichText::new("Shear (longitudinal L, lateral T)").italics());
-            changed |= table(ui, "soil_shear", &mut inputs.raw, fields::SOIL_SHEAR);
+            table(ui, "soil_shear", &mut inputs.raw, fields::SOIL_SHEAR);
             ui.label(RichText::new("Slip sinkage").italics());
-            changed |= table(ui, "soil_slip", &mut inputs.raw, fields::SOIL_SLIP_SINKAGE);
+            table(ui, "soil_slip", &mut inputs.raw, fields::SOIL_SLIP_SINKAGE);
             ui.label(RichText::new("Bulldozing").italics());
-            changed |= table(ui, "soil_bull", &mut inputs.raw, fields::SOIL_BULLDOZING);
+            table(ui, "soil_bull", &mut inputs.raw, fields::SOIL_BULLDOZING);
         });
         egui::CollapsingHeader::new("Vehicle").default_open(false).show(ui, |ui| {
-            changed |= table(ui, "vehicle", &mut inputs.raw, fields::VEHICLE);
-            changed |= rollers_ui(ui, &mut inputs.raw);
+            table(ui, "vehicle", &mut inputs.raw, fields::VEHICLE);
+            rollers_ui(ui, &mut inputs.raw);
         });
         egui::CollapsingHeader::new("Numerics").default_open(false).show(ui, |ui| {
             let sections = &mut inputs.raw.operation.sections;
-            changed |= ui
+            ui
                 .add(
                     Slider::new(sections, MIN_SECTIONS..=1000.min(MAX_SECTIONS))
                         .text("Sections n")
                         .logarithmic(true),
                 )
-                .on_hover_text("n, sections per track of the pressure march (MODEL.md §6). More is finer and slower.")
-                .changed();
+                .on_hover_text("n, sections per track of the pressure march (MODEL.md §6). More is finer and slower.");
         });
     });
-    (changed, request)
+    request
 }
 
 /// Road roller positions: one number each, add and remove.
-fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) -> bool {
-    let mut changed = false;
+fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) {
     let half_d = raw.vehicle.contact_length_cm / 2.0;
     ui.label("Road rollers X_j (cm from mid-contact, forward +, front to rear)")
         .on_hover_text("X_1 > … > X_m, strictly inside (−D/2, D/2). MODEL.md §2, G4");
@@ -285,15 +273,13 @@ fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) -> bool {
     for (j, x) in raw.vehicle.road_roller_x_cm.iter_mut().enumerate() {
         ui.horizontal(|ui| {
             let label = ui.label(format!("X{}", j + 1));
-            changed |= ui
-                .add(
-                    egui::DragValue::new(x)
-                        .range(-half_d..=half_d)
-                        .speed(0.1)
-                        .suffix(" cm"),
-                )
-                .labelled_by(label.id)
-                .changed();
+            ui.add(
+                egui::DragValue::new(x)
+                    .range(-half_d..=half_d)
+                    .speed(0.1)
+                    .suffix(" cm"),
+            )
+            .labelled_by(label.id);
             if ui
                 .small_button("✖")
                 .on_hover_text("Remove this roller")
@@ -305,7 +291,6 @@ fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) -> bool {
     }
     if let Some(j) = remove {
         raw.vehicle.road_roller_x_cm.remove(j);
-        changed = true;
     }
     if ui
         .button("Add roller")
@@ -315,9 +300,7 @@ fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) -> bool {
         let xs = &mut raw.vehicle.road_roller_x_cm;
         let last = xs.last().copied().unwrap_or(half_d);
         xs.push(0.5 * (last - half_d));
-        changed = true;
     }
-    changed
 }
 
 #[cfg(test)]

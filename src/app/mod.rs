@@ -4,10 +4,13 @@
 //! 1. takes file-dialog and screenshot results,
 //! 2. draws the inputs panel, which edits the raw preset ([`inputs`]),
 //! 3. validates the raw preset and, if the parameters changed, re-solves the
-//!    operating point in the same frame ([`compute::solve_operating_point`],
-//!    warm started) and asks the curve set for the curves of the new inputs,
-//! 4. advances the curves that are still being traced within a time budget
-//!    ([`compute::CurveSet::work`]) and asks for another frame if any is left,
+//!    operating point in the same frame ([`compute::solve_fast`], warm
+//!    started; a [`compute::Rescue`] search over the next frames if that
+//!    gives no sane point) and asks the curve set for the curves of the new
+//!    inputs,
+//! 4. advances the rescue and then the curves that are still being traced
+//!    within a time budget ([`compute::CurveSet::work`]) and asks for
+//!    another frame if any is left,
 //! 5. draws the numbers panel and the plots from that state ([`plots`]).
 //!
 //! Nothing is recomputed when nothing changed. The same code runs natively
@@ -385,11 +388,6 @@ impl TrackturnApp {
         }
     }
 
-    /// A continuation search for the operating point is running.
-    pub fn searching(&self) -> bool {
-        self.rescue.is_some()
-    }
-
     /// Load a built-in preset (replaces every input).
     pub fn load_builtin(&mut self, id: &str) {
         match preset::load_builtin(id) {
@@ -415,10 +413,7 @@ impl TrackturnApp {
         match preset::parse_preset(text) {
             Ok(p) => {
                 self.set_preset(p.to_raw(), name.to_string());
-                self.message = Some(Message {
-                    text: format!("Opened {name}: {}", p.name),
-                    error: false,
-                });
+                self.info(format!("Opened {name}: {}", p.name));
             }
             Err(e) => self.error(format!(
                 "Could not open {name}: {e}. The inputs are unchanged."
@@ -428,6 +423,10 @@ impl TrackturnApp {
 
     fn error(&mut self, text: String) {
         self.message = Some(Message { text, error: true });
+    }
+
+    fn info(&mut self, text: String) {
+        self.message = Some(Message { text, error: false });
     }
 
     /// Pin the current result (operating point, profiles and curves).
@@ -486,12 +485,7 @@ impl TrackturnApp {
         for event in self.files.poll() {
             match event {
                 FileEvent::Opened { name, text } => self.open_preset_text(&name, &text),
-                FileEvent::Saved { name } => {
-                    self.message = Some(Message {
-                        text: format!("Saved {name}"),
-                        error: false,
-                    })
-                }
+                FileEvent::Saved { name } => self.info(format!("Saved {name}")),
                 FileEvent::Failed(e) => self.error(e),
                 FileEvent::Cancelled => {}
             }
@@ -679,10 +673,7 @@ impl TrackturnApp {
                     && let Some(href) = self.page.href()
                 {
                     ui.ctx().copy_text(href);
-                    self.message = Some(Message {
-                        text: "Link copied: it opens this case.".into(),
-                        error: false,
-                    });
+                    self.info("Link copied: it opens this case.".into());
                 }
             }
         });
@@ -809,7 +800,7 @@ impl TrackturnApp {
                     });
                 }
                 let error = self.input_error().map(str::to_string);
-                let (_, request) =
+                let request =
                     inputs::inputs_ui(ui, &mut self.inputs, &mut self.panel, error.as_deref());
                 if let Some(r) = request {
                     self.handle(r);
