@@ -182,7 +182,7 @@ fn base_plot<'a>(id: &str, size: Vec2, x_axis: &'static str, y_axis: &'static st
         .height(size.y)
         .x_axis_label(x_axis)
         .y_axis_label(y_axis)
-        .label_formatter(hover(x_axis_short(x_axis), y_axis_short(y_axis)))
+        .label_formatter(hover(axis_symbol(x_axis), axis_symbol(y_axis)))
 }
 
 fn legend(corner: Corner) -> Legend {
@@ -192,11 +192,18 @@ fn legend(corner: Corner) -> Legend {
         .text_style(egui::TextStyle::Small)
 }
 
-fn x_axis_short(axis: &'static str) -> &'static str {
+/// The symbol of an axis label, "T4" of "T4 (N)", for the hover read-out.
+fn axis_symbol(axis: &'static str) -> &'static str {
     axis.split(' ').next().unwrap_or(axis)
 }
-fn y_axis_short(axis: &'static str) -> &'static str {
-    axis.split(' ').next().unwrap_or(axis)
+
+/// What a view shows when there is no converged operating point.
+fn no_point(plot: &mut egui_plot::PlotUi<'_>) {
+    plot.text(Text::new(
+        "none",
+        [0.0, 0.0].into(),
+        "no converged operating point",
+    ));
 }
 
 /// One of the paper's figures against outer slip: every curve of the set
@@ -389,11 +396,7 @@ pub fn side_view(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2) {
             .data_aspect(1.0)
             .show(ui, |plot| {
                 let Some(prof) = data.point.and_then(track_of) else {
-                    plot.text(Text::new(
-                        "none",
-                        [0.0, 0.0].into(),
-                        "no converged operating point",
-                    ));
+                    no_point(plot);
                     return;
                 };
                 let left = -g.half_d - 2.0 * g.r_sprocket;
@@ -600,11 +603,7 @@ pub fn profile_plot(ui: &mut egui::Ui, kind: ProfileKind, data: &PlotData, size:
                     }
                 }
                 let Some(pt) = data.point else {
-                    plot.text(Text::new(
-                        "none",
-                        [0.0, 0.0].into(),
-                        "no converged operating point",
-                    ));
+                    no_point(plot);
                     return;
                 };
                 for (t, name, color) in [
@@ -675,11 +674,7 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                     .stroke(egui::Stroke::new(1.0, Color32::from_gray(110))),
                 );
                 let Some(pt) = data.point else {
-                    plot.text(Text::new(
-                        "none",
-                        [0.0, 0.0].into(),
-                        "no converged operating point",
-                    ));
+                    no_point(plot);
                     return;
                 };
                 // Shear arrows: τ in body axes drawn as (−τy, τx).
