@@ -1,0 +1,196 @@
+//! Regression against results saved before the solver work of issue 8
+//! (`tests/regression/`, written by the release CLI of commit 99c0c69):
+//!
+//! - `operating_points.jsonl`: `trackturn solve --format json` of every
+//!   built-in preset with ten sets of options (own K, K 1.3…5, drawbar
+//!   pull, paper closure, traction angle, n = 400);
+//! - `figure_set_n100.csv`, `figure_set_n400.csv`: `trackturn sweep
+//!   --steering-ratio 1.6,2.2,3.2 --outer-slip 0.02:0.9:0.02` of the model
+//!   bulldozer at n = 100 and n = 400.
+//!
+//! Every saved point that converged and passed the sanity check (no
+//! warnings) must be reproduced to 1e-6 relative (with a floor per
+//! quantity for values near zero), and a sweep must reach every such value
+//! again: faster code may close gaps, never open new ones.
+
+use serde_json::Value;
+use trackturn::preset::load_builtin;
+use trackturn::{Closure, Mode, OperatingPoint, Params, SweepSpec, SweepVariable};
+
+const REL: f64 = 1e-6;
+
+/// Quantities compared, with the floor of the relative tolerance (so a
+/// value near zero is compared to 1e-6 of a typical magnitude).
+fn quantities(pt: &OperatingPoint) -> [(&'static str, f64, f64); 14] {
+    [
+        ("outer_slip", pt.outer_slip, 0.01),
+        ("inner_slip", pt.inner_slip, 0.01),
+        ("drawbar_pull_n", pt.drawbar_pull_n, 1.0),
+        ("turning_radius_cm", pt.turning_radius_cm, 1.0),
+        ("pole_x_cm", pt.pole_x_cm, 0.1),
+        ("turning_moment_ncm", pt.turning_moment_ncm, 1.0),
+        ("pitch_deg", pt.pitch_rad.to_degrees(), 0.1),
+        ("roll_deg", pt.roll_rad.to_degrees(), 0.1),
+        ("outer_sinkage_front_cm", pt.outer.sinkage_front_cm, 0.1),
+        ("outer_sinkage_rear_cm", pt.outer.sinkage_rear_cm, 0.1),
+        ("inner_sinkage_front_cm", pt.inner.sinkage_front_cm, 0.1),
+        ("inner_sinkage_rear_cm", pt.inner.sinkage_rear_cm, 0.1),
+        ("outer_normal_force_n", pt.outer.normal_force_n, 1.0),
+        ("inner_thrust_n", pt.inner.thrust_n, 1.0),
+    ]
+}
+
+/// Compare `pt` with the saved record `get(name)`; the mismatches as text.
+fn compare(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>) -> Vec<String> {
+    quantities(pt)
+        .iter()
+        .filter_map(|&(name, now, floor)| {
+            let then = get(name)?;
+            let tol = REL * then.abs().max(floor);
+            ((now - then).abs() > tol).then(|| format!("{name}: {now} now, {then} saved"))
+        })
+        .collect()
+}
+
+/// The CLI options of a saved solve applied to the preset's parameters.
+fn with_options(mut p: Params, args: &str) -> Params {
+    let words: Vec<&str> = args.split_whitespace().collect();
+    for pair in words.chunks(2) {
+        let value = pair[1];
+        let num = || value.parse::<f64>().expect("a number");
+        match pair[0] {
+            "--steering-ratio" => p.operation.steering_ratio = num(),
+            "--outer-slip" => p.operation.mode = Mode::OuterSlip(num()),
+            "--drawbar-pull" => p.operation.mode = Mode::DrawbarPull(num()),
+            "--traction-angle-deg" => p.operation.traction_angle_rad = num().to_radians(),
+            "--sections" => p.operation.sections = num() as usize,
+            "--closure" => {
+                p.operation.closure = if value == "paper" {
+                    Closure::Paper
+                } else {
+                    Closure::Full
+                }
+            }
+            other => panic!("unknown option {other}"),
+        }
+    }
+    p
+}
+
+#[test]
+fn saved_operating_points_are_reproduced() {
+    let text = include_str!("regression/operating_points.jsonl");
+    let mut checked = 0;
+    let mut failures = vec![];
+    for line in text.lines() {
+        let rec: Value = serde_json::from_str(line).expect("a JSON line");
+        let preset = rec["preset"].as_str().unwrap();
+        let args = rec["args"].as_str().unwrap();
+        let saved = &rec["result"];
+        let sane = saved["converged"] == Value::Bool(true)
+            && saved["warnings"].as_array().is_some_and(|w| w.is_empty());
+        if !sane {
+            continue;
+        }
+        let p = with_options(load_builtin(preset).unwrap().params, args);
+        let sol = trackturn::solve(&p);
+        let Some(pt) = sol.point.as_ref().filter(|pt| pt.warnings.is_empty()) else {
+            failures.push(format!(
+                "{preset} {args}: saved sane, now {}",
+                sol.report.termination
+            ));
+            continue;
+        };
+        let get = |name: &str| {
+            let (side, key) = match name.split_once('_') {
+                Some((s @ ("outer" | "inner"), rest)) if rest != "slip" => (Some(s), rest),
+                _ => (None, name),
+            };
+            match side {
+                Some(s) => saved[s][key].as_f64(),
+                None => saved[key].as_f64(),
+            }
+        };
+        for m in compare(pt, get) {
+            failures.push(format!("{preset} {args}: {m}"));
+        }
+        checked += 1;
+    }
+    assert!(checked >= 35, "only {checked} saved points checked");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The saved sweep CSV: (K, i_o, column → value) of its sane points.
+fn saved_sweep(text: &str) -> Vec<(f64, f64, Vec<(String, f64)>)> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (ck, cg, cc, cw) = (
+        col("steering_ratio"),
+        col("given"),
+        col("converged"),
+        col("warnings"),
+    );
+    lines
+        .filter_map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            if cells[cc] != "true" || !cells[cw].is_empty() {
+                return None;
+            }
+            let values = header
+                .iter()
+                .zip(&cells)
+                .filter_map(|(h, c)| Some((h.to_string(), c.parse::<f64>().ok()?)))
+                .collect();
+            Some((
+                cells[ck].parse().unwrap(),
+                cells[cg].parse().unwrap(),
+                values,
+            ))
+        })
+        .collect()
+}
+
+fn check_figure_set(text: &str, sections: usize) {
+    let mut p = load_builtin("model_bulldozer").unwrap().params;
+    p.operation.sections = sections;
+    let saved = saved_sweep(text);
+    let spec = SweepSpec {
+        variable: SweepVariable::OuterSlip,
+        values: (1..=45).map(|k| k as f64 * 0.02).collect(),
+        steering_ratios: vec![1.6, 2.2, 3.2],
+    };
+    let curves = trackturn::sweep(&p, &spec);
+    let mut failures = vec![];
+    for (k, io, values) in &saved {
+        let get = |name: &str| values.iter().find(|(h, _)| h == name).map(|(_, v)| *v);
+        let curve = curves.iter().find(|c| c.steering_ratio == *k).unwrap();
+        // Where a curve folds, a value is passed more than once: the saved
+        // point must match one of the sane points now at that value.
+        let candidates: Vec<Vec<String>> = curve
+            .points
+            .iter()
+            .filter(|sp| (sp.given - io).abs() < 1e-9)
+            .filter_map(|sp| sp.solution.converged_point())
+            .filter(|pt| pt.warnings.is_empty())
+            .map(|pt| compare(pt, get))
+            .collect();
+        if candidates.is_empty() {
+            failures.push(format!("K {k} i_o {io}: saved sane, now no sane point"));
+        } else if !candidates.iter().any(|m| m.is_empty()) {
+            failures.push(format!("K {k} i_o {io}: {}", candidates[0].join("; ")));
+        }
+    }
+    assert!(saved.len() > 100, "only {} saved points", saved.len());
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn saved_figure_set_n100_is_reproduced() {
+    check_figure_set(include_str!("regression/figure_set_n100.csv"), 100);
+}
+
+#[test]
+fn saved_figure_set_n400_is_reproduced() {
+    check_figure_set(include_str!("regression/figure_set_n400.csv"), 400);
+}
