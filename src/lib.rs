@@ -45,6 +45,7 @@
 pub mod app;
 pub mod driver;
 pub mod dual;
+pub mod limits;
 pub mod model;
 pub mod output;
 pub mod params;

@@ -30,6 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::limits::{self, Limit};
 use crate::params::{Closure, Mode, Operation, Params, ShearSet, SlipSinkageSet, Soil, Vehicle};
 
 /// Id of the preset loaded when none is named: the paper's model bulldozer.
@@ -64,7 +65,7 @@ pub enum PresetError {
     /// A field parsed but its value is not allowed. `field` is the path in
     /// the file (e.g. `vehicle.weight_n`, `vehicle.road_roller_x_cm[2]`),
     /// `value` the value as written (degrees for angles), `allowed` the rule.
-    #[error("{field} = {value} is out of range: {allowed}")]
+    #[error("{field} = {} is out of range: {allowed}", show_value(*.value))]
     Invalid {
         field: String,
         value: f64,
@@ -73,6 +74,18 @@ pub enum PresetError {
     /// [`load_builtin`] was asked for an id that is not built in.
     #[error("unknown built-in preset `{id}`; known presets: {}", known.join(", "))]
     UnknownBuiltin { id: String, known: Vec<String> },
+}
+
+/// A number as an error message shows it: as written for ordinary
+/// magnitudes, in scientific notation where that would take over a dozen
+/// digits (`1e308`, not 309 of them).
+fn show_value(v: f64) -> String {
+    let plain = v.to_string();
+    if plain.len() > 12 && v.is_finite() && v != 0.0 {
+        format!("{v:e}")
+    } else {
+        plain
+    }
 }
 
 impl PresetError {
@@ -110,12 +123,10 @@ fn require(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Prese
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<f64, PresetError> {
-    require(field, v, v > 0.0, "must be > 0").map(|()| v)
-}
-
-fn non_negative(field: &str, v: f64) -> Result<f64, PresetError> {
-    require(field, v, v >= 0.0, "must be ≥ 0").map(|()| v)
+/// Checks `v` against its range of [`limits`] (the message names the range
+/// and the unit).
+fn within(field: &str, v: f64, limit: Limit, unit: &str) -> Result<f64, PresetError> {
+    require(field, v, limit.contains(v), &limit.rule(unit)).map(|()| v)
 }
 
 // ---------------------------------------------------------------------------
@@ -270,10 +281,10 @@ impl TryFrom<RawVehicle> for Vehicle {
     type Error = PresetError;
 
     fn try_from(r: RawVehicle) -> Result<Self, PresetError> {
-        let weight_n = positive("vehicle.weight_n", r.weight_n)?;
-        let d = positive("vehicle.contact_length_cm", r.contact_length_cm)?;
-        let b = positive("vehicle.track_width_cm", r.track_width_cm)?;
-        let c = r.track_gauge_cm;
+        let weight_n = within("vehicle.weight_n", r.weight_n, limits::WEIGHT, "N")?;
+        let d = within("vehicle.contact_length_cm", r.contact_length_cm, limits::CONTACT_LENGTH, "cm")?;
+        let b = within("vehicle.track_width_cm", r.track_width_cm, limits::TRACK_WIDTH, "cm")?;
+        let c = within("vehicle.track_gauge_cm", r.track_gauge_cm, limits::TRACK_GAUGE, "cm")?;
         require(
             "vehicle.track_gauge_cm",
             c,
@@ -281,16 +292,16 @@ impl TryFrom<RawVehicle> for Vehicle {
             &format!("must be > track_width_cm (B = {b}) so that the tracks do not overlap"),
         )?;
         let half = d / 2.0;
-        let cg_height_cm = non_negative("vehicle.cg_height_cm", r.cg_height_cm)?;
-        let xg = r.cg_offset_cm;
+        let cg_height_cm = within("vehicle.cg_height_cm", r.cg_height_cm, limits::CG_HEIGHT, "cm")?;
+        let xg = within("vehicle.cg_offset_cm", r.cg_offset_cm, limits::CG_OFFSET, "cm")?;
         require(
             "vehicle.cg_offset_cm",
             xg,
             xg.abs() < half,
             &format!("must satisfy |x_g| < D/2 = {half}"),
         )?;
-        let hitch_height_cm = non_negative("vehicle.hitch_height_cm", r.hitch_height_cm)?;
-        let hitch_distance_cm = non_negative("vehicle.hitch_distance_cm", r.hitch_distance_cm)?;
+        let hitch_height_cm = within("vehicle.hitch_height_cm", r.hitch_height_cm, limits::HITCH_HEIGHT, "cm")?;
+        let hitch_distance_cm = within("vehicle.hitch_distance_cm", r.hitch_distance_cm, limits::HITCH_DISTANCE, "cm")?;
         for (i, &x) in r.road_roller_x_cm.iter().enumerate() {
             let field = format!("vehicle.road_roller_x_cm[{i}]");
             require(
@@ -315,12 +326,12 @@ impl TryFrom<RawVehicle> for Vehicle {
             }
         }
         let max_track_deflection_cm =
-            non_negative("vehicle.max_track_deflection_cm", r.max_track_deflection_cm)?;
-        let track_tension_n = positive("vehicle.track_tension_n", r.track_tension_n)?;
-        let idler_radius_cm = positive("vehicle.idler_radius_cm", r.idler_radius_cm)?;
-        let sprocket_radius_cm = positive("vehicle.sprocket_radius_cm", r.sprocket_radius_cm)?;
+            within("vehicle.max_track_deflection_cm", r.max_track_deflection_cm, limits::MAX_DEFLECTION, "cm")?;
+        let track_tension_n = within("vehicle.track_tension_n", r.track_tension_n, limits::TRACK_TENSION, "N")?;
+        let idler_radius_cm = within("vehicle.idler_radius_cm", r.idler_radius_cm, limits::IDLER_RADIUS, "cm")?;
+        let sprocket_radius_cm = within("vehicle.sprocket_radius_cm", r.sprocket_radius_cm, limits::SPROCKET_RADIUS, "cm")?;
         let road_roller_radius_cm =
-            positive("vehicle.road_roller_radius_cm", r.road_roller_radius_cm)?;
+            within("vehicle.road_roller_radius_cm", r.road_roller_radius_cm, limits::ROLLER_RADIUS, "cm")?;
         Ok(Vehicle {
             weight_n,
             contact_length_cm: d,
@@ -344,12 +355,14 @@ impl RawShearSet {
     /// Validates this set; `path` is its field path, e.g. `soil.shear_long`.
     pub fn validate(&self, path: &str) -> Result<ShearSet, PresetError> {
         Ok(ShearSet {
-            cohesion_n_per_cm2: non_negative(
+            cohesion_n_per_cm2: within(
                 &format!("{path}.cohesion_n_per_cm2"),
                 self.cohesion_n_per_cm2,
+                limits::SHEAR_COHESION,
+                "N/cm²",
             )?,
-            friction: non_negative(&format!("{path}.friction"), self.friction)?,
-            modulus_per_cm: positive(&format!("{path}.modulus_per_cm"), self.modulus_per_cm)?,
+            friction: within(&format!("{path}.friction"), self.friction, limits::SHEAR_FRICTION, "")?,
+            modulus_per_cm: within(&format!("{path}.modulus_per_cm"), self.modulus_per_cm, limits::SHEAR_MODULUS, "1/cm")?,
         })
     }
 }
@@ -357,15 +370,9 @@ impl RawShearSet {
 impl RawSlipSinkageSet {
     /// Validates this set; `path` is its field path, e.g. `soil.slip_sinkage_long`.
     pub fn validate(&self, path: &str) -> Result<SlipSinkageSet, PresetError> {
-        let c0 = non_negative(&format!("{path}.c0"), self.c0)?;
-        let c1 = non_negative(&format!("{path}.c1"), self.c1)?;
-        let c2 = self.c2;
-        require(
-            &format!("{path}.c2"),
-            c2,
-            c2 > 0.0 && c2 <= 1.0,
-            "must be in (0, 1]",
-        )?;
+        let c0 = within(&format!("{path}.c0"), self.c0, limits::SLIP_C0, "")?;
+        let c1 = within(&format!("{path}.c1"), self.c1, limits::SLIP_C1, "")?;
+        let c2 = within(&format!("{path}.c2"), self.c2, limits::SLIP_C2, "")?;
         Ok(SlipSinkageSet { c0, c1, c2 })
     }
 }
@@ -378,25 +385,27 @@ impl TryFrom<RawSoil> for Soil {
             require(
                 "soil.friction_angle_deg",
                 phi,
-                (0.0..90.0).contains(&phi),
-                "must be in [0°, 90°)",
+                limits::FRICTION_ANGLE_DEG.contains(phi),
+                &limits::FRICTION_ANGLE_DEG.rule("°"),
             )
             .map(|()| phi.to_radians())
         };
         Ok(Soil {
-            k1: positive("soil.k1", r.k1)?,
-            n1: positive("soil.n1", r.n1)?,
-            k2: positive("soil.k2", r.k2)?,
-            n2: positive("soil.n2", r.n2)?,
+            k1: within("soil.k1", r.k1, limits::K1, "N/cm^(2+n1)")?,
+            n1: within("soil.n1", r.n1, limits::N1, "")?,
+            k2: within("soil.k2", r.k2, limits::K2, "N/cm^(2+n2)")?,
+            n2: within("soil.n2", r.n2, limits::N2, "")?,
             shear_long: r.shear_long.validate("soil.shear_long")?,
             shear_lat: r.shear_lat.validate("soil.shear_lat")?,
             slip_sinkage_long: r.slip_sinkage_long.validate("soil.slip_sinkage_long")?,
             slip_sinkage_lat: r.slip_sinkage_lat.validate("soil.slip_sinkage_lat")?,
-            unit_weight_n_per_cm3: non_negative(
+            unit_weight_n_per_cm3: within(
                 "soil.unit_weight_n_per_cm3",
                 r.unit_weight_n_per_cm3,
+                limits::UNIT_WEIGHT,
+                "N/cm³",
             )?,
-            cohesion_n_per_cm2: non_negative("soil.cohesion_n_per_cm2", r.cohesion_n_per_cm2)?,
+            cohesion_n_per_cm2: within("soil.cohesion_n_per_cm2", r.cohesion_n_per_cm2, limits::COHESION, "N/cm²")?,
             friction_angle_rad: check_phi(r.friction_angle_deg)?,
         })
     }

@@ -483,50 +483,53 @@ const fn case(
 #[rustfmt::skip]
 const INVALID_CASES: &[InvalidCase] = &[
     // Vehicle.
-    case("weight_n: 582.0", "weight_n: -5", "vehicle.weight_n", "-5", "> 0"),
-    case("weight_n: 582.0", "weight_n: 0.0", "vehicle.weight_n", "0", "> 0"),
+    case("weight_n: 582.0", "weight_n: -5", "vehicle.weight_n", "-5", "must be in ["),
+    case("weight_n: 582.0", "weight_n: 0.0", "vehicle.weight_n", "0", "must be in ["),
     case("weight_n: 582.0", "weight_n: NaN", "vehicle.weight_n", "NaN", "finite"),
     case("weight_n: 582.0", "weight_n: inf", "vehicle.weight_n", "inf", "finite"),
-    case("contact_length_cm: 33.0", "contact_length_cm: 0.0", "vehicle.contact_length_cm", "0", "> 0"),
-    case("track_width_cm: 10.0", "track_width_cm: -10.0", "vehicle.track_width_cm", "-10", "> 0"),
+    case("contact_length_cm: 33.0", "contact_length_cm: 0.0", "vehicle.contact_length_cm", "0", "must be in ["),
+    case("track_width_cm: 10.0", "track_width_cm: -10.0", "vehicle.track_width_cm", "-10", "must be in ["),
     case("track_gauge_cm: 23.0", "track_gauge_cm: 8.0", "vehicle.track_gauge_cm", "8", "overlap"),
     case("track_gauge_cm: 23.0", "track_gauge_cm: 10.0", "vehicle.track_gauge_cm", "10", "track_width_cm"),
-    case("cg_height_cm: 15.0", "cg_height_cm: -1.0", "vehicle.cg_height_cm", "-1", "≥ 0"),
+    case("cg_height_cm: 15.0", "cg_height_cm: -1.0", "vehicle.cg_height_cm", "-1", "must be in ["),
     case("cg_offset_cm: 0.0", "cg_offset_cm: 16.5", "vehicle.cg_offset_cm", "16.5", "D/2"),
     case("cg_offset_cm: 0.0", "cg_offset_cm: -20.0", "vehicle.cg_offset_cm", "-20", "D/2"),
-    case("hitch_height_cm: 15.0", "hitch_height_cm: -2.0", "vehicle.hitch_height_cm", "-2", "≥ 0"),
-    case("hitch_distance_cm: 26.0", "hitch_distance_cm: -26.0", "vehicle.hitch_distance_cm", "-26", "≥ 0"),
+    case("hitch_height_cm: 15.0", "hitch_height_cm: -2.0", "vehicle.hitch_height_cm", "-2", "must be in ["),
+    case("hitch_distance_cm: 26.0", "hitch_distance_cm: -26.0", "vehicle.hitch_distance_cm", "-26", "must be in ["),
     case("[6.0, 0.0, -6.0]", "[6.0, 0.0, -17.0]", "vehicle.road_roller_x_cm[2]", "-17", "inside the contact"),
     case("[6.0, 0.0, -6.0]", "[16.5, 0.0, -6.0]", "vehicle.road_roller_x_cm[0]", "16.5", "inside the contact"),
     case("[6.0, 0.0, -6.0]", "[6.0, 6.0, -6.0]", "vehicle.road_roller_x_cm[1]", "6", "decreasing"),
     case("[6.0, 0.0, -6.0]", "[0.0, 6.0, -6.0]", "vehicle.road_roller_x_cm[1]", "6", "decreasing"),
     case("[6.0, 0.0, -6.0]", "[6.0, NaN, -6.0]", "vehicle.road_roller_x_cm[1]", "NaN", "finite"),
-    case("max_track_deflection_cm: 1.0", "max_track_deflection_cm: -0.5", "vehicle.max_track_deflection_cm", "-0.5", "≥ 0"),
-    case("track_tension_n: 98.1", "track_tension_n: 0.0", "vehicle.track_tension_n", "0", "> 0"),
-    case("idler_radius_cm: 5.4", "idler_radius_cm: 0.0", "vehicle.idler_radius_cm", "0", "> 0"),
-    case("sprocket_radius_cm: 5.4", "sprocket_radius_cm: -5.4", "vehicle.sprocket_radius_cm", "-5.4", "> 0"),
-    case("road_roller_radius_cm: 1.9", "road_roller_radius_cm: 0.0", "vehicle.road_roller_radius_cm", "0", "> 0"),
+    case("max_track_deflection_cm: 1.0", "max_track_deflection_cm: -0.5", "vehicle.max_track_deflection_cm", "-0.5", "must be in ["),
+    case("track_tension_n: 98.1", "track_tension_n: 0.0", "vehicle.track_tension_n", "0", "must be in ["),
+    case("idler_radius_cm: 5.4", "idler_radius_cm: 0.0", "vehicle.idler_radius_cm", "0", "must be in ["),
+    case("sprocket_radius_cm: 5.4", "sprocket_radius_cm: -5.4", "vehicle.sprocket_radius_cm", "-5.4", "must be in ["),
+    case("road_roller_radius_cm: 1.9", "road_roller_radius_cm: 0.0", "vehicle.road_roller_radius_cm", "0", "must be in ["),
     // Soil.
-    case("k1: 0.278", "k1: 0.0", "soil.k1", "0", "> 0"),
+    case("k1: 0.278", "k1: 0.0", "soil.k1", "0", "must be in ["),
     case("k1: 0.278", "k1: inf", "soil.k1", "inf", "finite"),
-    case("n1: 2.66", "n1: 0.0", "soil.n1", "0", "> 0"),
-    case("n1: 2.66", "n1: -1.0", "soil.n1", "-1", "> 0"),
-    case("k2: 3.69", "k2: -3.69", "soil.k2", "-3.69", "> 0"),
-    case("n2: 0.515", "n2: 0.0", "soil.n2", "0", "> 0"),
-    case("cohesion_n_per_cm2: 0.0, friction: 0.738", "cohesion_n_per_cm2: -0.1, friction: 0.738", "soil.shear_long.cohesion_n_per_cm2", "-0.1", "≥ 0"),
-    case("friction: 0.738", "friction: -0.738", "soil.shear_long.friction", "-0.738", "≥ 0"),
-    case("modulus_per_cm: 0.141", "modulus_per_cm: 0.0", "soil.shear_long.modulus_per_cm", "0", "> 0"),
+    case("k1: 0.278", "k1: 1e5", "soil.k1", "100000", "[0.0001, 10000] N/cm^(2+n1)"),
+    case("c1: 0.573", "c1: 1e10", "soil.slip_sinkage_long.c1", "10000000000", "[0, 3]"),
+    case("contact_length_cm: 33.0", "contact_length_cm: 1e6", "vehicle.contact_length_cm", "1000000", "[1, 2000] cm"),
+    case("n1: 2.66", "n1: 0.0", "soil.n1", "0", "must be in ["),
+    case("n1: 2.66", "n1: -1.0", "soil.n1", "-1", "must be in ["),
+    case("k2: 3.69", "k2: -3.69", "soil.k2", "-3.69", "must be in ["),
+    case("n2: 0.515", "n2: 0.0", "soil.n2", "0", "must be in ["),
+    case("cohesion_n_per_cm2: 0.0, friction: 0.738", "cohesion_n_per_cm2: -0.1, friction: 0.738", "soil.shear_long.cohesion_n_per_cm2", "-0.1", "must be in ["),
+    case("friction: 0.738", "friction: -0.738", "soil.shear_long.friction", "-0.738", "must be in ["),
+    case("modulus_per_cm: 0.141", "modulus_per_cm: 0.0", "soil.shear_long.modulus_per_cm", "0", "must be in ["),
     case("friction: 0.438", "friction: NaN", "soil.shear_lat.friction", "NaN", "finite"),
-    case("modulus_per_cm: 0.094", "modulus_per_cm: -0.094", "soil.shear_lat.modulus_per_cm", "-0.094", "> 0"),
-    case("c0: 0.386", "c0: -0.386", "soil.slip_sinkage_long.c0", "-0.386", "≥ 0"),
-    case("c1: 0.573", "c1: -1.0", "soil.slip_sinkage_long.c1", "-1", "≥ 0"),
-    case("c2: 0.601", "c2: 1.5", "soil.slip_sinkage_long.c2", "1.5", "(0, 1]"),
-    case("c2: 0.601", "c2: 0.0", "soil.slip_sinkage_long.c2", "0", "(0, 1]"),
-    case("c2: 0.975", "c2: 1.01", "soil.slip_sinkage_lat.c2", "1.01", "(0, 1]"),
-    case("unit_weight_n_per_cm3: 0.015", "unit_weight_n_per_cm3: -0.015", "soil.unit_weight_n_per_cm3", "-0.015", "≥ 0"),
-    case("unit_weight_n_per_cm3: 0.015,\n        cohesion_n_per_cm2: 0.0", "unit_weight_n_per_cm3: 0.015,\n        cohesion_n_per_cm2: -1.0", "soil.cohesion_n_per_cm2", "-1", "≥ 0"),
-    case("friction_angle_deg: 35.0", "friction_angle_deg: 90.0", "soil.friction_angle_deg", "90", "[0°, 90°)"),
-    case("friction_angle_deg: 35.0", "friction_angle_deg: -1.0", "soil.friction_angle_deg", "-1", "[0°, 90°)"),
+    case("modulus_per_cm: 0.094", "modulus_per_cm: -0.094", "soil.shear_lat.modulus_per_cm", "-0.094", "must be in ["),
+    case("c0: 0.386", "c0: -0.386", "soil.slip_sinkage_long.c0", "-0.386", "must be in ["),
+    case("c1: 0.573", "c1: -1.0", "soil.slip_sinkage_long.c1", "-1", "must be in ["),
+    case("c2: 0.601", "c2: 1.5", "soil.slip_sinkage_long.c2", "1.5", "[0.01, 1]"),
+    case("c2: 0.601", "c2: 0.0", "soil.slip_sinkage_long.c2", "0", "[0.01, 1]"),
+    case("c2: 0.975", "c2: 1.01", "soil.slip_sinkage_lat.c2", "1.01", "[0.01, 1]"),
+    case("unit_weight_n_per_cm3: 0.015", "unit_weight_n_per_cm3: -0.015", "soil.unit_weight_n_per_cm3", "-0.015", "must be in ["),
+    case("unit_weight_n_per_cm3: 0.015,\n        cohesion_n_per_cm2: 0.0", "unit_weight_n_per_cm3: 0.015,\n        cohesion_n_per_cm2: -1.0", "soil.cohesion_n_per_cm2", "-1", "must be in ["),
+    case("friction_angle_deg: 35.0", "friction_angle_deg: 90.0", "soil.friction_angle_deg", "90", "[0, 60] °"),
+    case("friction_angle_deg: 35.0", "friction_angle_deg: -1.0", "soil.friction_angle_deg", "-1", "[0, 60] °"),
     case("friction_angle_deg: 35.0", "friction_angle_deg: NaN", "soil.friction_angle_deg", "NaN", "finite"),
     // Operation.
     case("steering_ratio: 1.6", "steering_ratio: 0.5", "operation.steering_ratio", "0.5", "steering ratio K must be ≥ 1"),
@@ -581,7 +584,13 @@ fn invalid_message_reads_well() {
     let err = parse_preset(&edited("weight_n: 582.0", "weight_n: -5")).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "vehicle.weight_n = -5 is out of range: must be > 0"
+        "vehicle.weight_n = -5 is out of range: must be in [1, 10000000] N"
+    );
+    // A huge value is shown in scientific notation, not with 309 digits.
+    let err = parse_preset(&edited("c1: 0.573", "c1: 1e308")).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "soil.slip_sinkage_long.c1 = 1e308 is out of range: must be in [0, 3]"
     );
     let err = parse_preset(&edited("steering_ratio: 1.6", "steering_ratio: 0.9")).unwrap_err();
     assert_eq!(

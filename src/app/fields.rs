@@ -4,10 +4,13 @@
 //! soil, vehicle and numerics sections, so every control has a unit and a
 //! tooltip by construction.
 //!
-//! The ranges here are what a control accepts; cross-field rules (road
+//! The ranges are the core's ([`crate::limits`]), which the preset
+//! validator applies too, so a control, a preset file, a CLI option and a
+//! share link accept the same values; cross-field rules (road
 //! rollers inside the contact length, CG offset within ±D/2, …) are the
 //! preset validator's (`TryFrom<RawPreset>`), whose message the panel shows.
 
+use crate::limits;
 use crate::preset::RawPreset;
 use std::ops::RangeInclusive;
 
@@ -49,14 +52,14 @@ impl Field {
 }
 
 macro_rules! field {
-    ($label:expr, $sym:expr, $unit:expr, $meaning:expr, $tag:expr, $lo:expr, $hi:expr, |$p:ident| $path:expr) => {
+    ($label:expr, $sym:expr, $unit:expr, $meaning:expr, $tag:expr, $limit:expr, |$p:ident| $path:expr) => {
         Field {
             label: $label,
             symbol: $sym,
             unit: $unit,
             meaning: $meaning,
             tag: $tag,
-            range: $lo..=$hi,
+            range: $limit.lo..=$limit.hi,
             get: |$p: &mut RawPreset| &mut $path,
         }
     };
@@ -70,9 +73,8 @@ pub static SOIL_SINKAGE: &[Field] = &[
         " N/cm^(2+n1)",
         "loading pressure–sinkage modulus, p = k1·s^n1",
         "§2, P1",
-        1e-4,
-        1e4,
-        |p| p.soil.k1
+        limits::K1,
+|p| p.soil.k1
     ),
     field!(
         "n1",
@@ -80,9 +82,8 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "",
         "loading sinkage exponent",
         "§2, P1",
-        0.05,
-        5.0,
-        |p| p.soil.n1
+        limits::N1,
+|p| p.soil.n1
     ),
     field!(
         "k2",
@@ -90,9 +91,8 @@ pub static SOIL_SINKAGE: &[Field] = &[
         " N/cm^(2+n2)",
         "unloading–reloading modulus",
         "§2, P1",
-        1e-4,
-        1e5,
-        |p| p.soil.k2
+        limits::K2,
+|p| p.soil.k2
     ),
     field!(
         "n2",
@@ -100,9 +100,8 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "",
         "unloading–reloading exponent",
         "§2, P1",
-        0.05,
-        5.0,
-        |p| p.soil.n2
+        limits::N2,
+|p| p.soil.n2
     ),
 ];
 
@@ -114,9 +113,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         " N/cm²",
         "longitudinal cohesive shear term",
         "§2, T1",
-        0.0,
-        100.0,
-        |p| p.soil.shear_long.cohesion_n_per_cm2
+        limits::SHEAR_COHESION,
+|p| p.soil.shear_long.cohesion_n_per_cm2
     ),
     field!(
         "mrL",
@@ -124,9 +122,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         "",
         "longitudinal friction (shear per unit pressure)",
         "§2, T1",
-        0.0,
-        3.0,
-        |p| p.soil.shear_long.friction
+        limits::SHEAR_FRICTION,
+|p| p.soil.shear_long.friction
     ),
     field!(
         "aL",
@@ -134,9 +131,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         " 1/cm",
         "longitudinal shear deformation modulus",
         "§2, T1",
-        1e-3,
-        100.0,
-        |p| p.soil.shear_long.modulus_per_cm
+        limits::SHEAR_MODULUS,
+|p| p.soil.shear_long.modulus_per_cm
     ),
     field!(
         "mcT",
@@ -144,9 +140,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         " N/cm²",
         "lateral cohesive shear term",
         "§2, T1",
-        0.0,
-        100.0,
-        |p| p.soil.shear_lat.cohesion_n_per_cm2
+        limits::SHEAR_COHESION,
+|p| p.soil.shear_lat.cohesion_n_per_cm2
     ),
     field!(
         "mrT",
@@ -154,9 +149,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         "",
         "lateral friction (shear per unit pressure)",
         "§2, T1",
-        0.0,
-        3.0,
-        |p| p.soil.shear_lat.friction
+        limits::SHEAR_FRICTION,
+|p| p.soil.shear_lat.friction
     ),
     field!(
         "aT",
@@ -164,9 +158,8 @@ pub static SOIL_SHEAR: &[Field] = &[
         " 1/cm",
         "lateral shear deformation modulus",
         "§2, T1",
-        1e-3,
-        100.0,
-        |p| p.soil.shear_lat.modulus_per_cm
+        limits::SHEAR_MODULUS,
+|p| p.soil.shear_lat.modulus_per_cm
     ),
 ];
 
@@ -178,9 +171,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "longitudinal slip-sinkage coefficient (cm per (N/cm²)^c1·cm^c2)",
         "§2, P2",
-        0.0,
-        10.0,
-        |p| p.soil.slip_sinkage_long.c0
+        limits::SLIP_C0,
+|p| p.soil.slip_sinkage_long.c0
     ),
     field!(
         "c1L",
@@ -188,9 +180,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "longitudinal slip-sinkage pressure exponent",
         "§2, P2",
-        0.0,
-        3.0,
-        |p| p.soil.slip_sinkage_long.c1
+        limits::SLIP_C1,
+|p| p.soil.slip_sinkage_long.c1
     ),
     field!(
         "c2L",
@@ -198,9 +189,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "longitudinal slip-sinkage path exponent (0, 1]",
         "§2, P2",
-        0.01,
-        1.0,
-        |p| p.soil.slip_sinkage_long.c2
+        limits::SLIP_C2,
+|p| p.soil.slip_sinkage_long.c2
     ),
     field!(
         "c0T",
@@ -208,9 +198,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "lateral slip-sinkage coefficient",
         "§2, P2",
-        0.0,
-        10.0,
-        |p| p.soil.slip_sinkage_lat.c0
+        limits::SLIP_C0,
+|p| p.soil.slip_sinkage_lat.c0
     ),
     field!(
         "c1T",
@@ -218,9 +207,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "lateral slip-sinkage pressure exponent",
         "§2, P2",
-        0.0,
-        3.0,
-        |p| p.soil.slip_sinkage_lat.c1
+        limits::SLIP_C1,
+|p| p.soil.slip_sinkage_lat.c1
     ),
     field!(
         "c2T",
@@ -228,9 +216,8 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "",
         "lateral slip-sinkage path exponent (0, 1]",
         "§2, P2",
-        0.01,
-        1.0,
-        |p| p.soil.slip_sinkage_lat.c2
+        limits::SLIP_C2,
+|p| p.soil.slip_sinkage_lat.c2
     ),
 ];
 
@@ -242,9 +229,8 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         " N/cm³",
         "soil unit weight for bulldozing",
         "§2, T2",
-        0.0,
-        0.1,
-        |p| p.soil.unit_weight_n_per_cm3
+        limits::UNIT_WEIGHT,
+|p| p.soil.unit_weight_n_per_cm3
     ),
     field!(
         "c",
@@ -252,9 +238,8 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         " N/cm²",
         "soil cohesion for bulldozing",
         "§2, T2",
-        0.0,
-        100.0,
-        |p| p.soil.cohesion_n_per_cm2
+        limits::COHESION,
+|p| p.soil.cohesion_n_per_cm2
     ),
     field!(
         "φ",
@@ -262,15 +247,14 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         " °",
         "internal friction angle for bulldozing",
         "§2, T2",
-        0.0,
-        60.0,
-        |p| p.soil.friction_angle_deg
+        limits::FRICTION_ANGLE_DEG,
+|p| p.soil.friction_angle_deg
     ),
 ];
 
 /// Vehicle dimensions and mass (road rollers are edited separately).
 pub static VEHICLE: &[Field] = &[
-    field!("W", "W", " N", "vehicle weight", "§2", 1.0, 1e7, |p| p
+    field!("W", "W", " N", "vehicle weight", "§2", limits::WEIGHT, |p| p
         .vehicle
         .weight_n),
     field!(
@@ -279,9 +263,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "contact length, idler bottom to sprocket bottom",
         "§2, §6",
-        1.0,
-        2000.0,
-        |p| p.vehicle.contact_length_cm
+        limits::CONTACT_LENGTH,
+|p| p.vehicle.contact_length_cm
     ),
     field!(
         "B",
@@ -289,9 +272,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "width of one track",
         "§2",
-        0.5,
-        500.0,
-        |p| p.vehicle.track_width_cm
+        limits::TRACK_WIDTH,
+|p| p.vehicle.track_width_cm
     ),
     field!(
         "C",
@@ -299,9 +281,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "track gauge, centre to centre",
         "§2, K1",
-        1.0,
-        2000.0,
-        |p| p.vehicle.track_gauge_cm
+        limits::TRACK_GAUGE,
+|p| p.vehicle.track_gauge_cm
     ),
     field!(
         "Hg",
@@ -309,9 +290,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "height of the centre of gravity above track bottom",
         "§2, §8",
-        0.0,
-        1000.0,
-        |p| p.vehicle.cg_height_cm
+        limits::CG_HEIGHT,
+|p| p.vehicle.cg_height_cm
     ),
     field!(
         "x_g",
@@ -319,9 +299,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "longitudinal CG offset from mid-contact, forward positive",
         "§2, §8",
-        -1000.0,
-        1000.0,
-        |p| p.vehicle.cg_offset_cm
+        limits::CG_OFFSET,
+|p| p.vehicle.cg_offset_cm
     ),
     field!(
         "Hdp",
@@ -329,9 +308,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "drawbar hitch height above track bottom",
         "§2, §8",
-        0.0,
-        1000.0,
-        |p| p.vehicle.hitch_height_cm
+        limits::HITCH_HEIGHT,
+|p| p.vehicle.hitch_height_cm
     ),
     field!(
         "Ldp",
@@ -339,9 +317,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "hitch distance behind the centre of gravity",
         "§2, §8",
-        0.0,
-        2000.0,
-        |p| p.vehicle.hitch_distance_cm
+        limits::HITCH_DISTANCE,
+|p| p.vehicle.hitch_distance_cm
     ),
     field!(
         "δmax",
@@ -349,9 +326,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "maximum track deflection between supports (0 = inextensible)",
         "§2, G4",
-        0.0,
-        50.0,
-        |p| p.vehicle.max_track_deflection_cm
+        limits::MAX_DEFLECTION,
+|p| p.vehicle.max_track_deflection_cm
     ),
     field!(
         "H0",
@@ -359,9 +335,8 @@ pub static VEHICLE: &[Field] = &[
         " N",
         "initial track tension",
         "§2, G4",
-        1e-3,
-        1e7,
-        |p| p.vehicle.track_tension_n
+        limits::TRACK_TENSION,
+|p| p.vehicle.track_tension_n
     ),
     field!(
         "idler r",
@@ -369,9 +344,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "front idler radius (drawing only)",
         "§2",
-        0.1,
-        200.0,
-        |p| p.vehicle.idler_radius_cm
+        limits::IDLER_RADIUS,
+|p| p.vehicle.idler_radius_cm
     ),
     field!(
         "sprocket r",
@@ -379,9 +353,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "rear sprocket radius (drawing only)",
         "§2",
-        0.1,
-        200.0,
-        |p| p.vehicle.sprocket_radius_cm
+        limits::SPROCKET_RADIUS,
+|p| p.vehicle.sprocket_radius_cm
     ),
     field!(
         "roller r",
@@ -389,9 +362,8 @@ pub static VEHICLE: &[Field] = &[
         " cm",
         "road roller radius (drawing only)",
         "§2",
-        0.1,
-        100.0,
-        |p| p.vehicle.road_roller_radius_cm
+        limits::ROLLER_RADIUS,
+|p| p.vehicle.road_roller_radius_cm
     ),
 ];
 
