@@ -20,10 +20,15 @@ pub fn solve(params: &Params) -> Solution {
 }
 
 /// Solve with options (see the module docs for the fall-backs).
+///
+/// The whole solve, fall-backs included, is bounded by the work budget of
+/// [`Model::solve_budget`] residual evaluations; a solve that cannot finish
+/// within it fails with [`crate::Termination::WorkBudget`].
 pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
     let model = Model::new(params);
     let (_, lambda) = Given::of(params.operation.mode);
     let mut ws = model.workspace();
+    ws.budget = model.solve_budget();
     let out = solver::solve_cold(&model, lambda, &mut ws, opts);
     settle(params, &model, lambda, out, &mut ws, opts)
 }
@@ -36,6 +41,7 @@ pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOption
     let model = Model::new(params);
     let (_, lambda) = Given::of(params.operation.mode);
     let mut ws = model.workspace();
+    ws.budget = model.solve_budget();
     let guess = solver::unknowns_from(&model, previous);
     let out = solver::newton(&model, guess, lambda, &mut ws, opts);
     if out.converged() && solver::plausible(&model, &out.u) {
@@ -57,10 +63,13 @@ fn settle(
     let sane = out.converged() && solver::plausible(model, &out.u);
     if !sane
         && opts.continuation
-        && let Some(traced) = by_continuation(params, opts)
+        && let Some(traced) = by_continuation(params, opts, ws)
     {
         let traced_sane = traced.point.as_ref().is_some_and(|p| p.warnings.is_empty());
         if traced_sane || !out.converged() {
+            let mut traced = traced;
+            traced.report.evaluations = ws.evaluations;
+            traced.report.work_nodes = ws.work_nodes();
             return traced;
         }
     }
@@ -88,8 +97,9 @@ pub fn continuation_tracer(params: &Params) -> (Tracer, f64) {
 /// The requested point as reached by the [`continuation_tracer`]. Prefers a
 /// sane point if the curve passes the value more than once. `None` if the
 /// curve never converges there.
-fn by_continuation(params: &Params, opts: &SolveOptions) -> Option<Solution> {
-    let (mut tracer, lambda) = continuation_tracer(params);
+fn by_continuation(params: &Params, opts: &SolveOptions, ws: &mut Workspace) -> Option<Solution> {
+    let (tracer, lambda) = continuation_tracer(params);
+    let mut tracer = tracer.with_budget(ws.remaining());
     let mut best: Option<Solution> = None;
     while let Some(point) = tracer.next_point() {
         if point.given != lambda || !point.solution.converged() {
@@ -111,6 +121,8 @@ fn by_continuation(params: &Params, opts: &SolveOptions) -> Option<Solution> {
             break;
         }
     }
+    ws.evaluations += tracer.evaluations();
+    ws.charged_nodes += tracer.work_nodes();
     // Profiles, if asked for, from a final solve at the traced point.
     match (best, opts.profiles) {
         (Some(sol), true) => {

@@ -121,6 +121,7 @@ pub fn solution_json(sol: &Solution, profiles: bool) -> Value {
     m.insert("converged".into(), Value::Bool(converged));
     m.insert("reason".into(), Value::String(r.termination.to_string()));
     m.insert("iterations".into(), json!(r.iterations));
+    m.insert("evaluations".into(), json!(r.evaluations));
     m.insert("residual_norm".into(), num(r.residual_norm));
     m.insert("pitch_residual_ncm".into(), when(r.pitch_residual_ncm));
     m.insert("closure".into(), Value::String(sol.closure.name().into()));
@@ -205,6 +206,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "converged",
     "reason",
     "iterations",
+    "evaluations",
     "residual_norm",
     "pitch_residual_ncm",
     "closure",
@@ -279,6 +281,7 @@ pub fn csv_row(curve_k: f64, given: f64, sol: &Solution) -> String {
     cells.push(converged.to_string());
     cells.push(text_cell(&r.termination.to_string()));
     cells.push(r.iterations.to_string());
+    cells.push(r.evaluations.to_string());
     cells.push(cell(r.residual_norm));
     cells.push(opt_cell(converged.then_some(r.pitch_residual_ncm)));
     cells.push(sol.closure.name().to_string());
@@ -379,6 +382,8 @@ mod tests {
                 residual_norm: 1e-11,
                 residuals: [1e-12; 6],
                 pitch_residual_ncm: 0.0,
+                evaluations: 9,
+                work_nodes: 1800,
             },
             point: Some(OperatingPoint {
                 outer_slip: 0.2,
@@ -408,6 +413,8 @@ mod tests {
                 residual_norm: f64::NAN,
                 residuals: [0.5; 6],
                 pitch_residual_ncm: 12.0,
+                evaluations: 4,
+                work_nodes: 800,
             },
             point: None,
         }
@@ -417,6 +424,7 @@ mod tests {
         "converged",
         "reason",
         "iterations",
+        "evaluations",
         "residual_norm",
         "pitch_residual_ncm",
         "closure",
@@ -513,6 +521,7 @@ mod tests {
                 "converged"
                     | "reason"
                     | "iterations"
+                    | "evaluations"
                     | "closure"
                     | "steering_ratio"
                     | "traction_angle_deg"

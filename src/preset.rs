@@ -282,9 +282,24 @@ impl TryFrom<RawVehicle> for Vehicle {
 
     fn try_from(r: RawVehicle) -> Result<Self, PresetError> {
         let weight_n = within("vehicle.weight_n", r.weight_n, limits::WEIGHT, "N")?;
-        let d = within("vehicle.contact_length_cm", r.contact_length_cm, limits::CONTACT_LENGTH, "cm")?;
-        let b = within("vehicle.track_width_cm", r.track_width_cm, limits::TRACK_WIDTH, "cm")?;
-        let c = within("vehicle.track_gauge_cm", r.track_gauge_cm, limits::TRACK_GAUGE, "cm")?;
+        let d = within(
+            "vehicle.contact_length_cm",
+            r.contact_length_cm,
+            limits::CONTACT_LENGTH,
+            "cm",
+        )?;
+        let b = within(
+            "vehicle.track_width_cm",
+            r.track_width_cm,
+            limits::TRACK_WIDTH,
+            "cm",
+        )?;
+        let c = within(
+            "vehicle.track_gauge_cm",
+            r.track_gauge_cm,
+            limits::TRACK_GAUGE,
+            "cm",
+        )?;
         require(
             "vehicle.track_gauge_cm",
             c,
@@ -292,16 +307,36 @@ impl TryFrom<RawVehicle> for Vehicle {
             &format!("must be > track_width_cm (B = {b}) so that the tracks do not overlap"),
         )?;
         let half = d / 2.0;
-        let cg_height_cm = within("vehicle.cg_height_cm", r.cg_height_cm, limits::CG_HEIGHT, "cm")?;
-        let xg = within("vehicle.cg_offset_cm", r.cg_offset_cm, limits::CG_OFFSET, "cm")?;
+        let cg_height_cm = within(
+            "vehicle.cg_height_cm",
+            r.cg_height_cm,
+            limits::CG_HEIGHT,
+            "cm",
+        )?;
+        let xg = within(
+            "vehicle.cg_offset_cm",
+            r.cg_offset_cm,
+            limits::CG_OFFSET,
+            "cm",
+        )?;
         require(
             "vehicle.cg_offset_cm",
             xg,
             xg.abs() < half,
             &format!("must satisfy |x_g| < D/2 = {half}"),
         )?;
-        let hitch_height_cm = within("vehicle.hitch_height_cm", r.hitch_height_cm, limits::HITCH_HEIGHT, "cm")?;
-        let hitch_distance_cm = within("vehicle.hitch_distance_cm", r.hitch_distance_cm, limits::HITCH_DISTANCE, "cm")?;
+        let hitch_height_cm = within(
+            "vehicle.hitch_height_cm",
+            r.hitch_height_cm,
+            limits::HITCH_HEIGHT,
+            "cm",
+        )?;
+        let hitch_distance_cm = within(
+            "vehicle.hitch_distance_cm",
+            r.hitch_distance_cm,
+            limits::HITCH_DISTANCE,
+            "cm",
+        )?;
         for (i, &x) in r.road_roller_x_cm.iter().enumerate() {
             let field = format!("vehicle.road_roller_x_cm[{i}]");
             require(
@@ -325,13 +360,36 @@ impl TryFrom<RawVehicle> for Vehicle {
                 )?;
             }
         }
-        let max_track_deflection_cm =
-            within("vehicle.max_track_deflection_cm", r.max_track_deflection_cm, limits::MAX_DEFLECTION, "cm")?;
-        let track_tension_n = within("vehicle.track_tension_n", r.track_tension_n, limits::TRACK_TENSION, "N")?;
-        let idler_radius_cm = within("vehicle.idler_radius_cm", r.idler_radius_cm, limits::IDLER_RADIUS, "cm")?;
-        let sprocket_radius_cm = within("vehicle.sprocket_radius_cm", r.sprocket_radius_cm, limits::SPROCKET_RADIUS, "cm")?;
-        let road_roller_radius_cm =
-            within("vehicle.road_roller_radius_cm", r.road_roller_radius_cm, limits::ROLLER_RADIUS, "cm")?;
+        let max_track_deflection_cm = within(
+            "vehicle.max_track_deflection_cm",
+            r.max_track_deflection_cm,
+            limits::MAX_DEFLECTION,
+            "cm",
+        )?;
+        let track_tension_n = within(
+            "vehicle.track_tension_n",
+            r.track_tension_n,
+            limits::TRACK_TENSION,
+            "N",
+        )?;
+        let idler_radius_cm = within(
+            "vehicle.idler_radius_cm",
+            r.idler_radius_cm,
+            limits::IDLER_RADIUS,
+            "cm",
+        )?;
+        let sprocket_radius_cm = within(
+            "vehicle.sprocket_radius_cm",
+            r.sprocket_radius_cm,
+            limits::SPROCKET_RADIUS,
+            "cm",
+        )?;
+        let road_roller_radius_cm = within(
+            "vehicle.road_roller_radius_cm",
+            r.road_roller_radius_cm,
+            limits::ROLLER_RADIUS,
+            "cm",
+        )?;
         Ok(Vehicle {
             weight_n,
             contact_length_cm: d,
@@ -361,8 +419,18 @@ impl RawShearSet {
                 limits::SHEAR_COHESION,
                 "N/cm²",
             )?,
-            friction: within(&format!("{path}.friction"), self.friction, limits::SHEAR_FRICTION, "")?,
-            modulus_per_cm: within(&format!("{path}.modulus_per_cm"), self.modulus_per_cm, limits::SHEAR_MODULUS, "1/cm")?,
+            friction: within(
+                &format!("{path}.friction"),
+                self.friction,
+                limits::SHEAR_FRICTION,
+                "",
+            )?,
+            modulus_per_cm: within(
+                &format!("{path}.modulus_per_cm"),
+                self.modulus_per_cm,
+                limits::SHEAR_MODULUS,
+                "1/cm",
+            )?,
         })
     }
 }
@@ -405,7 +473,12 @@ impl TryFrom<RawSoil> for Soil {
                 limits::UNIT_WEIGHT,
                 "N/cm³",
             )?,
-            cohesion_n_per_cm2: within("soil.cohesion_n_per_cm2", r.cohesion_n_per_cm2, limits::COHESION, "N/cm²")?,
+            cohesion_n_per_cm2: within(
+                "soil.cohesion_n_per_cm2",
+                r.cohesion_n_per_cm2,
+                limits::COHESION,
+                "N/cm²",
+            )?,
             friction_angle_rad: check_phi(r.friction_angle_deg)?,
         })
     }

@@ -26,6 +26,9 @@ pub enum Termination {
     OutsideDomain(String),
     /// A residual or unknown became non-finite.
     NonFinite,
+    /// The solve used up its work budget (residual evaluations, so the
+    /// same on every machine) before reaching a point.
+    WorkBudget { evaluations: u64 },
 }
 
 impl Termination {
@@ -38,6 +41,7 @@ impl Termination {
             Termination::SingularJacobian => "singular_jacobian",
             Termination::OutsideDomain(_) => "outside_domain",
             Termination::NonFinite => "non_finite",
+            Termination::WorkBudget { .. } => "work_budget",
         }
     }
 }
@@ -51,6 +55,10 @@ impl std::fmt::Display for Termination {
             Termination::SingularJacobian => f.write_str("singular Jacobian"),
             Termination::OutsideDomain(why) => write!(f, "outside the model's domain: {why}"),
             Termination::NonFinite => f.write_str("non-finite value"),
+            Termination::WorkBudget { evaluations } => write!(
+                f,
+                "gave up after {evaluations} residual evaluations (the work limit of one solve)"
+            ),
         }
     }
 }
@@ -69,6 +77,12 @@ pub struct SolveReport {
     pub residuals: [f64; 6],
     /// Pitch-moment residual, eq. 6b, N·cm (nonzero under the `paper` closure).
     pub pitch_residual_ncm: f64,
+    /// Residual evaluations spent (the deterministic measure of work that
+    /// the solve's budget bounds); for a sweep point, by its curve so far.
+    pub evaluations: u64,
+    /// Node solves of the pressure march spent: what the work budget of a
+    /// solve bounds (`model::SOLVE_WORK_NODES`).
+    pub work_nodes: u64,
 }
 
 impl SolveReport {

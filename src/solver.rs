@@ -132,6 +132,9 @@ pub fn newton(
     let caps = step_caps(model);
     let mut u = u0;
     let mut last_domain: Option<String> = None;
+    if ws.exhausted() {
+        return out_of_work(u, 0, None, ws);
+    }
     let mut lin = match linearise(model, &u, lambda, ws) {
         Ok(l) => l,
         Err(why) => {
@@ -189,6 +192,9 @@ pub fn newton(
         let mut t = 1.0;
         let mut hit_domain: Option<String> = None;
         let accepted = loop {
+            if ws.exhausted() {
+                return out_of_work(u, it + 1, Some(lin), ws);
+            }
             let trial = u + du * t;
             match linearise(model, &trial, lambda, ws) {
                 Err(why) => {
@@ -202,7 +208,11 @@ pub fn newton(
                     }
                     // Quadratic model of the merit along the step.
                     let tq = t * t * f0 / (f1 - f0 + 2.0 * t * f0);
-                    t = tq.clamp(0.1 * t, 0.5 * t);
+                    t = if tq.is_finite() {
+                        tq.clamp(0.1 * t, 0.5 * t)
+                    } else {
+                        0.5 * t
+                    };
                 }
                 _ => t *= 0.25,
             }
@@ -246,6 +256,38 @@ pub fn newton(
         iterations: opts.max_iterations,
         last: Some(lin),
     }
+}
+
+/// The outcome of a Newton run stopped by the work budget.
+fn out_of_work(
+    u: Vector,
+    iterations: usize,
+    last: Option<Linearised>,
+    ws: &Workspace,
+) -> NewtonOutcome {
+    NewtonOutcome {
+        u,
+        termination: Termination::WorkBudget {
+            evaluations: ws.evaluations,
+        },
+        iterations,
+        last,
+    }
+}
+
+/// A workspace for a helper model of the same solve (another K, another
+/// closure) that may spend what `parent` has left; [`charge`] adds its
+/// work back.
+pub fn sub_workspace(model: &Model, parent: &Workspace) -> Workspace {
+    let mut ws = model.workspace();
+    ws.budget = parent.remaining();
+    ws
+}
+
+/// Count the work of a [`sub_workspace`] against its parent.
+pub fn charge(parent: &mut Workspace, sub: &Workspace) {
+    parent.evaluations += sub.evaluations;
+    parent.charged_nodes += sub.work_nodes();
 }
 
 /// Initial guess from the static sinkage (C4) and the kinematics at a
@@ -323,8 +365,9 @@ pub fn solve_cold(
         let mut p = model.params.clone();
         p.operation.closure = Closure::Full;
         let full = Model::new(&p);
-        let mut wf = full.workspace();
+        let mut wf = sub_workspace(&full, ws);
         let f = solve_cold(&full, lambda, &mut wf, opts);
+        charge(ws, &wf);
         if f.converged() {
             let out = newton(model, f.u, lambda, ws, opts);
             if out.converged() || !first.converged() {
@@ -377,12 +420,12 @@ fn k_homotopy(
         Model::new(&p)
     };
     let m1 = at_k(1.0);
-    let mut w1 = m1.workspace();
-    let base = newton(&m1, initial_guess(&m1, lambda), lambda, &mut w1, opts);
+    let mut ws_h = sub_workspace(&m1, ws);
+    let base = newton(&m1, initial_guess(&m1, lambda), lambda, &mut ws_h, opts);
     if !base.converged() {
+        charge(ws, &ws_h);
         return None;
     }
-    let mut ws_h = w1;
     let (mut s_prev, mut u_prev) = (0.0, base.u);
     let mut back: Option<(f64, Vector)> = None;
     let mut h: f64 = 0.1;
@@ -414,6 +457,12 @@ fn k_homotopy(
             u_prev = out.u;
             h = (h * 1.5).min(0.25);
             if s >= 1.0 {
+                // Continue with the homotopy's workspace (its node guesses),
+                // keeping the count of the whole solve.
+                let (evaluations, charged) = (ws.evaluations, ws.work_nodes());
+                ws_h.evaluations += evaluations;
+                ws_h.charged_nodes += charged;
+                ws_h.budget = ws.budget;
                 *ws = ws_h;
                 let mut fin = newton(model, u_prev, lambda, ws, opts);
                 fin.iterations += iterations;
@@ -421,11 +470,13 @@ fn k_homotopy(
             }
         } else {
             h *= 0.5;
-            if h < 1e-3 {
+            if h < 1e-3 || ws_h.exhausted() {
+                charge(ws, &ws_h);
                 return None;
             }
         }
     }
+    charge(ws, &ws_h);
     None
 }
 
@@ -450,6 +501,8 @@ pub fn finish(
         residual_norm,
         residuals,
         pitch_residual_ncm: pitch,
+        evaluations: ws.evaluations,
+        work_nodes: ws.work_nodes(),
     };
     let point = if out.converged() {
         operating_point(model, &out.u, lambda, ws, opts.profiles)

@@ -113,7 +113,7 @@ type Mat7 = SMatrix<f64, 7, 7>;
 enum Step {
     Moved(Vec<SweepPoint>, Box<(OnCurve, Vec7)>),
     Exit,
-    Lost(f64),
+    Lost,
 }
 
 /// A point on the curve with its linearisation.
@@ -227,7 +227,9 @@ impl Tracer {
         };
         let scale =
             Vec7::from_column_slice(&[d / 20.0, d / 20.0, 0.01, 0.1, 0.1, d / 20.0, span / 10.0]);
-        let ws = model.workspace();
+        let mut ws = model.workspace();
+        // A safety net, not a target: 4 solves' work plus one per 5 values.
+        ws.budget = (4 + grid.len() as u64 / 5) * model.solve_budget();
         Tracer {
             model,
             ws,
@@ -251,6 +253,25 @@ impl Tracer {
             down: None,
             done: false,
         }
+    }
+
+    /// Limit the work of this curve to `nodes` node solves of the march
+    /// (default: [`Model::solve_budget`] × (4 + values/5)); values the curve has
+    /// not reached when it is spent are reported failed with
+    /// [`Termination::WorkBudget`].
+    pub fn with_budget(mut self, nodes: u64) -> Tracer {
+        self.ws.budget = nodes;
+        self
+    }
+
+    /// Residual evaluations made so far.
+    pub fn evaluations(&self) -> u64 {
+        self.ws.evaluations
+    }
+
+    /// Work done so far, node solves (what the budget bounds).
+    pub fn work_nodes(&self) -> u64 {
+        self.ws.work_nodes()
     }
 
     /// The steering ratio of this curve.
@@ -348,6 +369,9 @@ impl Tracer {
     fn arclength_corrector(&mut self, y_pred: Vec7, t: &Vec7) -> Option<OnCurve> {
         let mut y = y_pred;
         for _ in 0..12 {
+            if self.ws.exhausted() {
+                return None;
+            }
             let (u, lambda) = self.unscale(&y);
             let lin = solver::linearise(&self.model, &u, lambda, &mut self.ws).ok()?;
             let g = t.dot(&(y - y_pred));
@@ -618,7 +642,7 @@ impl Tracer {
             // pole or the pull growing without bound at a fixed λ): give it up.
             return self
                 .next_grid(pt.lambda, t[LAMBDA])
-                .map_or(Step::Exit, Step::Lost);
+                .map_or(Step::Exit, |_| Step::Lost);
         }
         let dir = t[LAMBDA].signum();
         let eps = 1e-12 * (1.0 + pt.lambda.abs());
@@ -697,12 +721,12 @@ impl Tracer {
                 self.tiny_steps = if h < 0.02 { self.tiny_steps + 1 } else { 0 };
                 if self.tiny_steps > 6 {
                     self.tiny_steps = 0;
-                    return Step::Lost(target);
+                    return Step::Lost;
                 }
                 return Step::Moved(points, Box::new((next, tn)));
             }
         }
-        Step::Lost(target)
+        Step::Lost
     }
 
     /// Advance by one solver step (a start trial, a continuation step or
@@ -726,7 +750,7 @@ impl Tracer {
             return;
         };
         self.steps += 1;
-        if self.steps > MAX_STEPS {
+        if self.steps > MAX_STEPS || self.ws.exhausted() {
             // Out of steps: the values not reached are reported, not dropped.
             let eps = 1e-12 * (1.0 + self.highest.abs());
             let rest: Vec<f64> = self
@@ -735,8 +759,15 @@ impl Tracer {
                 .copied()
                 .filter(|&g| g > self.highest + eps)
                 .collect();
+            let why = if self.ws.exhausted() {
+                Termination::WorkBudget {
+                    evaluations: self.ws.evaluations,
+                }
+            } else {
+                Termination::IterationLimit
+            };
             for g in rest {
-                let p = self.failed(g, Termination::IterationLimit);
+                let p = self.failed(g, why.clone());
                 self.emit(p);
             }
             self.done = true;
@@ -752,14 +783,12 @@ impl Tracer {
             // The curve leaves the grid range; values above the highest one
             // reached (beyond a fold) are tried afresh.
             Step::Exit => self.start(),
-            Step::Lost(target) => {
-                // Report the value we could not reach, restart past it.
-                if t[LAMBDA] > 0.0 {
-                    let p = self.failed(target, Termination::StepTooSmall);
-                    self.emit(p);
-                }
-                self.start();
-            }
+            // The continuation could not reach the next value: restart there
+            // (Newton from this last good point, then from the static guess),
+            // so a value is reported failed only when those fail too, with
+            // their reason (issue 8: values that a plain solve reaches were
+            // reported "line search step too small" after 0 iterations).
+            Step::Lost => self.start(),
         }
     }
 

@@ -120,8 +120,11 @@ fn saved_operating_points_are_reproduced() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The saved sweep CSV: (K, i_o, column → value) of its sane points.
-fn saved_sweep(text: &str) -> Vec<(f64, f64, Vec<(String, f64)>)> {
+/// One saved sweep point: K, the given value, and (column, value) pairs.
+type SavedPoint = (f64, f64, Vec<(String, f64)>);
+
+/// The saved sweep CSV: its sane points.
+fn saved_sweep(text: &str) -> Vec<SavedPoint> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
@@ -193,4 +196,46 @@ fn saved_figure_set_n100_is_reproduced() {
 #[test]
 fn saved_figure_set_n400_is_reproduced() {
     check_figure_set(include_str!("regression/figure_set_n400.csv"), 400);
+}
+
+/// Issue 8, item 2: a sweep reports failure only where a cold solve of the
+/// same value finds no sane point either. Grids of step 0.05 and 0.04 (the
+/// first gave "line search step too small" after 0 iterations at K = 2.2
+/// and 3.2, i_o = 0.5, while a cold solve converges there).
+#[test]
+fn sweep_failures_are_not_reachable_by_a_cold_solve() {
+    let base = load_builtin("model_bulldozer").unwrap().params;
+    for (start, step, count) in [(0.05, 0.05, 17), (0.03, 0.04, 22)] {
+        let spec = SweepSpec {
+            variable: SweepVariable::OuterSlip,
+            values: (0..count).map(|k| start + step * k as f64).collect(),
+            steering_ratios: vec![1.6, 2.2, 3.2],
+        };
+        for curve in trackturn::sweep(&base, &spec) {
+            let k = curve.steering_ratio;
+            let reached: Vec<f64> = curve
+                .points
+                .iter()
+                .filter(|sp| sp.solution.converged())
+                .map(|sp| sp.given)
+                .collect();
+            for sp in curve.points.iter().filter(|sp| !sp.solution.converged()) {
+                if reached.iter().any(|g| (g - sp.given).abs() < 1e-12) {
+                    continue; // passed again after a fold and reached there
+                }
+                let mut p = base.clone();
+                p.operation.steering_ratio = k;
+                p.operation.mode = Mode::OuterSlip(sp.given);
+                let cold = trackturn::solve(&p);
+                let sane = cold
+                    .converged_point()
+                    .is_some_and(|pt| pt.warnings.is_empty());
+                assert!(
+                    !sane,
+                    "K {k} i_o {}: the sweep says {}, a cold solve finds a sane point",
+                    sp.given, sp.solution.report.termination
+                );
+            }
+        }
+    }
 }

@@ -74,7 +74,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "loading pressure–sinkage modulus, p = k1·s^n1",
         "§2, P1",
         limits::K1,
-|p| p.soil.k1
+        |p| p.soil.k1
     ),
     field!(
         "n1",
@@ -83,7 +83,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "loading sinkage exponent",
         "§2, P1",
         limits::N1,
-|p| p.soil.n1
+        |p| p.soil.n1
     ),
     field!(
         "k2",
@@ -92,7 +92,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "unloading–reloading modulus",
         "§2, P1",
         limits::K2,
-|p| p.soil.k2
+        |p| p.soil.k2
     ),
     field!(
         "n2",
@@ -101,7 +101,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "unloading–reloading exponent",
         "§2, P1",
         limits::N2,
-|p| p.soil.n2
+        |p| p.soil.n2
     ),
 ];
 
@@ -114,7 +114,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal cohesive shear term",
         "§2, T1",
         limits::SHEAR_COHESION,
-|p| p.soil.shear_long.cohesion_n_per_cm2
+        |p| p.soil.shear_long.cohesion_n_per_cm2
     ),
     field!(
         "mrL",
@@ -123,7 +123,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal friction (shear per unit pressure)",
         "§2, T1",
         limits::SHEAR_FRICTION,
-|p| p.soil.shear_long.friction
+        |p| p.soil.shear_long.friction
     ),
     field!(
         "aL",
@@ -132,7 +132,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal shear deformation modulus",
         "§2, T1",
         limits::SHEAR_MODULUS,
-|p| p.soil.shear_long.modulus_per_cm
+        |p| p.soil.shear_long.modulus_per_cm
     ),
     field!(
         "mcT",
@@ -141,7 +141,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral cohesive shear term",
         "§2, T1",
         limits::SHEAR_COHESION,
-|p| p.soil.shear_lat.cohesion_n_per_cm2
+        |p| p.soil.shear_lat.cohesion_n_per_cm2
     ),
     field!(
         "mrT",
@@ -150,7 +150,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral friction (shear per unit pressure)",
         "§2, T1",
         limits::SHEAR_FRICTION,
-|p| p.soil.shear_lat.friction
+        |p| p.soil.shear_lat.friction
     ),
     field!(
         "aT",
@@ -159,7 +159,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral shear deformation modulus",
         "§2, T1",
         limits::SHEAR_MODULUS,
-|p| p.soil.shear_lat.modulus_per_cm
+        |p| p.soil.shear_lat.modulus_per_cm
     ),
 ];
 
@@ -172,7 +172,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage coefficient (cm per (N/cm²)^c1·cm^c2)",
         "§2, P2",
         limits::SLIP_C0,
-|p| p.soil.slip_sinkage_long.c0
+        |p| p.soil.slip_sinkage_long.c0
     ),
     field!(
         "c1L",
@@ -181,7 +181,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage pressure exponent",
         "§2, P2",
         limits::SLIP_C1,
-|p| p.soil.slip_sinkage_long.c1
+        |p| p.soil.slip_sinkage_long.c1
     ),
     field!(
         "c2L",
@@ -190,7 +190,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage path exponent (0, 1]",
         "§2, P2",
         limits::SLIP_C2,
-|p| p.soil.slip_sinkage_long.c2
+        |p| p.soil.slip_sinkage_long.c2
     ),
     field!(
         "c0T",
@@ -199,7 +199,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage coefficient",
         "§2, P2",
         limits::SLIP_C0,
-|p| p.soil.slip_sinkage_lat.c0
+        |p| p.soil.slip_sinkage_lat.c0
     ),
     field!(
         "c1T",
@@ -208,7 +208,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage pressure exponent",
         "§2, P2",
         limits::SLIP_C1,
-|p| p.soil.slip_sinkage_lat.c1
+        |p| p.soil.slip_sinkage_lat.c1
     ),
     field!(
         "c2T",
@@ -217,7 +217,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage path exponent (0, 1]",
         "§2, P2",
         limits::SLIP_C2,
-|p| p.soil.slip_sinkage_lat.c2
+        |p| p.soil.slip_sinkage_lat.c2
     ),
 ];
 
@@ -230,7 +230,7 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "soil unit weight for bulldozing",
         "§2, T2",
         limits::UNIT_WEIGHT,
-|p| p.soil.unit_weight_n_per_cm3
+        |p| p.soil.unit_weight_n_per_cm3
     ),
     field!(
         "c",
@@ -239,7 +239,7 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "soil cohesion for bulldozing",
         "§2, T2",
         limits::COHESION,
-|p| p.soil.cohesion_n_per_cm2
+        |p| p.soil.cohesion_n_per_cm2
     ),
     field!(
         "φ",
@@ -248,15 +248,21 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "internal friction angle for bulldozing",
         "§2, T2",
         limits::FRICTION_ANGLE_DEG,
-|p| p.soil.friction_angle_deg
+        |p| p.soil.friction_angle_deg
     ),
 ];
 
 /// Vehicle dimensions and mass (road rollers are edited separately).
 pub static VEHICLE: &[Field] = &[
-    field!("W", "W", " N", "vehicle weight", "§2", limits::WEIGHT, |p| p
-        .vehicle
-        .weight_n),
+    field!(
+        "W",
+        "W",
+        " N",
+        "vehicle weight",
+        "§2",
+        limits::WEIGHT,
+        |p| p.vehicle.weight_n
+    ),
     field!(
         "D",
         "D",
@@ -264,7 +270,7 @@ pub static VEHICLE: &[Field] = &[
         "contact length, idler bottom to sprocket bottom",
         "§2, §6",
         limits::CONTACT_LENGTH,
-|p| p.vehicle.contact_length_cm
+        |p| p.vehicle.contact_length_cm
     ),
     field!(
         "B",
@@ -273,7 +279,7 @@ pub static VEHICLE: &[Field] = &[
         "width of one track",
         "§2",
         limits::TRACK_WIDTH,
-|p| p.vehicle.track_width_cm
+        |p| p.vehicle.track_width_cm
     ),
     field!(
         "C",
@@ -282,7 +288,7 @@ pub static VEHICLE: &[Field] = &[
         "track gauge, centre to centre",
         "§2, K1",
         limits::TRACK_GAUGE,
-|p| p.vehicle.track_gauge_cm
+        |p| p.vehicle.track_gauge_cm
     ),
     field!(
         "Hg",
@@ -291,7 +297,7 @@ pub static VEHICLE: &[Field] = &[
         "height of the centre of gravity above track bottom",
         "§2, §8",
         limits::CG_HEIGHT,
-|p| p.vehicle.cg_height_cm
+        |p| p.vehicle.cg_height_cm
     ),
     field!(
         "x_g",
@@ -300,7 +306,7 @@ pub static VEHICLE: &[Field] = &[
         "longitudinal CG offset from mid-contact, forward positive",
         "§2, §8",
         limits::CG_OFFSET,
-|p| p.vehicle.cg_offset_cm
+        |p| p.vehicle.cg_offset_cm
     ),
     field!(
         "Hdp",
@@ -309,7 +315,7 @@ pub static VEHICLE: &[Field] = &[
         "drawbar hitch height above track bottom",
         "§2, §8",
         limits::HITCH_HEIGHT,
-|p| p.vehicle.hitch_height_cm
+        |p| p.vehicle.hitch_height_cm
     ),
     field!(
         "Ldp",
@@ -318,7 +324,7 @@ pub static VEHICLE: &[Field] = &[
         "hitch distance behind the centre of gravity",
         "§2, §8",
         limits::HITCH_DISTANCE,
-|p| p.vehicle.hitch_distance_cm
+        |p| p.vehicle.hitch_distance_cm
     ),
     field!(
         "δmax",
@@ -327,7 +333,7 @@ pub static VEHICLE: &[Field] = &[
         "maximum track deflection between supports (0 = inextensible)",
         "§2, G4",
         limits::MAX_DEFLECTION,
-|p| p.vehicle.max_track_deflection_cm
+        |p| p.vehicle.max_track_deflection_cm
     ),
     field!(
         "H0",
@@ -336,7 +342,7 @@ pub static VEHICLE: &[Field] = &[
         "initial track tension",
         "§2, G4",
         limits::TRACK_TENSION,
-|p| p.vehicle.track_tension_n
+        |p| p.vehicle.track_tension_n
     ),
     field!(
         "idler r",
@@ -345,7 +351,7 @@ pub static VEHICLE: &[Field] = &[
         "front idler radius (drawing only)",
         "§2",
         limits::IDLER_RADIUS,
-|p| p.vehicle.idler_radius_cm
+        |p| p.vehicle.idler_radius_cm
     ),
     field!(
         "sprocket r",
@@ -354,7 +360,7 @@ pub static VEHICLE: &[Field] = &[
         "rear sprocket radius (drawing only)",
         "§2",
         limits::SPROCKET_RADIUS,
-|p| p.vehicle.sprocket_radius_cm
+        |p| p.vehicle.sprocket_radius_cm
     ),
     field!(
         "roller r",
@@ -363,7 +369,7 @@ pub static VEHICLE: &[Field] = &[
         "road roller radius (drawing only)",
         "§2",
         limits::ROLLER_RADIUS,
-|p| p.vehicle.road_roller_radius_cm
+        |p| p.vehicle.road_roller_radius_cm
     ),
 ];
 

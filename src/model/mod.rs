@@ -109,6 +109,38 @@ pub struct Workspace {
     /// First guesses of the node solves (they change the work, not the result).
     pub guesses_outer: track::SinkageGuesses,
     pub guesses_inner: track::SinkageGuesses,
+    /// Residual evaluations made with this workspace (real or with the
+    /// Jacobian), reported with a result.
+    pub evaluations: u64,
+    /// Node solves of the pressure march made before this workspace's
+    /// evaluations began counting in [`Workspace::work_nodes`] (work done
+    /// with other workspaces of the same solve, see `solver::charge`).
+    pub charged_nodes: u64,
+    /// Work allowed, in node solves, before the solver gives up
+    /// ([`Workspace::exhausted`]); `u64::MAX` for no limit.
+    pub budget: u64,
+}
+
+/// Work allowed to one solve, in node solves of the pressure march (every
+/// span march of every residual evaluation, so it follows both `n` and the
+/// span-deflection iterations): 0.1 s to 0.6 s of release-build work on one
+/// core of the 2-core reference machine (≈ 500–5,000 residual evaluations at
+/// n = 100). Deterministic, unlike a clock.
+pub const SOLVE_WORK_NODES: u64 = 1_000_000;
+
+impl Workspace {
+    /// Node solves spent so far (the measure the budget bounds).
+    pub fn work_nodes(&self) -> u64 {
+        self.charged_nodes + self.guesses_outer.marched_nodes + self.guesses_inner.marched_nodes
+    }
+    /// Whether the work budget is spent.
+    pub fn exhausted(&self) -> bool {
+        self.work_nodes() >= self.budget
+    }
+    /// Work still allowed, node solves.
+    pub fn remaining(&self) -> u64 {
+        self.budget.saturating_sub(self.work_nodes())
+    }
 }
 
 /// The model for one parameter set: all that does not change between
@@ -139,7 +171,20 @@ impl Model {
             deflection_inner_cm: vec![d; n],
             guesses_outer: track::SinkageGuesses::new(nodes),
             guesses_inner: track::SinkageGuesses::new(nodes),
+            evaluations: 0,
+            charged_nodes: 0,
+            budget: u64::MAX,
         }
+    }
+
+    /// The work budget of one solve: [`SOLVE_WORK_NODES`] node solves up
+    /// to n = 100 sections, and in proportion to n above (a finer grid is
+    /// the user's choice of more work per evaluation; the budget keeps the
+    /// same number of evaluations, so a solve reached at n = 100 is still
+    /// reached at n = 400).
+    pub fn solve_budget(&self) -> u64 {
+        let n = self.params.operation.sections.max(100) as u64;
+        SOLVE_WORK_NODES * n / 100
     }
 
     /// Straight running (MODEL.md §9, K7).
@@ -182,6 +227,10 @@ impl Model {
         let v = &self.params.vehicle;
         let op = &self.params.operation;
         let k = op.steering_ratio;
+        ws.evaluations += 1;
+        if !u.iter().all(|x| x.re().is_finite()) || !lambda.re().is_finite() {
+            return Err("an unknown is not a finite number".to_string());
+        }
         let dec = self.decode(u, lambda);
         kinematics::check_domain(k, dec.outer_slip.re(), dec.inner_slip.re())?;
         let (wt, d, c) = (v.weight_n, v.contact_length_cm, v.track_gauge_cm);

@@ -392,6 +392,9 @@ pub struct SinkageGuesses {
     half: Vec<f64>,
     full: Vec<f64>,
     root: Vec<f64>,
+    /// Node solves made so far (span marches × nodes): the work counter
+    /// behind [`super::Workspace::work_nodes`].
+    pub marched_nodes: u64,
 }
 
 impl SinkageGuesses {
@@ -400,6 +403,7 @@ impl SinkageGuesses {
             half: vec![f64::NAN; nodes],
             full: vec![f64::NAN; nodes],
             root: vec![f64::NAN; nodes],
+            marched_nodes: 0,
         }
     }
 
@@ -493,6 +497,7 @@ pub fn evaluate_track<T: Scalar>(
             let mut h_of = |delta: f64| -> f64 {
                 let mut st1 = st_re;
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
+                guesses.marched_nodes += (span.last - span.first) as u64;
                 let zg = guesses.for_delta(delta, dmax);
                 let int = march_span(
                     ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc, zg,
@@ -520,6 +525,7 @@ pub fn evaluate_track<T: Scalar>(
         } else {
             T::cst(delta_val)
         };
+        guesses.marched_nodes += (span.last - span.first) as u64;
         let int = march_span(
             ctx,
             span,
