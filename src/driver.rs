@@ -22,7 +22,7 @@ pub fn solve(params: &Params) -> Solution {
 /// Solve with options (see the module docs for the fall-backs).
 ///
 /// The whole solve, fall-backs included, is bounded by the work budget of
-/// [`Model::solve_budget`] residual evaluations; a solve that cannot finish
+/// [`Model::solve_budget`] node solves of the march; a solve that cannot finish
 /// within it fails with [`crate::Termination::WorkBudget`].
 pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
     let model = Model::new(params);
@@ -69,7 +69,7 @@ fn settle(
         if traced_sane || !out.converged() {
             let mut traced = traced;
             traced.report.evaluations = ws.evaluations;
-            traced.report.work_nodes = ws.work_nodes();
+            traced.report.work_nodes = ws.work_nodes;
             return traced;
         }
     }
@@ -121,8 +121,7 @@ fn by_continuation(params: &Params, opts: &SolveOptions, ws: &mut Workspace) -> 
             break;
         }
     }
-    ws.evaluations += tracer.evaluations();
-    ws.charged_nodes += tracer.work_nodes();
+    solver::charge(ws, tracer.workspace());
     // Profiles, if asked for, from a final solve at the traced point.
     match (best, opts.profiles) {
         (Some(sol), true) => {

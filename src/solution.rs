@@ -26,8 +26,9 @@ pub enum Termination {
     OutsideDomain(String),
     /// A residual or unknown became non-finite.
     NonFinite,
-    /// The solve used up its work budget (residual evaluations, so the
-    /// same on every machine) before reaching a point.
+    /// The solve used up its work budget (node solves of the march, so the
+    /// same on every machine) before reaching a point; `evaluations` is the
+    /// number of residual evaluations it made.
     WorkBudget { evaluations: u64 },
 }
 
@@ -77,8 +78,7 @@ pub struct SolveReport {
     pub residuals: [f64; 6],
     /// Pitch-moment residual, eq. 6b, N·cm (nonzero under the `paper` closure).
     pub pitch_residual_ncm: f64,
-    /// Residual evaluations spent (the deterministic measure of work that
-    /// the solve's budget bounds); for a sweep point, by its curve so far.
+    /// Residual evaluations spent; for a sweep point, by its curve so far.
     pub evaluations: u64,
     /// Node solves of the pressure march spent: what the work budget of a
     /// solve bounds (`model::SOLVE_WORK_NODES`).

@@ -287,7 +287,7 @@ pub fn sub_workspace(model: &Model, parent: &Workspace) -> Workspace {
 /// Count the work of a [`sub_workspace`] against its parent.
 pub fn charge(parent: &mut Workspace, sub: &Workspace) {
     parent.evaluations += sub.evaluations;
-    parent.charged_nodes += sub.work_nodes();
+    parent.work_nodes += sub.work_nodes;
 }
 
 /// Initial guess from the static sinkage (C4) and the kinematics at a
@@ -457,13 +457,10 @@ fn k_homotopy(
             u_prev = out.u;
             h = (h * 1.5).min(0.25);
             if s >= 1.0 {
-                // Continue with the homotopy's workspace (its node guesses),
-                // keeping the count of the whole solve.
-                let (evaluations, charged) = (ws.evaluations, ws.work_nodes());
-                ws_h.evaluations += evaluations;
-                ws_h.charged_nodes += charged;
-                ws_h.budget = ws.budget;
-                *ws = ws_h;
+                // Go on from the homotopy's node guesses (work only).
+                charge(ws, &ws_h);
+                ws.guesses_outer = ws_h.guesses_outer;
+                ws.guesses_inner = ws_h.guesses_inner;
                 let mut fin = newton(model, u_prev, lambda, ws, opts);
                 fin.iterations += iterations;
                 return Some(fin);
@@ -502,7 +499,7 @@ pub fn finish(
         residuals,
         pitch_residual_ncm: pitch,
         evaluations: ws.evaluations,
-        work_nodes: ws.work_nodes(),
+        work_nodes: ws.work_nodes,
     };
     let point = if out.converged() {
         operating_point(model, &out.u, lambda, ws, opts.profiles)

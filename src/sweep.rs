@@ -264,14 +264,9 @@ impl Tracer {
         self
     }
 
-    /// Residual evaluations made so far.
-    pub fn evaluations(&self) -> u64 {
-        self.ws.evaluations
-    }
-
-    /// Work done so far, node solves (what the budget bounds).
-    pub fn work_nodes(&self) -> u64 {
-        self.ws.work_nodes()
+    /// The curve's workspace: its evaluations and work so far.
+    pub fn workspace(&self) -> &Workspace {
+        &self.ws
     }
 
     /// The steering ratio of this curve.

@@ -368,6 +368,7 @@ fn march_alone(
         st,
         &mut defl,
         &mut SinkageGuesses::new(ctx.grid.len()),
+        &mut 0,
         None,
     )
 }

@@ -198,19 +198,6 @@ fn run(seed: u64, count: usize) -> Vec<(u64, f64)> {
         } else {
             assert!(!s.converged());
         }
-        if std::env::var_os("TRACKTURN_CASES").is_some() {
-            println!(
-                "case {case} ({what}): {} {} evals {} nodes {} {:.1} ms K {:.2} {:?} n {}",
-                s.converged(),
-                r.termination,
-                r.evaluations,
-                r.work_nodes,
-                seconds * 1e3,
-                p.operation.steering_ratio,
-                p.operation.mode,
-                p.operation.sections
-            );
-        }
         spent.push((r.evaluations, seconds));
     }
     spent

@@ -112,10 +112,10 @@ pub struct Workspace {
     /// Residual evaluations made with this workspace (real or with the
     /// Jacobian), reported with a result.
     pub evaluations: u64,
-    /// Node solves of the pressure march made before this workspace's
-    /// evaluations began counting in [`Workspace::work_nodes`] (work done
-    /// with other workspaces of the same solve, see `solver::charge`).
-    pub charged_nodes: u64,
+    /// Node solves of the pressure march (every span march of every
+    /// evaluation), with those of helper workspaces charged to it
+    /// (`solver::charge`): the measure the budget bounds.
+    pub work_nodes: u64,
     /// Work allowed, in node solves, before the solver gives up
     /// ([`Workspace::exhausted`]); `u64::MAX` for no limit.
     pub budget: u64,
@@ -129,17 +129,13 @@ pub struct Workspace {
 pub const SOLVE_WORK_NODES: u64 = 1_000_000;
 
 impl Workspace {
-    /// Node solves spent so far (the measure the budget bounds).
-    pub fn work_nodes(&self) -> u64 {
-        self.charged_nodes + self.guesses_outer.marched_nodes + self.guesses_inner.marched_nodes
-    }
     /// Whether the work budget is spent.
     pub fn exhausted(&self) -> bool {
-        self.work_nodes() >= self.budget
+        self.work_nodes >= self.budget
     }
     /// Work still allowed, node solves.
     pub fn remaining(&self) -> u64 {
-        self.budget.saturating_sub(self.work_nodes())
+        self.budget.saturating_sub(self.work_nodes)
     }
 }
 
@@ -172,7 +168,7 @@ impl Model {
             guesses_outer: track::SinkageGuesses::new(nodes),
             guesses_inner: track::SinkageGuesses::new(nodes),
             evaluations: 0,
-            charged_nodes: 0,
+            work_nodes: 0,
             budget: u64::MAX,
         }
     }
@@ -257,6 +253,7 @@ impl Model {
             },
             &mut ws.deflection_outer_cm,
             &mut ws.guesses_outer,
+            &mut ws.work_nodes,
             want_profiles.then_some(&mut prof_o),
         );
         let inner = evaluate_track(
@@ -271,6 +268,7 @@ impl Model {
             },
             &mut ws.deflection_inner_cm,
             &mut ws.guesses_inner,
+            &mut ws.work_nodes,
             want_profiles.then_some(&mut prof_i),
         );
 

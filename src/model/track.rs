@@ -392,9 +392,6 @@ pub struct SinkageGuesses {
     half: Vec<f64>,
     full: Vec<f64>,
     root: Vec<f64>,
-    /// Node solves made so far (span marches × nodes): the work counter
-    /// behind [`super::Workspace::work_nodes`].
-    pub marched_nodes: u64,
 }
 
 impl SinkageGuesses {
@@ -403,7 +400,6 @@ impl SinkageGuesses {
             half: vec![f64::NAN; nodes],
             full: vec![f64::NAN; nodes],
             root: vec![f64::NAN; nodes],
-            marched_nodes: 0,
         }
     }
 
@@ -422,13 +418,15 @@ impl SinkageGuesses {
 /// span deflections, stresses and resultants.
 ///
 /// `deflections` receives the span deflections `δ_j` (G4); `guesses` holds
-/// first guesses of the node solves, read and updated. `profile`, if given,
+/// first guesses of the node solves, read and updated; `work_nodes` counts
+/// the node solves of every span march (the work a solve's budget bounds). `profile`, if given,
 /// is filled with the per-node values (real parts).
 pub fn evaluate_track<T: Scalar>(
     ctx: &TrackContext,
     state: &TrackState<T>,
     deflections: &mut [f64],
     guesses: &mut SinkageGuesses,
+    work_nodes: &mut u64,
     profile: Option<&mut Profile>,
 ) -> TrackForces<T> {
     let g = &ctx.grid;
@@ -497,7 +495,7 @@ pub fn evaluate_track<T: Scalar>(
             let mut h_of = |delta: f64| -> f64 {
                 let mut st1 = st_re;
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
-                guesses.marched_nodes += (span.last - span.first) as u64;
+                *work_nodes += (span.last - span.first) as u64;
                 let zg = guesses.for_delta(delta, dmax);
                 let int = march_span(
                     ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc, zg,
@@ -525,7 +523,7 @@ pub fn evaluate_track<T: Scalar>(
         } else {
             T::cst(delta_val)
         };
-        guesses.marched_nodes += (span.last - span.first) as u64;
+        *work_nodes += (span.last - span.first) as u64;
         let int = march_span(
             ctx,
             span,
