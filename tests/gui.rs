@@ -250,7 +250,17 @@ fn the_last_session_is_restored_with_a_way_back() {
 
 #[test]
 fn curves_are_spread_over_frames_and_finish() {
-    let mut h = harness(TrackturnApp::default());
+    // At a 60 Hz frame interval (the desktop's), so the curve budget is the
+    // app's 6.7 ms: with kittest's default 1/4 s step the budget is 40 ms
+    // and the frame count depends on the machine's speed (this failed on
+    // the unchanged code of 99c0c69 as well: 3 frames on a fast day).
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1280.0, 720.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(
+            |ui, app: &mut TrackturnApp| app.ui_root(ui),
+            TrackturnApp::default(),
+        );
     h.step();
     let (n, pending) = h.state().curve_progress();
     assert_eq!(n, 3);
