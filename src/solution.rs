@@ -78,10 +78,13 @@ pub struct SolveReport {
     pub residuals: [f64; 6],
     /// Pitch-moment residual, eq. 6b, N·cm (nonzero under the `paper` closure).
     pub pitch_residual_ncm: f64,
-    /// Residual evaluations spent; for a sweep point, by its curve so far.
+    /// Residual evaluations spent; for a sweep point, those its curve spent
+    /// since the curve's previous point (so a curve's points add up to its
+    /// work).
     pub evaluations: u64,
-    /// Node solves of the pressure march spent: what the work budget of a
-    /// solve bounds (`model::SOLVE_WORK_NODES`).
+    /// Node solves of the pressure march spent (for a sweep point, as
+    /// `evaluations`): what the work budget of a solve bounds
+    /// (`model::SOLVE_WORK_NODES`).
     pub work_nodes: u64,
 }
 

@@ -492,8 +492,19 @@ pub fn finish(
         .as_ref()
         .map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
     let pitch = out.last.as_ref().map_or(f64::NAN, |l| l.pitch_residual_ncm);
-    let mut report = SolveReport {
-        termination: diagnose(model, lambda, &out),
+    let point = if out.converged() {
+        operating_point(model, &out.u, lambda, ws, opts.profiles)
+    } else {
+        None
+    };
+    let termination = if out.converged() && point.is_none() {
+        Termination::NonFinite
+    } else {
+        diagnose(model, lambda, &out)
+    };
+    // The work counted includes the evaluation that gave the outputs.
+    let report = SolveReport {
+        termination,
         iterations: out.iterations,
         residual_norm,
         residuals,
@@ -501,14 +512,6 @@ pub fn finish(
         evaluations: ws.evaluations,
         work_nodes: ws.work_nodes,
     };
-    let point = if out.converged() {
-        operating_point(model, &out.u, lambda, ws, opts.profiles)
-    } else {
-        None
-    };
-    if out.converged() && point.is_none() {
-        report.termination = Termination::NonFinite;
-    }
     Solution {
         closure: p.operation.closure,
         steering_ratio: p.operation.steering_ratio,

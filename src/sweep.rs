@@ -156,6 +156,9 @@ pub struct Tracer {
     /// Downward trace in progress.
     down: Option<Box<DownTrace>>,
     done: bool,
+    /// Evaluations and node solves of the workspace when the last point
+    /// was made (a point reports the work since).
+    reported: (u64, u64),
 }
 
 /// What [`Tracer::poll`] returns.
@@ -252,6 +255,7 @@ impl Tracer {
             init: None,
             down: None,
             done: false,
+            reported: (0, 0),
         }
     }
 
@@ -275,7 +279,13 @@ impl Tracer {
     }
 
     fn solution_at(&mut self, lambda: f64, out: NewtonOutcome) -> SweepPoint {
-        let solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
+        let mut solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
+        // A point's work is what the curve spent since its previous point,
+        // so the points of a curve add up to the curve's work.
+        let (evaluations, nodes) = self.reported;
+        self.reported = (self.ws.evaluations, self.ws.work_nodes);
+        solution.report.evaluations = self.ws.evaluations - evaluations;
+        solution.report.work_nodes = self.ws.work_nodes - nodes;
         SweepPoint {
             given: lambda,
             solution,

@@ -239,3 +239,29 @@ fn sweep_failures_are_not_reachable_by_a_cold_solve() {
         }
     }
 }
+
+/// A sweep point reports the work its curve spent since the previous
+/// point, so a curve's points add up to all the curve's work (none is
+/// left after the last point on these curves) and a smooth stretch shows
+/// a few evaluations a point.
+#[test]
+fn sweep_points_add_up_to_the_curve_work() {
+    let base = load_builtin("model_bulldozer").unwrap().params;
+    for k in [1.6, 2.2, 3.2] {
+        let grid: Vec<f64> = (1..=45).map(|i| i as f64 * 0.02).collect();
+        let mut tracer = trackturn::sweep::Tracer::new(&base, k, SweepVariable::OuterSlip, &grid);
+        let mut points = vec![];
+        while let Some(p) = tracer.next_point() {
+            points.push(p);
+        }
+        let sum: u64 = points.iter().map(|p| p.solution.report.evaluations).sum();
+        assert_eq!(sum, tracer.workspace().evaluations, "K {k}");
+        let mut per_point: Vec<u64> = points
+            .iter()
+            .map(|p| p.solution.report.evaluations)
+            .collect();
+        per_point.sort_unstable();
+        let median = per_point[per_point.len() / 2];
+        assert!((2..=12).contains(&median), "K {k}: median {median}");
+    }
+}
