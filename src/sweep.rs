@@ -155,6 +155,8 @@ pub struct Tracer {
     init: Option<InitSearch>,
     /// Downward trace in progress.
     down: Option<Box<DownTrace>>,
+    /// Restart in progress: the next grid index to try.
+    restart: Option<usize>,
     done: bool,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -189,6 +191,10 @@ struct DownTrace {
     state: (OnCurve, Vec7),
     points: Vec<SweepPoint>,
     lowest: f64,
+    /// Once the trace ends: the grid values below the lowest reached, still
+    /// to be tried (nearest first, popped from the end), and the guess
+    /// for the next (the last converged point).
+    below: Option<(Vec<f64>, Vector)>,
 }
 
 const MAX_STEPS: usize = 2000;
@@ -254,6 +260,7 @@ impl Tracer {
             hint: None,
             init: None,
             down: None,
+            restart: None,
             done: false,
             reported: (0, 0),
         }
@@ -442,11 +449,12 @@ impl Tracer {
         self.queue.push_back(point);
     }
 
-    /// Start (or restart after a gap) at the next grid value above the
-    /// highest λ reached that converges; every value tried is emitted.
-    fn start(&mut self) {
+    /// Start (or restart after a gap) a new path at the next grid value
+    /// above the highest λ reached: the values are then tried one per
+    /// [`Tracer::advance`] ([`Tracer::restart_step`]) until one converges.
+    fn begin_restart(&mut self) {
         self.path += 1;
-        let mut idx = if self.highest.is_finite() {
+        let idx = if self.highest.is_finite() {
             let eps = 1e-12 * (1.0 + self.highest.abs());
             self.grid
                 .iter()
@@ -455,32 +463,40 @@ impl Tracer {
         } else {
             0
         };
-        while idx < self.grid.len() {
-            let lambda = self.grid[idx];
-            idx += 1;
-            let out = match &self.state {
-                // After a gap, first try from the last good point.
-                Some((pt, _)) => {
-                    let guess = pt.u;
-                    let o = self.restart_from(guess, lambda);
-                    if o.converged() {
-                        o
-                    } else {
-                        self.quick_cold(lambda)
-                    }
-                }
-                None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
-            };
-            let on = Self::on_curve(&out, lambda);
-            let point = self.solution_at(lambda, out);
-            self.emit(point);
-            if let Some((pt, t)) = on.and_then(|pt| self.tangent(&pt, None).map(|t| (pt, t))) {
-                self.state = Some((pt, t));
-                return;
-            }
+        self.restart = Some(idx);
+    }
+
+    /// Try grid value `idx` of a restart (Newton from the last good point,
+    /// then from the static guess; a cold solve if there is none yet) and
+    /// emit it; tracing goes on from it if it converged, else the next
+    /// value is tried at the next advance. Past the grid, the curve is done.
+    fn restart_step(&mut self, idx: usize) {
+        if idx >= self.grid.len() {
+            self.done = true;
+            self.state = None;
+            return;
         }
-        self.done = true;
-        self.state = None;
+        let lambda = self.grid[idx];
+        let out = match &self.state {
+            // After a gap, first try from the last good point.
+            Some((pt, _)) => {
+                let guess = pt.u;
+                let o = self.restart_from(guess, lambda);
+                if o.converged() {
+                    o
+                } else {
+                    self.quick_cold(lambda)
+                }
+            }
+            None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
+        };
+        let on = Self::on_curve(&out, lambda);
+        let point = self.solution_at(lambda, out);
+        self.emit(point);
+        match on.and_then(|pt| self.tangent(&pt, None).map(|t| (pt, t))) {
+            Some(next) => self.state = Some(next),
+            None => self.restart = Some(idx + 1),
+        }
     }
 
     /// Begin the search for a physically plausible starting point: grid
@@ -551,7 +567,7 @@ impl Tracer {
             None => {
                 // Nothing converged near the middle: try every value in order.
                 self.highest = f64::NEG_INFINITY;
-                self.start();
+                self.begin_restart();
             }
         }
     }
@@ -579,13 +595,48 @@ impl Tracer {
             state: (pt0, t_down),
             points: vec![],
             lowest: lambda,
+            below: None,
         }));
     }
 
-    /// One step of the downward trace; at its end, the values below the
-    /// lowest reached are tried afresh, and the downward part is queued
-    /// reversed, so the emitted order is one traced path from low λ upward.
+    /// One step of the downward trace, or, once it has ended, one of the
+    /// values below the lowest reached, tried afresh; after the last, the
+    /// downward part is queued reversed, so the emitted order is one traced
+    /// path from low λ upward.
     fn down_step(&mut self, mut d: Box<DownTrace>) {
+        match d.below.take() {
+            None => self.down_trace_step(&mut d),
+            Some((mut below, guess)) => match below.pop() {
+                Some(g) => {
+                    let o = self.restart_from(guess, g);
+                    let o = if o.converged() { o } else { self.quick_cold(g) };
+                    let guess = if o.converged() { o.u } else { guess };
+                    let p = self.solution_at(g, o);
+                    d.points.push(p);
+                    d.below = Some((below, guess));
+                }
+                None => {
+                    let DownTrace {
+                        first,
+                        start,
+                        points,
+                        ..
+                    } = *d;
+                    for p in points.into_iter().rev() {
+                        self.queue.push_back(p);
+                    }
+                    self.emit(first);
+                    self.state = Some(start);
+                    return;
+                }
+            },
+        }
+        self.down = Some(d);
+    }
+
+    /// A continuation step of the downward trace; where it cannot go on,
+    /// the values below the lowest reached are listed for [`Self::down_step`].
+    fn down_trace_step(&mut self, d: &mut DownTrace) {
         self.steps += 1;
         if self.steps <= MAX_STEPS
             && let Step::Moved(points, next) = self.step(&d.state.0, &d.state.1)
@@ -595,38 +646,16 @@ impl Tracer {
                 d.points.push(p);
             }
             d.state = *next;
-            self.down = Some(d);
             return;
         }
-        let DownTrace {
-            first,
-            start,
-            state,
-            mut points,
-            lowest,
-        } = *d;
-        let eps = 1e-12 * (1.0 + lowest.abs());
+        let eps = 1e-12 * (1.0 + d.lowest.abs());
         let below: Vec<f64> = self
             .grid
             .iter()
             .copied()
-            .filter(|&g| g < lowest - eps)
+            .filter(|&g| g < d.lowest - eps)
             .collect();
-        let mut guess = state.0.u;
-        for g in below.into_iter().rev() {
-            let o = self.restart_from(guess, g);
-            let o = if o.converged() { o } else { self.quick_cold(g) };
-            if o.converged() {
-                guess = o.u;
-            }
-            let p = self.solution_at(g, o);
-            points.push(p);
-        }
-        for p in points.into_iter().rev() {
-            self.queue.push_back(p);
-        }
-        self.emit(first);
-        self.state = Some(start);
+        d.below = Some((below, d.state.0.u));
     }
 
     /// The next grid value strictly beyond `lambda` in the direction of `dir`.
@@ -750,8 +779,12 @@ impl Tracer {
             self.down_step(d);
             return;
         }
+        if let Some(idx) = self.restart.take() {
+            self.restart_step(idx);
+            return;
+        }
         let Some((pt, t)) = self.state.clone() else {
-            self.start();
+            self.begin_restart();
             return;
         };
         self.steps += 1;
@@ -787,13 +820,13 @@ impl Tracer {
             }
             // The curve leaves the grid range; values above the highest one
             // reached (beyond a fold) are tried afresh.
-            Step::Exit => self.start(),
+            Step::Exit => self.begin_restart(),
             // The continuation could not reach the next value: restart there
             // (Newton from this last good point, then from the static guess),
             // so a value is reported failed only when those fail too, with
             // their reason (issue 8: values that a plain solve reaches were
             // reported "line search step too small" after 0 iterations).
-            Step::Lost => self.start(),
+            Step::Lost => self.begin_restart(),
         }
     }
 
