@@ -426,6 +426,17 @@ impl Tracer {
         solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART)
     }
 
+    /// A restart at `lambda`: Newton from `guess` (the last good point),
+    /// then, if that fails, from the static guess.
+    fn restart_at(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        let o = self.restart_from(guess, lambda);
+        if o.converged() {
+            o
+        } else {
+            self.quick_cold(lambda)
+        }
+    }
+
     /// Natural-parameter Newton at fixed λ from a guess.
     fn natural(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
         solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
@@ -481,12 +492,7 @@ impl Tracer {
             // After a gap, first try from the last good point.
             Some((pt, _)) => {
                 let guess = pt.u;
-                let o = self.restart_from(guess, lambda);
-                if o.converged() {
-                    o
-                } else {
-                    self.quick_cold(lambda)
-                }
+                self.restart_at(guess, lambda)
             }
             None => solver::solve_cold(&self.model, lambda, &mut self.ws, &self.opts),
         };
@@ -608,8 +614,7 @@ impl Tracer {
             None => self.down_trace_step(&mut d),
             Some((mut below, guess)) => match below.pop() {
                 Some(g) => {
-                    let o = self.restart_from(guess, g);
-                    let o = if o.converged() { o } else { self.quick_cold(g) };
+                    let o = self.restart_at(guess, g);
                     let guess = if o.converged() { o.u } else { guess };
                     let p = self.solution_at(g, o);
                     d.points.push(p);
