@@ -5,14 +5,14 @@
 //! toward the requested value (MODEL.md §10: "continuation from a good
 //! point"), which reaches points a cold Newton cannot.
 //!
-//! This module sits above [`solver`] and [`sweep`] so that neither depends
+//! This module sits above [`solver`] and [`crate::continuation`] so that neither depends
 //! on the other's caller.
 
+use crate::continuation::{Fallback, is_sane};
 use crate::model::{Given, Model, Workspace};
-use crate::params::{Mode, Params};
+use crate::params::Params;
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::{self, NewtonOutcome, SolveOptions};
-use crate::sweep::{self, SweepVariable, Tracer};
 
 /// Solve the operating point of `params` from a cold start.
 pub fn solve(params: &Params) -> Solution {
@@ -63,70 +63,29 @@ fn settle(
     let sane = out.converged() && solver::plausible(model, &out.u);
     if !sane
         && opts.continuation
-        && let Some(traced) = by_continuation(params, opts, ws)
+        && let Some(mut traced) = by_continuation(params, opts, ws)
+        && (is_sane(&traced) || !out.converged())
     {
-        let traced_sane = traced.point.as_ref().is_some_and(|p| p.warnings.is_empty());
-        if traced_sane || !out.converged() {
-            let mut traced = traced;
-            traced.report.evaluations = ws.evaluations;
-            traced.report.work_nodes = ws.work_nodes;
-            return traced;
-        }
+        traced.report.evaluations = ws.evaluations;
+        traced.report.work_nodes = ws.work_nodes;
+        return traced;
     }
     solver::finish(model, lambda, out, ws, opts)
 }
 
-/// The tracer of the continuation fall-back, and the requested value λ:
-/// the curve of `params`'s K over a grid through λ, outer slip on
-/// [`sweep::slip_grid`] (or drawbar pull in tenths of λ from 0), plus λ.
-/// Used by [`by_continuation`] and by the GUI's frame-spread version.
-pub fn continuation_tracer(params: &Params) -> (Tracer, f64) {
-    let (variable, lambda, mut grid) = match params.operation.mode {
-        Mode::OuterSlip(io) => (SweepVariable::OuterSlip, io, sweep::slip_grid()),
-        Mode::DrawbarPull(t4) => (
-            SweepVariable::DrawbarPull,
-            t4,
-            (0..=10).map(|k| t4 * k as f64 / 10.0).collect(),
-        ),
-    };
-    grid.push(lambda);
-    let tracer = Tracer::new(params, params.operation.steering_ratio, variable, &grid);
-    (tracer, lambda)
-}
-
-/// The requested point as reached by the [`continuation_tracer`]. Prefers a
-/// sane point if the curve passes the value more than once. `None` if the
-/// curve never converges there.
+/// The requested point as reached by the continuation [`Fallback`], within
+/// what is left of `ws`'s budget (charged to it). `None` if the curve never
+/// converges there.
 fn by_continuation(params: &Params, opts: &SolveOptions, ws: &mut Workspace) -> Option<Solution> {
-    let (tracer, lambda) = continuation_tracer(params);
-    let mut tracer = tracer.with_budget(ws.remaining());
-    let mut best: Option<Solution> = None;
-    while let Some(point) = tracer.next_point() {
-        if point.given != lambda || !point.solution.converged() {
-            continue;
-        }
-        let sane = point
-            .solution
-            .point
-            .as_ref()
-            .is_some_and(|p| p.warnings.is_empty());
-        let replace = match &best {
-            None => true,
-            Some(b) => sane && !b.point.as_ref().is_some_and(|p| p.warnings.is_empty()),
-        };
-        if replace {
-            best = Some(point.solution);
-        }
-        if sane {
-            break;
-        }
-    }
-    solver::charge(ws, tracer.workspace());
+    let mut fallback = Fallback::new(params).with_budget(ws.remaining());
+    let best = fallback.run();
+    solver::charge(ws, fallback.workspace());
     // Profiles, if asked for, from a final solve at the traced point.
     match (best, opts.profiles) {
         (Some(sol), true) => {
             let pt = sol.point.as_ref()?;
             let model = Model::new(params);
+            let (_, lambda) = Given::of(params.operation.mode);
             let mut ws = model.workspace();
             let out = solver::newton(
                 &model,

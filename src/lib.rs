@@ -12,7 +12,9 @@
 //! - [`model`]: kinematics, sinkage geometry, pressure march, stresses,
 //!   resultants and the equilibrium residuals (MODEL.md §3–§9);
 //! - [`solver`]: damped Newton with a report ([`solution`]) (§10);
-//! - [`sweep`]: pseudo-arclength continuation over outer slip or drawbar pull;
+//! - [`continuation`]: curves over outer slip or drawbar pull by pseudo-arclength
+//!   continuation: the pure step, the phase-machine [`continuation::Tracer`],
+//!   and the single solve's continuation fall-back;
 //! - [`driver`]: `solve` / `solve_warm`, with continuation as the last resort;
 //! - [`share`]: a parameter set in a URL fragment (share links of the web build);
 //! - [`output`]: JSON / CSV rows of solutions with units in the names;
@@ -29,7 +31,7 @@
 //! let next = trackturn::solve_warm(&p, pt, &Default::default());
 //! assert!(next.point.unwrap().turning_radius_cm < pt.turning_radius_cm);
 //! // One curve, one point per call (a GUI spreads it over frames):
-//! let mut tr = trackturn::sweep::Tracer::new(
+//! let mut tr = trackturn::continuation::Tracer::new(
 //!     &preset.params, 2.2, trackturn::SweepVariable::OuterSlip, &[0.1, 0.2, 0.3]);
 //! let mut n = 0;
 //! while let Some(point) = tr.next_point() {
@@ -43,6 +45,7 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+pub mod continuation;
 pub mod driver;
 pub mod dual;
 pub mod limits;
@@ -53,12 +56,11 @@ pub mod preset;
 pub mod share;
 pub mod solution;
 pub mod solver;
-pub mod sweep;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;
 
+pub use continuation::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};
 pub use driver::{solve, solve_warm, solve_with};
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};
 pub use solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
 pub use solver::SolveOptions;
-pub use sweep::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};

@@ -206,7 +206,7 @@ fn run() -> Result<ExitCode> {
         Some(Command::Link(args)) => cmd_link(&args),
         Some(Command::BenchCurve) => {
             let t = std::time::Instant::now();
-            let n = trackturn::sweep::reference_curve_points();
+            let n = trackturn::continuation::reference_curve_points();
             emit(&format!(
                 "{:.1} ms ({n} points)\n",
                 t.elapsed().as_secs_f64() * 1e3

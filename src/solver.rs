@@ -129,6 +129,7 @@ pub fn newton(
     ws: &mut Workspace,
     opts: &SolveOptions,
 ) -> NewtonOutcome {
+    ws.solves += 1;
     let caps = step_caps(model);
     let mut u = u0;
     let mut last_domain: Option<String> = None;
@@ -346,22 +347,56 @@ pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
     ])
 }
 
-/// A cold solve: Newton from [`initial_guess`]; if that fails, a homotopy
-/// in the steering ratio from straight running (K = 1, MODEL.md §9, which
-/// converges from the static guess) up to the requested K, each step warm
-/// started from the last with a secant predictor.
+/// A cold solve: Newton from [`initial_guess`] ([`cold_first`]); if that
+/// fails, the fall-backs of [`cold_fallbacks`].
 pub fn solve_cold(
     model: &Model,
     lambda: f64,
     ws: &mut Workspace,
     opts: &SolveOptions,
 ) -> NewtonOutcome {
-    let first = newton(model, initial_guess(model, lambda), lambda, ws, opts);
-    if model.params.operation.closure == Closure::Paper
-        && !(first.converged() && plausible(model, &first.u))
-    {
-        // The paper closure (6a) is ill-conditioned (MODEL.md §8): start it
-        // from the full-closure solution of the same point.
+    let first = cold_first(model, lambda, ws, opts);
+    if cold_needs_fallbacks(model, &first) {
+        cold_fallbacks(model, lambda, ws, opts, first)
+    } else {
+        first
+    }
+}
+
+/// A cold solve's first run: Newton from [`initial_guess`].
+pub fn cold_first(
+    model: &Model,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> NewtonOutcome {
+    newton(model, initial_guess(model, lambda), lambda, ws, opts)
+}
+
+/// Whether a cold solve goes on past its first run: the first run gave
+/// no plausible point and a fall-back applies (the paper closure, or K > 1).
+pub fn cold_needs_fallbacks(model: &Model, first: &NewtonOutcome) -> bool {
+    let done = first.converged() && plausible(model, &first.u);
+    let op = &model.params.operation;
+    !done && (op.closure == Closure::Paper || op.steering_ratio > 1.0)
+}
+
+/// A cold solve's fall-backs after a `first` run that failed or is not
+/// plausible: for the paper closure (6a, ill-conditioned, MODEL.md §8),
+/// Newton from the full-closure solution of the same point; otherwise a
+/// homotopy in the steering ratio from straight running (K = 1, MODEL.md
+/// §9, which converges from the static guess) up to the requested K, each
+/// step warm started from the last with a secant predictor. The helper
+/// models work on workspaces of their own ([`sub_workspace`], charged to
+/// `ws`), so this makes one Newton run on `ws` itself.
+pub fn cold_fallbacks(
+    model: &Model,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+    first: NewtonOutcome,
+) -> NewtonOutcome {
+    if model.params.operation.closure == Closure::Paper {
         let mut p = model.params.clone();
         p.operation.closure = Closure::Full;
         let full = Model::new(&p);
@@ -376,12 +411,7 @@ pub fn solve_cold(
         }
         return first;
     }
-    let k_target = model.params.operation.steering_ratio;
-    if (first.converged() && plausible(model, &first.u)) || k_target <= 1.0 {
-        return first;
-    }
-    let second = k_homotopy(model, lambda, ws, opts);
-    match second {
+    match k_homotopy(model, lambda, ws, opts) {
         Some(h) if h.converged() => h,
         _ => first,
     }

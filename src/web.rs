@@ -61,7 +61,7 @@ impl WebHandle {
 #[wasm_bindgen]
 pub fn bench_curve_ms() -> f64 {
     let t = web_time::Instant::now();
-    let n = crate::sweep::reference_curve_points();
+    let n = crate::continuation::reference_curve_points();
     assert!(n >= 45);
     t.elapsed().as_secs_f64() * 1e3
 }

@@ -204,7 +204,7 @@ fn given_quantities_are_mutually_exclusive() {
     assert_bad_input(&["sweep", "--steering-ratio", "1.6"], &["--outer-slip"]);
 }
 
-// --- these need the solver (src/solver.rs, src/sweep.rs) --------------------
+// --- these need the solver (src/solver.rs, src/continuation/) --------------------
 
 const REQUIRED_KEYS: &[&str] = &[
     "converged",

@@ -249,7 +249,8 @@ fn sweep_points_add_up_to_the_curve_work() {
     let base = load_builtin("model_bulldozer").unwrap().params;
     for k in [1.6, 2.2, 3.2] {
         let grid: Vec<f64> = (1..=45).map(|i| i as f64 * 0.02).collect();
-        let mut tracer = trackturn::sweep::Tracer::new(&base, k, SweepVariable::OuterSlip, &grid);
+        let mut tracer =
+            trackturn::continuation::Tracer::new(&base, k, SweepVariable::OuterSlip, &grid);
         let mut points = vec![];
         while let Some(p) = tracer.next_point() {
             points.push(p);

@@ -1,24 +1,48 @@
 //! The tracer's polling contract (issue 8, item 4): `poll` gives the points
-//! of `next_point`, in the same order, and no poll does more than one
-//! solver step — one continuation step, or one value's solve (Newton from
-//! the last good point, then from the static guess, or one cold solve) —
-//! measured in residual evaluations, which the work of one step bounds.
+//! of `next_point`, in the same order, and no poll makes more than one
+//! solver run — one Newton run or one arclength corrector run, counted by
+//! the workspace (`Workspace::solves`, incremented inside `solver::newton`
+//! and `continuation::step::corrector`) — and so no more residual
+//! evaluations than one run with its line searches.
 
 use trackturn::SweepVariable;
+use trackturn::continuation::{Fallback, FallbackPoll, Poll, SweepPoint, Tracer, slip_grid};
 use trackturn::preset::{builtin, load_builtin};
-use trackturn::sweep::{Poll, SweepPoint, Tracer, slip_grid};
 
-/// Drive a tracer by `poll`; the points and the most evaluations of a poll.
-fn polled(mut t: Tracer) -> (Vec<SweepPoint>, u64) {
-    let (mut points, mut worst) = (vec![], 0);
+/// What driving a tracer by `poll` gave.
+struct Polled {
+    points: Vec<SweepPoint>,
+    /// The most residual evaluations of one poll.
+    worst_evaluations: u64,
+    /// The most solver runs of one poll.
+    worst_solves: u64,
+    /// Polls made, and the solver runs of them all.
+    polls: u64,
+    solves: u64,
+}
+
+/// Drive a tracer by `poll` to the end.
+fn polled(mut t: Tracer) -> Polled {
+    let mut out = Polled {
+        points: vec![],
+        worst_evaluations: 0,
+        worst_solves: 0,
+        polls: 0,
+        solves: 0,
+    };
     loop {
-        let before = t.workspace().evaluations;
+        let (evaluations, solves) = (t.workspace().evaluations, t.workspace().solves);
         let r = t.poll();
-        worst = worst.max(t.workspace().evaluations - before);
+        out.polls += 1;
+        out.worst_evaluations = out
+            .worst_evaluations
+            .max(t.workspace().evaluations - evaluations);
+        out.worst_solves = out.worst_solves.max(t.workspace().solves - solves);
+        out.solves = t.workspace().solves;
         match r {
-            Poll::Ready(p) => points.push(*p),
+            Poll::Ready(p) => out.points.push(*p),
             Poll::Pending => {}
-            Poll::Done => return (points, worst),
+            Poll::Done => return out,
         }
     }
 }
@@ -45,7 +69,7 @@ fn poll_gives_the_points_of_next_point() {
         while let Some(pt) = t.next_point() {
             blocking.push(pt);
         }
-        let (by_poll, _) = polled(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid()));
+        let by_poll = polled(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid())).points;
         assert_eq!(blocking, by_poll, "{id} K {k}");
         assert!(
             blocking.len() >= slip_grid().len(),
@@ -55,15 +79,67 @@ fn poll_gives_the_points_of_next_point() {
 }
 
 #[test]
-fn no_poll_does_more_than_one_step() {
-    // Measured worst: 165 evaluations (a restart at a value of K = 3.2's
-    // gap: two Newton runs of 20 iterations with their line searches);
-    // 700 leaves room for a cold start with the K homotopy. Before the
-    // restart loops were split (99c0c69), one poll of the bulldozer's
-    // K = 3.2 curve made 1,496 evaluations: all 13 values of the gap.
+fn no_poll_makes_more_than_one_solver_run() {
     for (id, p, k) in curves() {
-        let (_, worst) = polled(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid()));
-        println!("{id} K {k}: at most {worst} evaluations in one poll");
-        assert!(worst <= 700, "{id} K {k}: a poll made {worst} evaluations");
+        let r = polled(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid()));
+        println!(
+            "{id} K {k}: {} polls, {} solver runs, at most {} run(s) and {} evaluations in one poll",
+            r.polls, r.solves, r.worst_solves, r.worst_evaluations
+        );
+        assert!(
+            r.worst_solves <= 1,
+            "{id} K {k}: a poll made {} runs",
+            r.worst_solves
+        );
+        // The counter counts: a curve of 45 values takes at least one run a value.
+        assert!(
+            r.solves >= slip_grid().len() as u64,
+            "{id} K {k}: {} runs",
+            r.solves
+        );
+        // One Newton run of 25 iterations with its line searches, or a
+        // cold solve's fall-backs (K homotopy on helper workspaces, whose
+        // evaluations are charged to the curve): measured worst 135 (the
+        // bulldozer's K = 2.2). Before the restart loops were split
+        // (99c0c69), one poll of that curve made 1,496 evaluations.
+        assert!(
+            r.worst_evaluations <= 700,
+            "{id} K {k}: a poll made {} evaluations",
+            r.worst_evaluations
+        );
     }
+}
+
+/// The single solve's continuation fall-back, polled, gives what it gives
+/// run to the end, one solver run per poll, and the same sane point as
+/// the driver's solve.
+#[test]
+fn the_fallback_polls_one_run_at_a_time_and_finds_the_driver_point() {
+    let mut p = load_builtin("model_bulldozer").unwrap().params;
+    p.operation.steering_ratio = 2.2;
+    p.operation.mode = trackturn::Mode::OuterSlip(0.3);
+    let run = Fallback::new(&p).run().expect("the curve passes i_o = 0.3");
+    let mut f = Fallback::new(&p);
+    let (mut polls, mut worst) = (0, 0);
+    let polled = loop {
+        let before = f.workspace().solves;
+        let r = f.poll();
+        polls += 1;
+        worst = worst.max(f.workspace().solves - before);
+        if let FallbackPoll::Finished(s) = r {
+            break s.expect("found by polling too");
+        }
+    };
+    assert_eq!(*polled, run);
+    assert!(worst <= 1, "a poll made {worst} runs");
+    assert!(polls > 3, "the search takes several polls: {polls}");
+    assert!(trackturn::continuation::is_sane(&run));
+    let direct = trackturn::solve(&p);
+    let (a, b) = (run.point.unwrap(), direct.point.unwrap());
+    assert!(
+        (a.turning_radius_cm - b.turning_radius_cm).abs() <= 1e-6 * b.turning_radius_cm,
+        "{} vs {}",
+        a.turning_radius_cm,
+        b.turning_radius_cm
+    );
 }

@@ -7,10 +7,13 @@
 //! Nothing here touches egui; the budget is a closure the caller gives, so
 //! the same code runs in a native window, in the browser and in tests.
 
+pub use crate::continuation::is_sane;
+use crate::continuation::{
+    Fallback, FallbackPoll, Poll, SweepPoint, SweepVariable, Tracer, slip_grid,
+};
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::SolveOptions;
-use crate::sweep::{Poll, SweepPoint, SweepVariable, Tracer, slip_grid};
 
 /// Solver options of the operating point: profiles for the views; the
 /// continuation fall-back only when the fast paths fail.
@@ -20,11 +23,6 @@ const FAST: SolveOptions = SolveOptions {
     max_iterations: 60,
     continuation: false,
 };
-
-/// Whether a solution converged to a point that passes the §10 check.
-pub fn is_sane(sol: &Solution) -> bool {
-    sol.converged_point().is_some_and(|p| p.warnings.is_empty())
-}
 
 /// The fast solve of the operating point, in the frame an input changed:
 /// Newton warm from `previous` when there is one, else the cold path
@@ -36,24 +34,20 @@ pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solutio
     }
 }
 
-/// The continuation fall-back of the operating point (the GUI's version of
-/// [`crate::driver`]'s, on the same [`crate::driver::continuation_tracer`]):
-/// trace the curve of the same K through the requested value, from a sane
-/// start, one solver step per poll, so the search is spread over frames
-/// instead of freezing one.
+/// The continuation fall-back of the operating point, spread over frames:
+/// the core's [`Fallback`] (the same search, with the same rules, as the
+/// blocking [`crate::driver`]), one solver run per poll, then a warm
+/// re-solve at the point found for the profiles of the views.
 pub struct Rescue {
     params: Params,
-    lambda: f64,
-    tracer: Tracer,
+    search: Fallback,
 }
 
 impl Rescue {
     pub fn new(params: &Params) -> Rescue {
-        let (tracer, lambda) = crate::driver::continuation_tracer(params);
         Rescue {
             params: params.clone(),
-            lambda,
-            tracer,
+            search: Fallback::new(params),
         }
     }
 
@@ -67,17 +61,13 @@ impl Rescue {
     /// never passes the value sanely.
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> Option<Option<Solution>> {
         loop {
-            match self.tracer.poll() {
-                Poll::Ready(p) => {
-                    let hit = (p.given - self.lambda).abs() <= 1e-12 * (1.0 + self.lambda.abs());
-                    if hit && is_sane(&p.solution) {
-                        let pt = p.solution.point.as_ref().expect("sane");
-                        let full = crate::solve_warm(&self.params, pt, &FAST);
-                        return Some(is_sane(&full).then_some(full));
-                    }
-                }
-                Poll::Pending => {}
-                Poll::Done => return Some(None),
+            if let FallbackPoll::Finished(found) = self.search.poll() {
+                let sane = found.filter(|s| is_sane(s));
+                return Some(sane.and_then(|s| {
+                    let pt = s.point.as_ref().expect("sane");
+                    let full = crate::solve_warm(&self.params, pt, &FAST);
+                    is_sane(&full).then_some(full)
+                }));
             }
             if out_of_time() {
                 return None;

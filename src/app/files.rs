@@ -178,7 +178,7 @@ mod tests {
             .unwrap()
             .params;
         let mut tr =
-            crate::sweep::Tracer::new(&p, 1.6, crate::SweepVariable::OuterSlip, &[0.1, 0.2]);
+            crate::continuation::Tracer::new(&p, 1.6, crate::SweepVariable::OuterSlip, &[0.1, 0.2]);
         let mut points = vec![];
         while let Some(pt) = tr.next_point() {
             points.push(pt);

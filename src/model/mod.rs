@@ -112,6 +112,12 @@ pub struct Workspace {
     /// Residual evaluations made with this workspace (real or with the
     /// Jacobian), reported with a result.
     pub evaluations: u64,
+    /// Solver runs made with this workspace: Newton runs
+    /// (`solver::newton`) and arclength corrector runs
+    /// (`continuation::step::corrector`); helper workspaces' runs are not
+    /// added (`solver::charge` adds their work only). The unit of a
+    /// tracer's poll.
+    pub solves: u64,
     /// Node solves of the pressure march (every span march of every
     /// evaluation), with those of helper workspaces charged to it
     /// (`solver::charge`): the measure the budget bounds.
@@ -168,6 +174,7 @@ impl Model {
             guesses_outer: track::SinkageGuesses::new(nodes),
             guesses_inner: track::SinkageGuesses::new(nodes),
             evaluations: 0,
+            solves: 0,
             work_nodes: 0,
             budget: u64::MAX,
         }

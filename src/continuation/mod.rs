@@ -1,0 +1,222 @@
+//! Curves over outer slip or drawbar pull for several steering ratios, by
+//! pseudo-arclength continuation (Keller) in the swept quantity λ
+//! (MODEL.md §10).
+//!
+//! - [`step`]: the algorithm of one continuation step, pure: the curve's
+//!   frame (scales, grid, bounds), the tangent, the step plan (a natural
+//!   step to the next grid value, or pseudo-arclength step sizes) and the
+//!   arclength corrector.
+//! - [`tracer`]: the loop that drives it: [`Tracer`], a phase machine
+//!   (start search, downward trace, values below it, upward trace,
+//!   restarts) that does one solver run per [`Tracer::poll`] and yields the
+//!   curve's points in traced order; [`sweep`] drives one per K to the end.
+//! - [`Fallback`]: the continuation fall-back of a single solve (the
+//!   driver's and the app's): trace the curve of the same K to the
+//!   requested value.
+//!
+//! Points are emitted at the requested grid values of λ, in the order the
+//! curve passes them: where the curve folds (λ turns back), the grid values
+//! it passes again are emitted again, so a fold shows as a fold. Grid
+//! values that no traced branch reaches are emitted as failed points, never
+//! as numbers.
+
+pub mod step;
+pub mod tracer;
+
+pub use tracer::{Poll, Tracer};
+
+use crate::params::{Mode, Params};
+use crate::solution::Solution;
+
+/// The swept (given) quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepVariable {
+    /// Sweep `i_o`; `T4` is solved at each point.
+    OuterSlip,
+    /// Sweep `T4` (N); `i_o` is solved at each point.
+    DrawbarPull,
+}
+
+impl SweepVariable {
+    pub fn mode(self, value: f64) -> Mode {
+        match self {
+            SweepVariable::OuterSlip => Mode::OuterSlip(value),
+            SweepVariable::DrawbarPull => Mode::DrawbarPull(value),
+        }
+    }
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    pub variable: SweepVariable,
+    /// Grid of the swept quantity (sorted ascending by the tracer).
+    pub values: Vec<f64>,
+    /// One curve per steering ratio.
+    pub steering_ratios: Vec<f64>,
+}
+
+/// One point of a curve, in the order the continuation traced it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// The value of the swept quantity at this point.
+    pub given: f64,
+    pub solution: Solution,
+    /// Which traced path the point lies on: 0 for the path through the
+    /// starting point, one more after each restart past a gap or past the
+    /// end of the grid. Consecutive converged points of the same path are
+    /// neighbours on the curve (a plot joins them); a change of path is a
+    /// jump (a plot breaks the line there).
+    pub path: u32,
+}
+
+/// One curve (one steering ratio).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepCurve {
+    pub steering_ratio: f64,
+    pub points: Vec<SweepPoint>,
+}
+
+/// Run a whole sweep (all steering ratios), one [`Tracer`] per K.
+pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
+    spec.steering_ratios
+        .iter()
+        .map(|&k| {
+            let mut tr = Tracer::new(base, k, spec.variable, &spec.values);
+            let mut points = vec![];
+            while let Some(p) = tr.next_point() {
+                points.push(p);
+            }
+            SweepCurve {
+                steering_ratio: k,
+                points,
+            }
+        })
+        .collect()
+}
+
+/// The paper's outer-slip range as a grid: 0.02, 0.04, …, 0.90 (45 values).
+pub fn slip_grid() -> Vec<f64> {
+    (1..=45).map(|k| k as f64 * 0.02).collect()
+}
+
+/// A fixed workload for comparing environments (native vs browser): the
+/// model bulldozer's K = 1.6 curve over [`slip_grid`] (45 points).
+/// Returns the number of points (so the work cannot be optimised away).
+pub fn reference_curve_points() -> usize {
+    let base = crate::preset::load_builtin(crate::preset::DEFAULT_PRESET)
+        .expect("the default preset is valid")
+        .params;
+    let mut tracer = Tracer::new(&base, 1.6, SweepVariable::OuterSlip, &slip_grid());
+    let mut n = 0;
+    while tracer.next_point().is_some() {
+        n += 1;
+    }
+    n
+}
+
+/// Whether a solution converged to a point that passes the §10 sanity check.
+pub fn is_sane(s: &Solution) -> bool {
+    s.converged_point().is_some_and(|p| p.warnings.is_empty())
+}
+
+/// The continuation fall-back of a single solve (MODEL.md §10:
+/// "continuation from a good point"): the curve of the parameters' K,
+/// traced by a [`Tracer`] over a grid through the requested value λ, until
+/// it passes λ at a sane point. The blocking driver
+/// ([`crate::driver::solve_with`]) runs it to the end; the app polls it
+/// over frames. One rule for both: a point matches λ within 1e-12
+/// relative; the first sane match ends the search; failing that, the first
+/// converged match is the result.
+pub struct Fallback {
+    lambda: f64,
+    tracer: Tracer,
+    best: Option<Solution>,
+    finished: bool,
+}
+
+/// What [`Fallback::poll`] returns.
+#[derive(Debug)]
+pub enum FallbackPoll {
+    /// One tracer step was taken; the search goes on.
+    Pending,
+    /// The search ended: the sane match, else the first converged match,
+    /// else `None` (the curve never passes λ).
+    Finished(Option<Box<Solution>>),
+}
+
+impl Fallback {
+    /// The fall-back for `params`: outer slip on [`slip_grid`] plus λ, or
+    /// drawbar pull in tenths of λ from 0.
+    pub fn new(params: &Params) -> Fallback {
+        let (variable, lambda, mut grid) = match params.operation.mode {
+            Mode::OuterSlip(io) => (SweepVariable::OuterSlip, io, slip_grid()),
+            Mode::DrawbarPull(t4) => (
+                SweepVariable::DrawbarPull,
+                t4,
+                (0..=10).map(|k| t4 * k as f64 / 10.0).collect(),
+            ),
+        };
+        grid.push(lambda);
+        let tracer = Tracer::new(params, params.operation.steering_ratio, variable, &grid);
+        Fallback {
+            lambda,
+            tracer,
+            best: None,
+            finished: false,
+        }
+    }
+
+    /// Limit the search's work (see [`Tracer::with_budget`]).
+    pub fn with_budget(mut self, nodes: u64) -> Fallback {
+        self.tracer = self.tracer.with_budget(nodes);
+        self
+    }
+
+    /// The requested value λ.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// The tracer's workspace: the search's work so far.
+    pub fn workspace(&self) -> &crate::model::Workspace {
+        self.tracer.workspace()
+    }
+
+    /// One poll of the tracer (one solver run at most, see [`Tracer::poll`]).
+    pub fn poll(&mut self) -> FallbackPoll {
+        if self.finished {
+            return FallbackPoll::Finished(self.best.clone().map(Box::new));
+        }
+        match self.tracer.poll() {
+            Poll::Ready(p) => {
+                let hit = (p.given - self.lambda).abs() <= 1e-12 * (1.0 + self.lambda.abs());
+                if hit && p.solution.converged() {
+                    let sane = is_sane(&p.solution);
+                    if sane || self.best.is_none() {
+                        self.best = Some(p.solution);
+                    }
+                    if sane {
+                        self.finished = true;
+                        return FallbackPoll::Finished(self.best.clone().map(Box::new));
+                    }
+                }
+                FallbackPoll::Pending
+            }
+            Poll::Pending => FallbackPoll::Pending,
+            Poll::Done => {
+                self.finished = true;
+                FallbackPoll::Finished(self.best.clone().map(Box::new))
+            }
+        }
+    }
+
+    /// Poll to the end.
+    pub fn run(&mut self) -> Option<Solution> {
+        loop {
+            if let FallbackPoll::Finished(s) = self.poll() {
+                return s.map(|b| *b);
+            }
+        }
+    }
+}

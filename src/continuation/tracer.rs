@@ -1,0 +1,763 @@
+//! [`Tracer`]: follows one curve (one K) over a grid of λ as a phase
+//! machine ([`Phase`]) that does at most one solver run per [`Tracer::poll`]
+//! — one Newton run (a natural step, a value crossed by an arclength step,
+//! a restart, a start trial) or one arclength corrector run — so a GUI can
+//! spread a curve over frames, and [`Tracer::next_point`] (the blocking
+//! sweep) gives the same points in the same order.
+//!
+//! The curve starts at a sane point nearest the base operating point (for
+//! the curve of the base K, so that curve passes through the current solve)
+//! or else nearest the middle of the grid, traces down to the low end
+//! (queued reversed), tries the values below where the downward trace
+//! ended, and then traces up, restarting above the highest value reached
+//! where the curve is lost or leaves the grid range.
+
+use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
+use super::{SweepPoint, SweepVariable};
+use crate::model::{LAMBDA, Model, Workspace};
+use crate::params::{Mode, Params};
+use crate::solution::Termination;
+use crate::solver::{self, NewtonOutcome, SolveOptions, Vector};
+use std::collections::VecDeque;
+
+/// Continuation steps allowed to one curve.
+const MAX_STEPS: usize = 2000;
+
+/// Solver options of a restart past a gap.
+const RESTART: SolveOptions = SolveOptions {
+    profiles: false,
+    tolerance: 1e-10,
+    max_iterations: 20,
+    continuation: false,
+};
+
+/// What [`Tracer::poll`] returns.
+#[derive(Debug)]
+pub enum Poll {
+    /// The next point (boxed: a point is large, the other variants empty).
+    Ready(Box<SweepPoint>),
+    /// A step was taken; no point is ready yet.
+    Pending,
+    /// The curve is finished.
+    Done,
+}
+
+/// Where the tracer is. Each variant holds what its next solver run needs.
+enum Phase {
+    /// Nothing done yet.
+    Begin,
+    /// Searching for a sane starting point.
+    Start(Box<StartSearch>),
+    /// Tracing down from the start, then trying the values below.
+    Down(Box<DownTrace>),
+    /// Tracing up from the frontier; a step in progress, if any.
+    Up(Option<Box<Stepper>>),
+    /// Solving grid value `idx` afresh (after a gap, past a fold, or when
+    /// no start was found), then tracing on from it.
+    Restart {
+        idx: usize,
+        attempt: Option<Fresh>,
+    },
+    Done,
+}
+
+/// The search for a physically plausible starting point: grid values
+/// nearest the anchor (the base operating point), or the middle of the
+/// range, first (MODEL.md §10: "continuation from a good point").
+struct StartSearch {
+    /// Grid indices to try, nearest the anchor first.
+    order: Vec<usize>,
+    next: usize,
+    hint_tried: bool,
+    /// A cold solve in progress: its grid index and state.
+    cold: Option<(usize, Fresh)>,
+    /// The first converged (but not plausible) start, used if no plausible
+    /// one is found.
+    fallback: Option<(usize, NewtonOutcome)>,
+}
+
+/// The downward trace from the start.
+struct DownTrace {
+    first: SweepPoint,
+    /// The start and its upward tangent (where the upward trace begins).
+    start: Frontier,
+    state: Frontier,
+    stepper: Option<Box<Stepper>>,
+    points: Vec<SweepPoint>,
+    lowest: f64,
+    /// Once the trace ends: the values below the lowest reached.
+    below: Option<Below>,
+}
+
+/// The grid values below the downward trace's end, tried afresh one run
+/// per poll, nearest first.
+struct Below {
+    /// Values still to try, ascending (popped from the end).
+    values: Vec<f64>,
+    /// Guess for the next: the last converged point.
+    guess: Vector,
+    current: Option<Fresh>,
+}
+
+/// One grid value solved afresh, one solver run per poll.
+struct Fresh {
+    lambda: f64,
+    stage: Attempt,
+}
+
+enum Attempt {
+    /// Newton from the last good point (restart options).
+    FromLast(Vector),
+    /// Newton from the static guess (restart options).
+    Static,
+    /// A cold solve's first Newton run (from the static guess).
+    ColdFirst,
+    /// A cold solve's fall-backs (K homotopy, full-closure start).
+    ColdRest(Box<NewtonOutcome>),
+}
+
+/// One continuation step from a frontier, in progress: the natural step
+/// (if planned), then the arclength step sizes, then the grid values the
+/// accepted arclength step crossed.
+struct Stepper {
+    from: Frontier,
+    natural: Option<(f64, Vector)>,
+    sizes: Vec<f64>,
+    next_size: usize,
+    crossing: Option<Crossing>,
+}
+
+/// The grid values an accepted arclength step crossed, solved one per poll.
+struct Crossing {
+    next: Frontier,
+    /// In the order of travel (popped from the front).
+    values: VecDeque<f64>,
+    points: Vec<SweepPoint>,
+}
+
+/// What one run of a step gave.
+enum StepPoll {
+    Pending(Box<Stepper>),
+    Moved(Vec<SweepPoint>, Box<Frontier>),
+    /// The curve leaves the grid range.
+    Exit,
+    /// The step could not reach the next value.
+    Lost,
+}
+
+/// Follows one solution curve `F(u, λ) = 0` over a grid of λ values.
+pub struct Tracer {
+    model: Model,
+    ws: Workspace,
+    opts: SolveOptions,
+    frame: Frame,
+    /// Emitted points waiting to be returned.
+    queue: VecDeque<SweepPoint>,
+    /// The last good point of the current path and its tangent.
+    frontier: Option<Frontier>,
+    /// Where to start tracing (the base operating point's value, if it
+    /// belongs to this curve).
+    anchor: Option<f64>,
+    /// Highest λ emitted so far (restarts begin above it).
+    highest: f64,
+    /// Arclength step (scaled units).
+    h: f64,
+    /// Consecutive arclength steps shorter than 0.02 (scaled).
+    tiny_steps: usize,
+    steps: usize,
+    /// Current traced path ([`SweepPoint::path`]).
+    path: u32,
+    /// Unknowns of a nearby converged point to start from.
+    hint: Option<Vector>,
+    phase: Phase,
+    /// Evaluations and node solves of the workspace when the last point
+    /// was made (a point reports the work since).
+    reported: (u64, u64),
+}
+
+impl Tracer {
+    /// A tracer for steering ratio `k` over `values` of `variable`, other
+    /// parameters from `base`.
+    pub fn new(base: &Params, k: f64, variable: SweepVariable, values: &[f64]) -> Tracer {
+        let mut grid: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        grid.sort_by(f64::total_cmp);
+        grid.dedup();
+        // The base operating point anchors the start of its own curve, so the
+        // curve of the current K passes through the current solve.
+        let anchor = match (variable, base.operation.mode) {
+            (SweepVariable::OuterSlip, Mode::OuterSlip(v))
+            | (SweepVariable::DrawbarPull, Mode::DrawbarPull(v))
+                if k == base.operation.steering_ratio =>
+            {
+                Some(v)
+            }
+            _ => None,
+        };
+        let mut p = base.clone();
+        p.operation.steering_ratio = k;
+        p.operation.mode = variable.mode(grid.first().copied().unwrap_or(0.0));
+        let model = Model::new(&p);
+        let mut ws = model.workspace();
+        // A safety net, not a target: 4 solves' work plus one per 5 values.
+        ws.budget = (4 + grid.len() as u64 / 5) * model.solve_budget();
+        let frame = Frame::new(&model, grid);
+        Tracer {
+            model,
+            ws,
+            opts: SolveOptions {
+                max_iterations: 25,
+                ..SolveOptions::default()
+            },
+            frame,
+            queue: Default::default(),
+            frontier: None,
+            anchor,
+            highest: f64::NEG_INFINITY,
+            h: 0.5,
+            tiny_steps: 0,
+            steps: 0,
+            path: 0,
+            hint: None,
+            phase: Phase::Begin,
+            reported: (0, 0),
+        }
+    }
+
+    /// Limit the work of this curve to `nodes` node solves of the march
+    /// (default: [`Model::solve_budget`] × (4 + values/5)); values the curve has
+    /// not reached when it is spent are reported failed with
+    /// [`Termination::WorkBudget`].
+    pub fn with_budget(mut self, nodes: u64) -> Tracer {
+        self.ws.budget = nodes;
+        self
+    }
+
+    /// Start the search for the first point from `pt`, a converged point of
+    /// nearby parameters (the GUI's current operating point): Newton from
+    /// it usually replaces the cold solves. The curve is the same.
+    pub fn with_hint(mut self, pt: &crate::solution::OperatingPoint) -> Tracer {
+        self.hint = Some(solver::unknowns_from(&self.model, pt));
+        self
+    }
+
+    /// The curve's workspace: its evaluations, solver runs and work so far.
+    pub fn workspace(&self) -> &Workspace {
+        &self.ws
+    }
+
+    /// The steering ratio of this curve.
+    pub fn steering_ratio(&self) -> f64 {
+        self.model.params.operation.steering_ratio
+    }
+
+    /// Advance by at most one solver run and return a point if one is
+    /// ready: what a GUI calls until its frame budget is spent. The points
+    /// and their order are those of [`Tracer::next_point`].
+    pub fn poll(&mut self) -> Poll {
+        if self.queue.is_empty() && !self.done() {
+            self.advance();
+        }
+        match self.queue.pop_front() {
+            Some(p) => Poll::Ready(Box::new(p)),
+            None if self.done() => Poll::Done,
+            None => Poll::Pending,
+        }
+    }
+
+    /// The next point of the curve, or `None` when the curve is finished.
+    pub fn next_point(&mut self) -> Option<SweepPoint> {
+        while self.queue.is_empty() && !self.done() {
+            self.advance();
+        }
+        self.queue.pop_front()
+    }
+
+    fn done(&self) -> bool {
+        matches!(self.phase, Phase::Done)
+    }
+
+    /// One solver run at most, in the current phase.
+    fn advance(&mut self) {
+        self.phase = match std::mem::replace(&mut self.phase, Phase::Done) {
+            Phase::Begin => self.begin(),
+            Phase::Start(s) => self.start_step(s),
+            Phase::Down(d) => self.down_step(d),
+            Phase::Up(stepper) => self.up_step(stepper),
+            Phase::Restart { idx, attempt } => self.restart_step(idx, attempt),
+            Phase::Done => Phase::Done,
+        };
+    }
+
+    // --- points ---------------------------------------------------------
+
+    fn solution_at(&mut self, lambda: f64, out: NewtonOutcome) -> SweepPoint {
+        let mut solution = solver::finish(&self.model, lambda, out, &mut self.ws, &self.opts);
+        // A point's work is what the curve spent since its previous point,
+        // so the points of a curve add up to the curve's work.
+        let (evaluations, nodes) = self.reported;
+        self.reported = (self.ws.evaluations, self.ws.work_nodes);
+        solution.report.evaluations = self.ws.evaluations - evaluations;
+        solution.report.work_nodes = self.ws.work_nodes - nodes;
+        SweepPoint {
+            given: lambda,
+            solution,
+            path: self.path,
+        }
+    }
+
+    /// A value the curve did not reach: a point with the reason and no numbers.
+    fn failed(&mut self, lambda: f64, why: Termination) -> SweepPoint {
+        let out = NewtonOutcome {
+            u: Vector::zeros(),
+            termination: why,
+            iterations: 0,
+            last: None,
+        };
+        self.solution_at(lambda, out)
+    }
+
+    /// Queue a point and remember the highest λ reached.
+    fn emit(&mut self, point: SweepPoint) {
+        self.highest = self.highest.max(point.given);
+        self.queue.push_back(point);
+    }
+
+    // --- solver runs ----------------------------------------------------
+
+    /// Natural-parameter Newton at fixed λ from a guess.
+    fn natural(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        solver::newton(&self.model, guess, lambda, &mut self.ws, &self.opts)
+    }
+
+    /// One run of solving a value afresh: `Ok` with the outcome when done,
+    /// else the attempt's next stage. Newton from the last good point is
+    /// followed, if it fails, by Newton from the static guess (the full
+    /// cold start, with the K homotopy, is kept for the first point of a
+    /// curve: restarts past a gap are many).
+    fn fresh_step(&mut self, f: Fresh) -> Result<NewtonOutcome, Fresh> {
+        let lambda = f.lambda;
+        let (model, ws) = (&self.model, &mut self.ws);
+        match f.stage {
+            Attempt::FromLast(guess) => {
+                let out = solver::newton(model, guess, lambda, ws, &RESTART);
+                if out.converged() {
+                    Ok(out)
+                } else {
+                    Err(Fresh {
+                        lambda,
+                        stage: Attempt::Static,
+                    })
+                }
+            }
+            Attempt::Static => {
+                let guess = solver::initial_guess(model, lambda);
+                Ok(solver::newton(model, guess, lambda, ws, &RESTART))
+            }
+            Attempt::ColdFirst => {
+                let first = solver::cold_first(model, lambda, ws, &self.opts);
+                if solver::cold_needs_fallbacks(model, &first) {
+                    Err(Fresh {
+                        lambda,
+                        stage: Attempt::ColdRest(Box::new(first)),
+                    })
+                } else {
+                    Ok(first)
+                }
+            }
+            Attempt::ColdRest(first) => Ok(solver::cold_fallbacks(
+                model, lambda, ws, &self.opts, *first,
+            )),
+        }
+    }
+
+    // --- phases ---------------------------------------------------------
+
+    fn begin(&mut self) -> Phase {
+        let grid = &self.frame.grid;
+        let n = grid.len();
+        if n == 0 {
+            return Phase::Done;
+        }
+        let mid = match self.anchor {
+            Some(a) if a >= grid[0] && a <= grid[n - 1] => a,
+            _ => 0.5 * (grid[0] + grid[n - 1]),
+        };
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| (grid[a] - mid).abs().total_cmp(&(grid[b] - mid).abs()));
+        order.truncate(8);
+        Phase::Start(Box::new(StartSearch {
+            order,
+            next: 0,
+            hint_tried: self.hint.is_none(),
+            cold: None,
+            fallback: None,
+        }))
+    }
+
+    /// One run of the start search: Newton from the hint (a converged
+    /// point of nearby parameters) at the grid value nearest the anchor,
+    /// then cold solves in order (each its first run, then its fall-backs).
+    fn start_step(&mut self, mut s: Box<StartSearch>) -> Phase {
+        if !s.hint_tried {
+            s.hint_tried = true;
+            let idx = s.order[0];
+            let lambda = self.frame.grid[idx];
+            let guess = self.hint.take().expect("hint present");
+            let out = self.natural(guess, lambda);
+            if out.converged() && solver::plausible(&self.model, &out.u) {
+                return self.begin_down(idx, out);
+            }
+            return Phase::Start(s);
+        }
+        let cold = match s.cold.take() {
+            Some(c) => Some(c),
+            None if s.next < s.order.len() => {
+                let idx = s.order[s.next];
+                s.next += 1;
+                let lambda = self.frame.grid[idx];
+                Some((
+                    idx,
+                    Fresh {
+                        lambda,
+                        stage: Attempt::ColdFirst,
+                    },
+                ))
+            }
+            None => None,
+        };
+        if let Some((idx, f)) = cold {
+            match self.fresh_step(f) {
+                Err(f) => s.cold = Some((idx, f)),
+                Ok(out) if out.converged() && solver::plausible(&self.model, &out.u) => {
+                    return self.begin_down(idx, out);
+                }
+                Ok(out) => {
+                    if out.converged() && s.fallback.is_none() {
+                        s.fallback = Some((idx, out));
+                    }
+                }
+            }
+            return Phase::Start(s);
+        }
+        match s.fallback {
+            Some((idx, out)) => self.begin_down(idx, out),
+            None => {
+                // Nothing converged near the middle: try every value in order.
+                self.highest = f64::NEG_INFINITY;
+                self.begin_restart()
+            }
+        }
+    }
+
+    /// Set up the downward trace from the chosen start.
+    fn begin_down(&mut self, idx: usize, out: NewtonOutcome) -> Phase {
+        let lambda = self.frame.grid[idx];
+        let Some(pt0) = OnCurve::of(&out, lambda) else {
+            return Phase::Done;
+        };
+        let mut down_dir = Vec7::zeros();
+        down_dir[LAMBDA] = -1.0;
+        let (Some(t_down), Some(t_up)) = (
+            self.frame.tangent(&pt0, Some(&down_dir)),
+            self.frame.tangent(&pt0, None),
+        ) else {
+            return Phase::Done;
+        };
+        let first = self.solution_at(lambda, out);
+        Phase::Down(Box::new(DownTrace {
+            first,
+            start: (pt0.clone(), t_up),
+            state: (pt0, t_down),
+            stepper: None,
+            points: vec![],
+            lowest: lambda,
+            below: None,
+        }))
+    }
+
+    /// One run of the downward trace, or, once it has ended, of one of the
+    /// values below the lowest reached; after the last, the downward part
+    /// is queued reversed, so the emitted order is one traced path from low
+    /// λ upward, and the upward trace begins at the start.
+    fn down_step(&mut self, mut d: Box<DownTrace>) -> Phase {
+        if let Some(below) = d.below.take() {
+            return self.below_step(d, below);
+        }
+        let stepped = match d.stepper.take() {
+            Some(s) => self.step_run(*s),
+            None => {
+                self.steps += 1;
+                if self.steps > MAX_STEPS {
+                    StepPoll::Lost
+                } else {
+                    self.begin_step(d.state.clone())
+                }
+            }
+        };
+        match stepped {
+            StepPoll::Pending(s) => d.stepper = Some(s),
+            StepPoll::Moved(points, next) => {
+                for p in points {
+                    d.lowest = d.lowest.min(p.given);
+                    d.points.push(p);
+                }
+                d.state = *next;
+            }
+            StepPoll::Exit | StepPoll::Lost => {
+                d.below = Some(Below {
+                    values: self.frame.beyond(d.lowest, -1.0),
+                    guess: d.state.0.u,
+                    current: None,
+                });
+            }
+        }
+        Phase::Down(d)
+    }
+
+    fn below_step(&mut self, mut d: Box<DownTrace>, mut below: Below) -> Phase {
+        let current = match below.current.take() {
+            Some(f) => f,
+            None => match below.values.pop() {
+                Some(g) => Fresh {
+                    lambda: g,
+                    stage: Attempt::FromLast(below.guess),
+                },
+                None => {
+                    let DownTrace {
+                        first,
+                        start,
+                        points,
+                        ..
+                    } = *d;
+                    for p in points.into_iter().rev() {
+                        self.queue.push_back(p);
+                    }
+                    self.emit(first);
+                    self.frontier = Some(start);
+                    return Phase::Up(None);
+                }
+            },
+        };
+        let lambda = current.lambda;
+        match self.fresh_step(current) {
+            Err(f) => below.current = Some(f),
+            Ok(out) => {
+                if out.converged() {
+                    below.guess = out.u;
+                }
+                let p = self.solution_at(lambda, out);
+                d.points.push(p);
+            }
+        }
+        d.below = Some(below);
+        Phase::Down(d)
+    }
+
+    /// One run of the upward trace; a new step begins at the frontier.
+    fn up_step(&mut self, stepper: Option<Box<Stepper>>) -> Phase {
+        let stepped = match stepper {
+            Some(s) => self.step_run(*s),
+            None => {
+                let Some(frontier) = self.frontier.clone() else {
+                    return self.begin_restart();
+                };
+                self.steps += 1;
+                if self.steps > MAX_STEPS || self.ws.exhausted() {
+                    self.give_up_above();
+                    return Phase::Done;
+                }
+                self.begin_step(frontier)
+            }
+        };
+        match stepped {
+            StepPoll::Pending(s) => Phase::Up(Some(s)),
+            StepPoll::Moved(points, next) => {
+                for p in points {
+                    self.emit(p);
+                }
+                self.frontier = Some(*next);
+                Phase::Up(None)
+            }
+            // The curve leaves the grid range; values above the highest one
+            // reached (beyond a fold) are tried afresh.
+            StepPoll::Exit => self.begin_restart(),
+            // The continuation could not reach the next value: restart there
+            // (Newton from this last good point, then from the static guess),
+            // so a value is reported failed only when those fail too, with
+            // their reason (issue 8: values that a plain solve reaches were
+            // reported "line search step too small" after 0 iterations).
+            StepPoll::Lost => self.begin_restart(),
+        }
+    }
+
+    /// Out of steps or work: the values not reached are reported, not dropped.
+    fn give_up_above(&mut self) {
+        let why = if self.ws.exhausted() {
+            Termination::WorkBudget {
+                evaluations: self.ws.evaluations,
+            }
+        } else {
+            Termination::IterationLimit
+        };
+        for g in self.frame.beyond(self.highest, 1.0) {
+            let p = self.failed(g, why.clone());
+            self.emit(p);
+        }
+    }
+
+    /// Start (or restart after a gap) a new path at the next grid value
+    /// above the highest λ reached; the values are then tried in turn
+    /// until one converges.
+    fn begin_restart(&mut self) -> Phase {
+        self.path += 1;
+        let idx = if self.highest.is_finite() {
+            let eps = 1e-12 * (1.0 + self.highest.abs());
+            self.frame
+                .grid
+                .iter()
+                .position(|&g| g > self.highest + eps)
+                .unwrap_or(self.frame.grid.len())
+        } else {
+            0
+        };
+        Phase::Restart { idx, attempt: None }
+    }
+
+    /// One run of a restart at grid value `idx` (Newton from the last good
+    /// point, then from the static guess; a cold solve if there is none
+    /// yet); once it is done the value is emitted, and tracing goes on from
+    /// it if it converged, else the next value is tried. Past the grid, the
+    /// curve is done.
+    fn restart_step(&mut self, idx: usize, attempt: Option<Fresh>) -> Phase {
+        let attempt = match attempt {
+            Some(a) => a,
+            None if idx >= self.frame.grid.len() => return Phase::Done,
+            None => Fresh {
+                lambda: self.frame.grid[idx],
+                stage: match &self.frontier {
+                    Some((pt, _)) => Attempt::FromLast(pt.u),
+                    None => Attempt::ColdFirst,
+                },
+            },
+        };
+        let lambda = attempt.lambda;
+        let out = match self.fresh_step(attempt) {
+            Ok(out) => out,
+            Err(next) => {
+                return Phase::Restart {
+                    idx,
+                    attempt: Some(next),
+                };
+            }
+        };
+        let on = OnCurve::of(&out, lambda);
+        let point = self.solution_at(lambda, out);
+        self.emit(point);
+        match on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t))) {
+            Some(next) => {
+                self.frontier = Some(next);
+                Phase::Up(None)
+            }
+            None => Phase::Restart {
+                idx: idx + 1,
+                attempt: None,
+            },
+        }
+    }
+
+    // --- one continuation step -------------------------------------------
+
+    /// Plan a step from `from` ([`step::plan`]) and make its first run.
+    fn begin_step(&mut self, from: Frontier) -> StepPoll {
+        match step::plan(&self.frame, &from.0, &from.1, self.h) {
+            Plan::Exit => StepPoll::Exit,
+            Plan::Lost => StepPoll::Lost,
+            Plan::Steps { natural, sizes } => self.step_run(Stepper {
+                from,
+                natural,
+                sizes,
+                next_size: 0,
+                crossing: None,
+            }),
+        }
+    }
+
+    /// One run of a step: a crossed value, the natural step, or the next
+    /// arclength step size.
+    fn step_run(&mut self, mut s: Stepper) -> StepPoll {
+        if let Some(c) = s.crossing.take() {
+            return self.crossing_run(s, c);
+        }
+        let (pt, t) = (&s.from.0, s.from.1);
+        if let Some((target, guess)) = s.natural.take() {
+            let out = self.natural(guess, target);
+            let next = OnCurve::of(&out, target)
+                .and_then(|n| step::continues_natural(&self.frame, &n, &t).map(|tn| (n, tn)));
+            if let Some(next) = next {
+                let point = self.solution_at(target, out);
+                self.h = (self.h * 1.3).min(2.0);
+                return StepPoll::Moved(vec![point], Box::new(next));
+            }
+            return StepPoll::Pending(Box::new(s));
+        }
+        let Some(&h) = s.sizes.get(s.next_size) else {
+            return StepPoll::Lost;
+        };
+        s.next_size += 1;
+        let y = self.frame.scaled(&pt.u, pt.lambda);
+        let next = step::corrector(
+            &self.model,
+            &mut self.ws,
+            &self.opts,
+            &self.frame,
+            y + t * h,
+            &t,
+            self.h,
+        )
+        .and_then(|n| step::continues_arclength(&self.frame, &n, &t).map(|tn| (n, tn)));
+        let Some(next) = next else {
+            return if s.next_size < s.sizes.len() {
+                StepPoll::Pending(Box::new(s))
+            } else {
+                StepPoll::Lost
+            };
+        };
+        self.h = (h * 1.5).min(2.0);
+        // A curve that only creeps on (many tiny steps in a row, at a kink
+        // it cannot pass) is given up rather than crawled.
+        self.tiny_steps = if h < 0.02 { self.tiny_steps + 1 } else { 0 };
+        if self.tiny_steps > 6 {
+            self.tiny_steps = 0;
+            return StepPoll::Lost;
+        }
+        let values: VecDeque<f64> = self.frame.crossed(pt.lambda, next.0.lambda).into();
+        if values.is_empty() {
+            return StepPoll::Moved(vec![], Box::new(next));
+        }
+        s.crossing = Some(Crossing {
+            next,
+            values,
+            points: vec![],
+        });
+        StepPoll::Pending(Box::new(s))
+    }
+
+    /// Solve one grid value crossed by an accepted arclength step, from the
+    /// chord between the step's ends.
+    fn crossing_run(&mut self, mut s: Stepper, mut c: Crossing) -> StepPoll {
+        let Some(g) = c.values.pop_front() else {
+            return StepPoll::Moved(c.points, Box::new(c.next));
+        };
+        let (a, b) = (&s.from.0, &c.next.0);
+        let frac = (g - a.lambda) / (b.lambda - a.lambda);
+        let guess = a.u + (b.u - a.u) * frac;
+        let out = self.natural(guess, g);
+        let point = self.solution_at(g, out);
+        c.points.push(point);
+        if c.values.is_empty() {
+            return StepPoll::Moved(c.points, Box::new(c.next));
+        }
+        s.crossing = Some(c);
+        StepPoll::Pending(Box::new(s))
+    }
+}
