@@ -613,6 +613,45 @@ fn parse_values(s: &str) -> Result<Values, String> {
     Ok(Values(out))
 }
 
+/// [`trackturn::sweep`] with its curves on up to one thread per core (the
+/// library's sweep is single-threaded: its core holds no threads). Each
+/// curve is one independent tracer, so the output is the same. Threads take
+/// the next curve from the end of the list (the highest K first: those are
+/// the slow ones, with folds and gaps).
+fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<trackturn::SweepCurve> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let n = spec.steering_ratios.len();
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let taken = AtomicUsize::new(0);
+    let mut curves: Vec<(usize, trackturn::SweepCurve)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..cores.min(n))
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = vec![];
+                    loop {
+                        let t = taken.fetch_add(1, Ordering::Relaxed);
+                        if t >= n {
+                            return mine;
+                        }
+                        let i = n - 1 - t;
+                        let one = SweepSpec {
+                            steering_ratios: vec![spec.steering_ratios[i]],
+                            ..spec.clone()
+                        };
+                        mine.extend(trackturn::sweep(params, &one).into_iter().map(|c| (i, c)));
+                    }
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    curves.sort_by_key(|(i, _)| *i);
+    curves.into_iter().map(|(_, c)| c).collect()
+}
+
 fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let preset = load_preset(args.common.preset.as_deref())?;
     let mut params = preset.params.clone();
@@ -667,7 +706,7 @@ fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
         values,
         steering_ratios,
     };
-    let curves = trackturn::sweep(&params, &spec);
+    let curves = sweep_on_threads(&params, &spec);
 
     let text = match args.format {
         SweepFormat::Csv => {

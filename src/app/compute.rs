@@ -168,6 +168,8 @@ fn curve_key(params: &Params, k: f64) -> String {
 
 struct Entry {
     key: String,
+    /// The id of the curve's tracer on the worker threads.
+    id: u64,
     curve: Curve,
     /// The tracer, until the curve is finished (its points go to `curve`
     /// as they come).
@@ -189,9 +191,17 @@ pub struct CurveSet {
     /// Keys wanted now, in priority order (the current K first).
     wanted: Vec<String>,
     tick: u64,
-    /// The current K's curve of the previous request, shown faded until
-    /// the new current curve is finished.
+    /// The last finished curve of the current-K slot, shown faded while
+    /// the slot's new curve is traced (a K being dragged).
     previous_current: Option<Curve>,
+    /// The last finished curve of each K of the set, shown faded while
+    /// that K's new curve is traced (a soil or vehicle number being dragged).
+    previous_set: Vec<Curve>,
+    /// Natively, optionally: the worker threads that trace the curves
+    /// (then [`CurveSet::work`] only collects their points).
+    #[cfg(not(target_arch = "wasm32"))]
+    worker: Option<super::worker::CurveWorker>,
+    next_id: u64,
 }
 
 /// Finished curves kept beyond those wanted now.
@@ -210,7 +220,41 @@ impl CurveSet {
             wanted: vec![],
             tick: 0,
             previous_current: None,
+            previous_set: vec![],
+            #[cfg(not(target_arch = "wasm32"))]
+            worker: None,
+            next_id: 0,
         }
+    }
+
+    /// A curve set whose tracers run on `threads` worker threads (native
+    /// only): no frame waits for a solver run, and the curves of the set
+    /// are traced side by side.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn threaded(threads: usize) -> CurveSet {
+        CurveSet {
+            worker: Some(super::worker::CurveWorker::new(threads)),
+            ..CurveSet::new()
+        }
+    }
+
+    /// Whether the tracers run on worker threads.
+    pub fn is_threaded(&self) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        return self.worker.is_some();
+        #[cfg(target_arch = "wasm32")]
+        false
+    }
+
+    /// Hand a new tracer to the workers (`None` back) or keep it here.
+    fn place(&mut self, id: u64, tracer: Tracer) -> Option<Tracer> {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(w) = &self.worker {
+            w.submit(id, tracer);
+            return None;
+        }
+        let _ = id;
+        Some(tracer)
     }
 
     /// Ask for the curves of `params` at `current_k` (first) and each of
@@ -225,9 +269,22 @@ impl CurveSet {
         set_ks: &[f64],
         hint: Option<&OperatingPoint>,
     ) {
-        // Remember the current curve being replaced, if it had something.
+        // Remember the finished curves being replaced (a slot keeps its
+        // last finished curve through a drag, whose curves never finish).
         if let Some(c) = self.current().filter(|c| c.done) {
             self.previous_current = Some(c.clone());
+        }
+        let finished: Vec<Curve> = self
+            .curves()
+            .into_iter()
+            .skip(1)
+            .filter(|c| c.done)
+            .cloned()
+            .collect();
+        for c in finished {
+            self.previous_set
+                .retain(|g| g.steering_ratio != c.steering_ratio);
+            self.previous_set.push(c);
         }
         self.tick += 1;
         let mut ks = vec![current_k];
@@ -246,14 +303,18 @@ impl CurveSet {
                     if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
                         tracer = tracer.with_hint(pt);
                     }
+                    self.next_id += 1;
+                    let id = self.next_id;
+                    let tracer = self.place(id, tracer);
                     self.entries.push(Entry {
                         key: key.clone(),
+                        id,
                         curve: Curve {
                             steering_ratio: k,
                             points: vec![],
                             done: false,
                         },
-                        tracer: Some(tracer),
+                        tracer,
                         used: self.tick,
                     });
                 }
@@ -278,13 +339,56 @@ impl CurveSet {
                 .collect();
             self.entries.retain(|e| !drop.contains(&e.key));
         }
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(w) = &self.worker {
+            let ids: Vec<u64> = self
+                .wanted
+                .iter()
+                .filter_map(|k| self.entries.iter().find(|e| &e.key == k))
+                .filter(|e| !e.curve.done)
+                .map(|e| e.id)
+                .collect();
+            w.want(&ids);
+        }
+    }
+
+    /// Take the points the worker threads sent; the number taken.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn collect(&mut self) -> usize {
+        use super::worker::Message;
+        let Some(w) = &self.worker else { return 0 };
+        let mut n = 0;
+        for m in w.drain() {
+            let (id, point) = match m {
+                Message::Point(id, p) => (id, Some(p)),
+                Message::Done(id) => (id, None),
+            };
+            let Some(e) = self.entries.iter_mut().find(|e| e.id == id) else {
+                continue;
+            };
+            match point {
+                Some(p) => {
+                    e.curve.points.push(*p);
+                    n += 1;
+                }
+                None => e.curve.done = true,
+            }
+        }
+        n
     }
 
     /// Advance the wanted curves, the current K first, one solver step at
     /// a time ([`Tracer::poll`]) until `out_of_time()` says stop (at least
     /// one step is taken if any curve is pending). Returns the number of
     /// points computed.
+    ///
+    /// With worker threads ([`CurveSet::threaded`]) it only collects the
+    /// points they sent (no solver work on the caller's thread).
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        #[cfg(not(target_arch = "wasm32"))]
+        if self.worker.is_some() {
+            return self.collect();
+        }
         let mut n = 0;
         let mut steps = 0;
         for key in self.wanted.clone() {
@@ -339,6 +443,24 @@ impl CurveSet {
         self.previous_current
             .as_ref()
             .filter(|g| !g.points.is_empty())
+    }
+
+    /// Every slot's previous curve while its new one is traced: the
+    /// current K's ([`CurveSet::ghost`]) first, then those of the set's Ks
+    /// whose curves are not finished. A plot draws them faded, so no curve
+    /// vanishes while the inputs are dragged.
+    pub fn ghosts(&self) -> Vec<&Curve> {
+        let mut out: Vec<&Curve> = self.ghost().into_iter().collect();
+        for c in self.curves().into_iter().skip(1).filter(|c| !c.done) {
+            if let Some(g) = self
+                .previous_set
+                .iter()
+                .find(|g| g.steering_ratio == c.steering_ratio && !g.points.is_empty())
+            {
+                out.push(g);
+            }
+        }
+        out
     }
 
     /// Wanted curves still being computed.
@@ -414,6 +536,59 @@ mod tests {
             set.work(&mut || false);
         }
         assert!(set.ghost().is_none());
+    }
+
+    #[test]
+    fn every_curve_keeps_its_previous_version_while_a_soil_number_changes() {
+        let mut set = CurveSet::new();
+        let p = base();
+        set.request(&p, 1.6, &[1.6, 2.2, 3.2], None);
+        while set.pending() > 0 {
+            set.work(&mut || false);
+        }
+        assert!(set.ghosts().is_empty(), "all curves are current");
+        // A drag of k1 over two frames: nothing finishes in between.
+        let mut q = p.clone();
+        for step in 1..=2 {
+            q.soil.k1 = p.soil.k1 * (1.0 + 0.01 * step as f64);
+            set.request(&q, 1.6, &[1.6, 2.2, 3.2], None);
+            set.work(&mut || true);
+            let ks: Vec<f64> = set.ghosts().iter().map(|g| g.steering_ratio).collect();
+            assert_eq!(ks, vec![1.6, 2.2, 3.2], "frame {step}");
+            assert!(set.ghosts().iter().all(|g| g.done && g.points.len() >= 45));
+        }
+        while set.pending() > 0 {
+            set.work(&mut || false);
+        }
+        assert!(set.ghosts().is_empty(), "the new curves replace them");
+    }
+
+    #[test]
+    fn worker_threads_trace_the_same_curves() {
+        let p = base();
+        let ks = [1.6, 2.2, 3.2];
+        let mut polled = CurveSet::new();
+        polled.request(&p, 1.6, &ks, None);
+        while polled.pending() > 0 {
+            polled.work(&mut || false);
+        }
+        let mut threaded = CurveSet::threaded(2);
+        assert!(threaded.is_threaded());
+        // A request superseded before it finishes: its tracers are dropped.
+        let mut q = p.clone();
+        q.soil.k1 *= 1.05;
+        threaded.request(&q, 1.6, &ks, None);
+        threaded.request(&p, 1.6, &ks, None);
+        let start = std::time::Instant::now();
+        while threaded.pending() > 0 {
+            threaded.work(&mut || panic!("no frame budget is used"));
+            assert!(start.elapsed().as_secs() < 60, "workers finish");
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let a: Vec<_> = polled.curves().iter().map(|c| c.points.clone()).collect();
+        let b: Vec<_> = threaded.curves().iter().map(|c| c.points.clone()).collect();
+        assert_eq!(a.len(), 3);
+        assert_eq!(a, b, "the same points in the same order");
     }
 
     #[test]

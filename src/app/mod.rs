@@ -24,6 +24,8 @@ pub mod files;
 pub mod inputs;
 pub mod numbers;
 pub mod plots;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod worker;
 
 use crate::params::{Mode, Params};
 use crate::preset::{self, Preset, RawPreset};
@@ -188,6 +190,16 @@ impl Default for TrackturnApp {
 }
 
 impl TrackturnApp {
+    /// Trace the curves on `threads` worker threads ([`CurveSet::threaded`],
+    /// native only): frames then carry no curve work at all. The native
+    /// window uses it; tests and the browser poll within a frame budget.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn with_worker_threads(mut self, threads: usize) -> Self {
+        self.curves = CurveSet::threaded(threads);
+        self.curves_for = None;
+        self
+    }
+
     /// The app with the last session's state from `storage`, if any and
     /// still valid, else the default preset.
     pub fn new(storage: Option<&dyn eframe::Storage>) -> Self {
@@ -682,10 +694,12 @@ impl TrackturnApp {
     fn plots_ui(&self, ui: &mut egui::Ui) {
         let Some(op) = &self.op else { return };
         let curves = self.curves.curves();
+        let ghosts = self.curves.ghosts();
         let point = op.solution.converged_point();
         let data = PlotData {
             curves: &curves,
-            ghost: self.curves.ghost(),
+            ghosts: &ghosts,
+            current_ghost: self.curves.ghost().is_some(),
             set_ks: &self.inputs.curve_ks,
             current_k: op.params.operation.steering_ratio,
             point,
@@ -898,7 +912,14 @@ pub fn run_native() -> eframe::Result {
     eframe::run_native(
         "trackturn",
         options,
-        Box::new(|cc| Ok(Box::new(TrackturnApp::new(cc.storage)))),
+        Box::new(|cc| {
+            // One worker per core: the curves of the set are traced side by
+            // side while the window's thread only draws.
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            Ok(Box::new(
+                TrackturnApp::new(cc.storage).with_worker_threads(cores.min(4)),
+            ))
+        }),
     )
 }
 

@@ -110,8 +110,11 @@ pub const SINK_INNER_REAR: Quantity = Quantity {
 /// What every plot needs to know about the current state.
 pub struct PlotData<'a> {
     pub curves: &'a [&'a Curve],
-    /// The previous current-K curve while the new one is not traced yet.
-    pub ghost: Option<&'a Curve>,
+    /// Each slot's previous curve while its new one is not traced yet (the
+    /// current K's first), drawn faded.
+    pub ghosts: &'a [&'a Curve],
+    /// Whether `ghosts[0]` is the current K's previous curve.
+    pub current_ghost: bool,
     /// The steering-ratio set (each K keeps its colour while K moves).
     pub set_ks: &'a [f64],
     pub current_k: f64,
@@ -258,12 +261,17 @@ pub fn curve_plot(
                         );
                     }
                 }
-                if let Some(g) = data.ghost {
+                for (i, g) in data.ghosts.iter().enumerate() {
                     let name = format!("K = {} (previous)", fmt_k(g.steering_ratio));
+                    let color = if i == 0 && data.current_ghost {
+                        CURRENT
+                    } else {
+                        curve_color(data, g.steering_ratio)
+                    };
                     for (_, seg) in g.segments(q.get) {
                         plot.line(
                             Line::new(name.clone(), seg)
-                                .color(CURRENT.gamma_multiply(0.3))
+                                .color(color.gamma_multiply(0.3))
                                 .width(1.5),
                         );
                     }

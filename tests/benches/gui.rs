@@ -83,26 +83,77 @@ fn frames(c: &mut Criterion) {
     });
     g.finish();
 
-    // One replayed drag of K from 1.6 to 2.6 over 100 frames, then release.
-    let mut h = settled();
+    // Replayed drags (a new value every frame for 100 frames, then
+    // release), polled within the frame budget (the browser's way and the
+    // tests') and with the curves on two worker threads (the native
+    // window's way).
+    for threads in [0, 2] {
+        let mode = if threads == 0 {
+            "polled".to_string()
+        } else {
+            format!("{threads} worker threads")
+        };
+        let drag_k = |app: &mut TrackturnApp, i: usize| {
+            app.inputs.raw.operation.steering_ratio = 1.6 + 0.01 * i as f64;
+        };
+        let k1 = settled_with(threads).state().inputs.raw.soil.k1;
+        let drag_k1 = move |app: &mut TrackturnApp, i: usize| {
+            app.inputs.raw.soil.k1 = k1 * (1.0 + 0.002 * i as f64);
+        };
+        replay(&format!("K 1.6 -> 2.6, {mode}"), threads, &drag_k);
+        replay(&format!("k1 +0..20 %, {mode}"), threads, &drag_k1);
+    }
+}
+
+fn settled_with(threads: usize) -> Harness<'static, TrackturnApp> {
+    let app = if threads == 0 {
+        TrackturnApp::default()
+    } else {
+        TrackturnApp::default().with_worker_threads(threads)
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1280.0, 720.0))
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut TrackturnApp| app.ui_root(ui), app);
+    while h.state().curve_progress().1 > 0 {
+        h.step();
+        if threads > 0 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+    h.step();
+    h
+}
+
+/// One drag: our work per frame (mean, worst), then the time until every
+/// curve is complete after the release.
+fn replay(name: &str, threads: usize, change: &dyn Fn(&mut TrackturnApp, usize)) {
+    let mut h = settled_with(threads);
     let mut worst = 0.0f64;
     let mut total = 0.0;
     for i in 1..=100 {
-        h.state_mut().inputs.raw.operation.steering_ratio = 1.6 + 0.01 * i as f64;
+        change(h.state_mut(), i);
         let t = Instant::now();
         h.step();
         let ms = t.elapsed().as_secs_f64() * 1e3;
         worst = worst.max(ms);
         total += ms;
+        if threads > 0 {
+            // The rest of a 60 Hz frame, when the workers run.
+            std::thread::sleep(Duration::from_secs_f64((16.7 - ms).max(0.0) / 1e3));
+        }
     }
     let t = Instant::now();
     let mut n = 0;
     while h.state().curve_progress().1 > 0 {
         h.step();
         n += 1;
+        if threads > 0 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
     }
     eprintln!(
-        "drag K 1.6 -> 2.6 over 100 frames: mean {:.1} ms, worst {worst:.1} ms; after release the K = 2.6 curve took {n} frames, {:.0} ms",
+        "drag {name}: our work per frame mean {:.1} ms, worst {worst:.1} ms; after release all curves complete in {:.0} ms ({n} frames)",
         total / 100.0,
         t.elapsed().as_secs_f64() * 1e3
     );

@@ -1,0 +1,167 @@
+//! Native only: the curves traced on worker threads, so that no frame of
+//! the window waits for a solver run (the browser build, single-threaded,
+//! polls the tracers within a frame budget instead, see
+//! [`super::compute::CurveSet::work`]).
+//!
+//! The UI thread submits a [`Tracer`] per curve with an id and says which
+//! ids it still wants, in priority order (the current K first); each worker
+//! takes the most wanted tracer nobody is running, polls it for a slice of
+//! about [`SLICE`], sends the points it yields back over a channel, and
+//! puts it back if it is still wanted. A tracer no longer wanted is dropped
+//! after its current poll (at most one solver run). The points of a curve
+//! are those of the same tracer polled on the UI thread: each tracer is
+//! independent and deterministic.
+
+use crate::continuation::{Poll, SweepPoint, Tracer};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// How long a worker runs one tracer before it looks for a more wanted one.
+pub const SLICE: Duration = Duration::from_millis(5);
+
+/// What a worker sends back about a curve.
+#[derive(Debug)]
+pub enum Message {
+    Point(u64, Box<SweepPoint>),
+    Done(u64),
+}
+
+/// The jobs waiting to run, and the ids wanted.
+#[derive(Default)]
+struct Queue {
+    waiting: Vec<(u64, Tracer)>,
+    /// Ids wanted now, most wanted first.
+    wanted: Vec<u64>,
+    shutdown: bool,
+}
+
+impl Queue {
+    /// Take the most wanted waiting job.
+    fn take(&mut self) -> Option<(u64, Tracer)> {
+        let rank = |id: u64| self.wanted.iter().position(|&w| w == id);
+        let best = (0..self.waiting.len())
+            .filter_map(|i| rank(self.waiting[i].0).map(|r| (r, i)))
+            .min()?;
+        Some(self.waiting.swap_remove(best.1))
+    }
+}
+
+struct Shared {
+    queue: Mutex<Queue>,
+    wake: Condvar,
+}
+
+impl Shared {
+    fn lock(&self) -> MutexGuard<'_, Queue> {
+        // A worker that panicked mid-poll leaves a consistent queue (it
+        // held no lock while polling): go on with it.
+        self.queue.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// Worker threads tracing curves.
+pub struct CurveWorker {
+    shared: Arc<Shared>,
+    rx: Receiver<Message>,
+    threads: Vec<JoinHandle<()>>,
+}
+
+impl CurveWorker {
+    /// Start `threads` workers (at least one).
+    pub fn new(threads: usize) -> CurveWorker {
+        let shared = Arc::new(Shared {
+            queue: Mutex::new(Queue::default()),
+            wake: Condvar::new(),
+        });
+        let (tx, rx) = channel();
+        let threads = (0..threads.max(1))
+            .map(|_| {
+                let shared = Arc::clone(&shared);
+                let tx = tx.clone();
+                std::thread::spawn(move || work(&shared, &tx))
+            })
+            .collect();
+        CurveWorker {
+            shared,
+            rx,
+            threads,
+        }
+    }
+
+    /// Queue a tracer under `id` (it runs once `id` is wanted).
+    pub fn submit(&self, id: u64, tracer: Tracer) {
+        self.shared.lock().waiting.push((id, tracer));
+        self.shared.wake.notify_all();
+    }
+
+    /// The ids wanted now, most wanted first; waiting tracers of other ids
+    /// are dropped, running ones when their slice ends.
+    pub fn want(&self, ids: &[u64]) {
+        let mut q = self.shared.lock();
+        q.wanted = ids.to_vec();
+        q.waiting.retain(|(id, _)| ids.contains(id));
+        drop(q);
+        self.shared.wake.notify_all();
+    }
+
+    /// Everything the workers sent since the last call.
+    pub fn drain(&self) -> Vec<Message> {
+        self.rx.try_iter().collect()
+    }
+}
+
+impl Drop for CurveWorker {
+    fn drop(&mut self) {
+        self.shared.lock().shutdown = true;
+        self.shared.wake.notify_all();
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+    }
+}
+
+/// A worker's loop: take the most wanted job, run a slice, put it back.
+fn work(shared: &Shared, tx: &Sender<Message>) {
+    loop {
+        let (id, mut tracer) = {
+            let mut q = shared.lock();
+            loop {
+                if q.shutdown {
+                    return;
+                }
+                if let Some(job) = q.take() {
+                    break job;
+                }
+                q = shared.wake.wait(q).unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        let start = Instant::now();
+        let finished = loop {
+            match tracer.poll() {
+                Poll::Ready(p) => {
+                    if tx.send(Message::Point(id, p)).is_err() {
+                        return;
+                    }
+                }
+                Poll::Pending => {}
+                Poll::Done => {
+                    let _ = tx.send(Message::Done(id));
+                    break true;
+                }
+            }
+            if start.elapsed() >= SLICE {
+                break false;
+            }
+        };
+        if !finished {
+            let mut q = shared.lock();
+            if q.wanted.contains(&id) && !q.shutdown {
+                q.waiting.push((id, tracer));
+                drop(q);
+                shared.wake.notify_one();
+            }
+        }
+    }
+}
