@@ -325,3 +325,57 @@ fn a_share_link_opens_its_case_and_a_bad_one_falls_back() {
     let app = TrackturnApp::new_with_link(None, Some("#"));
     assert!(app.share_error.is_none() && app.message.is_none());
 }
+
+#[test]
+fn with_worker_threads_the_frame_only_solves_warm_and_the_slow_path_answers() {
+    // The tractor on clay at K = 1.3, i_o = 0.1: Newton from the static
+    // guess and the K homotopy fail (tests/physics.rs); the continuation
+    // search finds the sane point. With worker threads the frame makes one
+    // Newton run, says it is searching, and the slow-path thread's answer
+    // replaces the result a few frames later; the curves come from the
+    // curve workers.
+    let mut app = TrackturnApp::default().with_worker_threads(2);
+    app.load_builtin("rubber_track_tractor_clay");
+    app.inputs.raw.operation.mode = Mode::OuterSlip(0.1);
+    let mut h = harness(app);
+    h.step();
+    let first = h
+        .state()
+        .operating_state()
+        .expect("solved")
+        .solution
+        .clone();
+    assert!(
+        !first.converged(),
+        "the frame's Newton run alone converges now: pick another case"
+    );
+    h.get_by_label_contains("searching along the curve");
+    let start = std::time::Instant::now();
+    loop {
+        h.step();
+        let op = h.state().operating_state().unwrap();
+        if op.solution.converged() {
+            break;
+        }
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the slow path never answered"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let pt = converged_point(h.state());
+    let direct = trackturn::solve(&h.state().operating_state().unwrap().params);
+    let d = direct.point.expect("the driver finds it too");
+    assert!((pt.turning_radius_cm - d.turning_radius_cm).abs() < 1e-6 * d.turning_radius_cm);
+    assert!(pt.warnings.is_empty());
+    while h.state().curve_progress().1 > 0 {
+        h.step();
+        assert!(start.elapsed().as_secs() < 120, "the curves never finished");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    h.step();
+    assert!(
+        h.query_by_label_contains("searching along the curve")
+            .is_none()
+    );
+}

@@ -34,6 +34,47 @@ pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solutio
     }
 }
 
+/// The operating point in one Newton run, for a frame that must not wait:
+/// from `previous` (a slider step) when there is one, else from the static
+/// guess. What it cannot solve sanely goes to [`solve_slow`] (natively, on
+/// the [`super::worker::SolveWorker`]).
+pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
+    let model = crate::model::Model::new(params);
+    let (_, lambda) = crate::model::Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    ws.budget = model.solve_budget();
+    let out = match previous {
+        Some(prev) => {
+            let guess = crate::solver::unknowns_from(&model, prev);
+            crate::solver::newton(&model, guess, lambda, &mut ws, &FAST)
+        }
+        None => crate::solver::cold_first(&model, lambda, &mut ws, &FAST),
+    };
+    crate::solver::finish(&model, lambda, out, &mut ws, &FAST)
+}
+
+/// The operating point's slow path, blocking: the whole cold solve (static
+/// guess, K homotopy), then, if that is not sane, the continuation search
+/// ([`Rescue`]), asking `abandon()` between its solver runs. `None` if
+/// abandoned; else `Some` of the sane solution found (with profiles), or of
+/// the cold solve's converged but flagged one, or `None` inside when
+/// neither converged.
+pub fn solve_slow(params: &Params, abandon: &dyn Fn() -> bool) -> Option<Option<Solution>> {
+    let cold = crate::solve_with(params, &FAST);
+    if is_sane(&cold) {
+        return Some(Some(cold));
+    }
+    let mut rescue = Rescue::new(params);
+    loop {
+        if abandon() {
+            return None;
+        }
+        if let Some(found) = rescue.work(&mut || abandon()) {
+            return Some(found.or_else(|| cold.converged().then_some(cold)));
+        }
+    }
+}
+
 /// The continuation fall-back of the operating point, spread over frames:
 /// the core's [`Fallback`] (the same search, with the same rules, as the
 /// blocking [`crate::driver`]), one solver run per poll, then a warm
@@ -589,6 +630,47 @@ mod tests {
         let b: Vec<_> = threaded.curves().iter().map(|c| c.points.clone()).collect();
         assert_eq!(a.len(), 3);
         assert_eq!(a, b, "the same points in the same order");
+    }
+
+    #[test]
+    fn the_slow_path_finds_what_the_blocking_solve_finds_and_can_be_abandoned() {
+        let mut p = base();
+        p.operation.steering_ratio = 2.2;
+        p.operation.mode = Mode::OuterSlip(0.3);
+        let found = solve_slow(&p, &|| false).expect("not abandoned");
+        let found = found.expect("a sane point");
+        assert!(is_sane(&found));
+        let direct = crate::solve(&p).point.unwrap();
+        let pt = found.point.as_ref().unwrap();
+        assert!((pt.turning_radius_cm - direct.turning_radius_cm).abs() < 1e-6);
+        // A case the cold solve cannot settle sanely, abandoned at once:
+        // the search stops at its first check.
+        let mut q = base();
+        q.operation.steering_ratio = 3.2;
+        q.operation.mode = Mode::OuterSlip(0.2);
+        assert!(!is_sane(&crate::solve_with(&q, &FAST)), "pick another case");
+        assert!(solve_slow(&q, &|| true).is_none());
+    }
+
+    #[test]
+    fn the_slow_path_runs_on_its_worker_and_only_the_latest_request_answers() {
+        let worker = super::super::worker::SolveWorker::new();
+        let p = base();
+        let mut q = p.clone();
+        q.operation.steering_ratio = 2.2;
+        worker.request(1, &p);
+        worker.request(2, &q);
+        let start = std::time::Instant::now();
+        let got = loop {
+            let d = worker.drain();
+            if let Some(r) = d.into_iter().find(|(id, _)| *id == 2) {
+                break r.1;
+            }
+            assert!(start.elapsed().as_secs() < 60);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        };
+        let sol = got.expect("sane");
+        assert_eq!(sol.steering_ratio, 2.2);
     }
 
     #[test]

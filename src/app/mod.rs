@@ -144,6 +144,10 @@ pub struct TrackturnApp {
     /// Continuation search for a sane operating point, when the fast solve
     /// gave none (spread over frames, before the curves).
     rescue: Option<Rescue>,
+    /// Natively ([`TrackturnApp::with_worker_threads`]): the thread of the
+    /// operating point's slow path, and the id of the request it works on.
+    #[cfg(not(target_arch = "wasm32"))]
+    slow: Option<(worker::SolveWorker, u64, Option<Params>)>,
     curves: CurveSet,
     curves_for: Option<(Params, Vec<f64>)>,
     pins: Vec<Pin>,
@@ -197,7 +201,66 @@ impl TrackturnApp {
     pub fn with_worker_threads(mut self, threads: usize) -> Self {
         self.curves = CurveSet::threaded(threads);
         self.curves_for = None;
+        self.slow = Some((worker::SolveWorker::new(), 0, None));
+        self.op = None;
         self
+    }
+
+    /// Whether a search for a sane operating point is running (over frames
+    /// or on the slow-path thread).
+    fn searching(&self) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        if self.slow.as_ref().is_some_and(|(_, _, p)| p.is_some()) {
+            return true;
+        }
+        self.rescue.is_some()
+    }
+
+    /// Solve the operating point of a changed input within the frame:
+    /// natively with worker threads, one Newton run here and the slow path
+    /// on its thread; else the fast solve here and the continuation search
+    /// over the next frames.
+    fn solve_now(&mut self, params: &Params) -> crate::Solution {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some((worker, id, pending)) = self.slow.as_mut() {
+            let solution = compute::solve_in_frame(params, self.warm.as_ref());
+            if compute::is_sane(&solution) {
+                worker.cancel();
+                *pending = None;
+            } else {
+                *id += 1;
+                worker.request(*id, params);
+                *pending = Some(params.clone());
+            }
+            self.rescue = None;
+            return solution;
+        }
+        let solution = compute::solve_fast(params, self.warm.as_ref());
+        // No sane point from Newton: search along the curve, over frames.
+        self.rescue = (!compute::is_sane(&solution)).then(|| Rescue::new(params));
+        solution
+    }
+
+    /// Take the slow path's answer, if it came, for the inputs still shown.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn collect_slow(&mut self) {
+        let Some((worker, id, pending)) = self.slow.as_mut() else {
+            return;
+        };
+        for (got, found) in worker.drain() {
+            if got != *id || pending.is_none() {
+                continue;
+            }
+            let params = pending.take();
+            if let (Some(solution), Some(op)) = (found, self.op.as_mut())
+                && Some(&op.params) == params.as_ref()
+            {
+                if let Some(pt) = solution.converged_point() {
+                    self.warm = Some(pt.clone());
+                }
+                op.solution = solution;
+            }
+        }
     }
 
     /// The app with the last session's state from `storage`, if any and
@@ -272,6 +335,8 @@ impl TrackturnApp {
             op: None,
             warm: None,
             rescue: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            slow: None,
             curves: CurveSet::new(),
             curves_for: None,
             pins: vec![],
@@ -337,13 +402,11 @@ impl TrackturnApp {
         let params = params.clone();
         if self.op.as_ref().is_none_or(|o| o.params != params) {
             let t = Instant::now();
-            let solution = compute::solve_fast(&params, self.warm.as_ref());
+            let solution = self.solve_now(&params);
             let solve_ms = t.elapsed().as_secs_f64() * 1e3;
             if let Some(pt) = solution.converged_point() {
                 self.warm = Some(pt.clone());
             }
-            // No sane point from Newton: search along the curve, over frames.
-            self.rescue = (!compute::is_sane(&solution)).then(|| Rescue::new(&params));
             self.op = Some(OperatingState {
                 params: params.clone(),
                 solution,
@@ -369,6 +432,8 @@ impl TrackturnApp {
     /// Advance the continuation search (if any), then the curves, within
     /// the frame budget ([`curve_budget_ms`] of the frame interval `dt_ms`).
     fn work_curves(&mut self, dt_ms: f64) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.collect_slow();
         let start = Instant::now();
         let budget = curve_budget_ms(dt_ms);
         let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > budget;
@@ -607,7 +672,7 @@ impl TrackturnApp {
                         ui.visuals().error_fg_color
                     };
                     ui.colored_label(color, numbers::status_text(sol));
-                    if self.rescue.is_some() {
+                    if self.searching() {
                         ui.spinner();
                         ui.label("searching along the curve for a sane solution…");
                     }
@@ -841,7 +906,7 @@ impl TrackturnApp {
             ui.separator();
             self.plots_ui(ui);
         });
-        if self.curves.pending() > 0 || self.rescue.is_some() {
+        if self.curves.pending() > 0 || self.searching() {
             ctx.request_repaint();
         }
         #[cfg(target_arch = "wasm32")]

@@ -3,16 +3,19 @@
 //! polls the tracers within a frame budget instead, see
 //! [`super::compute::CurveSet::work`]).
 //!
-//! The UI thread submits a [`Tracer`] per curve with an id and says which
+//! [`CurveWorker`]: the UI thread submits a [`Tracer`] per curve with an id and says which
 //! ids it still wants, in priority order (the current K first); each worker
 //! takes the most wanted tracer nobody is running, polls it for a slice of
 //! about [`SLICE`], sends the points it yields back over a channel, and
 //! puts it back if it is still wanted. A tracer no longer wanted is dropped
 //! after its current poll (at most one solver run). The points of a curve
 //! are those of the same tracer polled on the UI thread: each tracer is
-//! independent and deterministic.
+//! independent and deterministic. [`SolveWorker`]: the operating point's
+//! slow path, when the frame's warm Newton run finds no sane point.
 
 use crate::continuation::{Poll, SweepPoint, Tracer};
+use crate::params::Params;
+use crate::solution::Solution;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
@@ -162,6 +165,119 @@ fn work(shared: &Shared, tx: &Sender<Message>) {
                 drop(q);
                 shared.wake.notify_one();
             }
+        }
+    }
+}
+
+/// Natively: one thread for the operating point's slow path (the cold
+/// solve's fall-backs and the continuation search, up to a solve's work
+/// budget), so the frame only makes the warm Newton run. Only the latest
+/// request is worked on: a newer one abandons an older one between solver
+/// runs of its search.
+pub struct SolveWorker {
+    shared: Arc<SolveShared>,
+    rx: Receiver<(u64, Option<Solution>)>,
+    thread: Option<JoinHandle<()>>,
+}
+
+#[derive(Default)]
+struct SolveSlot {
+    /// The request not yet taken.
+    next: Option<(u64, Params)>,
+    /// The id of the latest request (an older one still running is abandoned).
+    latest: u64,
+    shutdown: bool,
+}
+
+struct SolveShared {
+    slot: Mutex<SolveSlot>,
+    wake: Condvar,
+}
+
+impl SolveShared {
+    fn lock(&self) -> MutexGuard<'_, SolveSlot> {
+        self.slot.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Default for SolveWorker {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SolveWorker {
+    pub fn new() -> SolveWorker {
+        let shared = Arc::new(SolveShared {
+            slot: Mutex::new(SolveSlot::default()),
+            wake: Condvar::new(),
+        });
+        let (tx, rx) = channel();
+        let s = Arc::clone(&shared);
+        let thread = std::thread::spawn(move || solve_loop(&s, &tx));
+        SolveWorker {
+            shared,
+            rx,
+            thread: Some(thread),
+        }
+    }
+
+    /// Solve `params` the slow way ([`super::compute::solve_slow`]) under
+    /// `id`; any earlier request is abandoned.
+    pub fn request(&self, id: u64, params: &Params) {
+        let mut s = self.shared.lock();
+        s.next = Some((id, params.clone()));
+        s.latest = id;
+        drop(s);
+        self.shared.wake.notify_all();
+    }
+
+    /// Forget any request (the inputs changed to a case the frame solved).
+    pub fn cancel(&self) {
+        let mut s = self.shared.lock();
+        s.next = None;
+        s.latest = s.latest.wrapping_add(1);
+    }
+
+    /// Results since the last call: the request's id and what the slow
+    /// path found (see [`super::compute::solve_slow`]).
+    pub fn drain(&self) -> Vec<(u64, Option<Solution>)> {
+        self.rx.try_iter().collect()
+    }
+}
+
+impl Drop for SolveWorker {
+    fn drop(&mut self) {
+        self.shared.lock().shutdown = true;
+        self.shared.wake.notify_all();
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn solve_loop(shared: &SolveShared, tx: &Sender<(u64, Option<Solution>)>) {
+    loop {
+        let (id, params) = {
+            let mut s = shared.lock();
+            loop {
+                if s.shutdown {
+                    return;
+                }
+                if let Some(job) = s.next.take() {
+                    break job;
+                }
+                s = shared.wake.wait(s).unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        let abandon = || {
+            let s = shared.lock();
+            s.shutdown || s.latest != id
+        };
+        if let Some(found) = super::compute::solve_slow(&params, &abandon)
+            && tx.send((id, found)).is_err()
+        {
+            return;
         }
     }
 }
