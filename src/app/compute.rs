@@ -210,6 +210,7 @@ fn curve_key(params: &Params, k: f64) -> String {
 struct Entry {
     key: String,
     /// The id of the curve's tracer on the worker threads.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     id: u64,
     curve: Curve,
     /// The tracer, until the curve is finished (its points go to `curve`
