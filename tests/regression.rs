@@ -240,6 +240,85 @@ fn sweep_failures_are_not_reachable_by_a_cold_solve() {
     }
 }
 
+/// Issue 8, item 2: a sweep reports failure only where a warm solve from a
+/// converged sane neighbour of the same curve (the grid value next to it),
+/// with the cold path as its fall-back, finds no sane point either. Grids
+/// of step 0.01 to 0.05 with different start values, K = 1.6, 2.2, 3.2 for
+/// the bulldozer and every built-in preset at its own K. Before the
+/// neighbour retries, six values failed so (e.g. the bulldozer at K = 2.2,
+/// i_o = 0.04 and 0.14 on the 0.01 grid; the M113 at i_o = 0.03, the low
+/// end of the 0.04 grid, which only the K homotopy reaches).
+#[test]
+fn sweep_failures_are_not_reachable_from_a_converged_neighbour() {
+    let bulldozer = load_builtin("model_bulldozer").unwrap().params;
+    let mut cases: Vec<(String, Params, f64)> = [1.6, 2.2, 3.2]
+        .iter()
+        .map(|&k| ("model_bulldozer".to_string(), bulldozer.clone(), k))
+        .collect();
+    for b in trackturn::preset::builtin() {
+        let p = b.load().unwrap().params;
+        let k = p.operation.steering_ratio;
+        cases.push((b.id.to_string(), p, k));
+    }
+    let grids = [
+        (0.02, 0.01, 89),
+        (0.02, 0.02, 45),
+        (0.03, 0.03, 29),
+        (0.03, 0.04, 22),
+        (0.05, 0.05, 17),
+    ];
+    let no_trace = trackturn::SolveOptions {
+        continuation: false,
+        ..Default::default()
+    };
+    let mut false_gaps = vec![];
+    for (id, p, k) in &cases {
+        for &(start, step, count) in &grids {
+            let grid: Vec<f64> = (0..count)
+                .map(|i| ((start + step * i as f64) * 1e6).round() / 1e6)
+                .collect();
+            let mut tracer =
+                trackturn::continuation::Tracer::new(p, *k, SweepVariable::OuterSlip, &grid);
+            let mut points = vec![];
+            while let Some(sp) = tracer.next_point() {
+                points.push(sp);
+            }
+            let sane_at = |g: f64| {
+                points
+                    .iter()
+                    .filter(|sp| (sp.given - g).abs() < 1e-12)
+                    .filter_map(|sp| sp.solution.converged_point())
+                    .find(|pt| pt.warnings.is_empty())
+            };
+            for (i, &g) in grid.iter().enumerate() {
+                if sane_at(g).is_some() {
+                    continue;
+                }
+                let neighbours = [i.checked_sub(1), Some(i + 1)]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|j| grid.get(j).and_then(|&h| sane_at(h)));
+                for nb in neighbours {
+                    let mut q = p.clone();
+                    q.operation.steering_ratio = *k;
+                    q.operation.mode = Mode::OuterSlip(g);
+                    let warm = trackturn::solve_warm(&q, nb, &no_trace);
+                    if warm
+                        .converged_point()
+                        .is_some_and(|pt| pt.warnings.is_empty())
+                    {
+                        false_gaps.push(format!(
+                            "{id} K {k}, grid step {step}: i_o {g} failed, a warm solve from i_o {} reaches it",
+                            nb.outer_slip
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    assert!(false_gaps.is_empty(), "{}", false_gaps.join("\n"));
+}
+
 /// A sweep point reports the work its curve spent since the previous
 /// point, so a curve's points add up to all the curve's work (none is
 /// left after the last point on these curves) and a smooth stretch shows

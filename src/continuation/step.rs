@@ -170,6 +170,11 @@ impl Frame {
         }
     }
 
+    /// Whether `g` is the first or the last grid value.
+    pub fn is_end(&self, g: f64) -> bool {
+        self.grid.first() == Some(&g) || self.grid.last() == Some(&g)
+    }
+
     /// The grid values strictly above (`dir > 0`) or below `lambda`.
     pub fn beyond(&self, lambda: f64, dir: f64) -> Vec<f64> {
         let eps = 1e-12 * (1.0 + lambda.abs());

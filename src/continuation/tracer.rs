@@ -11,6 +11,14 @@
 //! (queued reversed), tries the values below where the downward trace
 //! ended, and then traces up, restarting above the highest value reached
 //! where the curve is lost or leaves the grid range.
+//!
+//! No false gaps (issue 8): a value is reported failed only after Newton
+//! from its converged sane grid neighbours failed too — tried when the
+//! value is solved afresh, when a crossed value fails, and once more from
+//! the neighbour solved after it — and, at an end of the grid, the K
+//! homotopy of a cold solve. These retries run on workspaces of their own
+//! or restore the curve's first guesses, so the curve's other points are
+//! computed exactly as without them.
 
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
 use super::{SweepPoint, SweepVariable};
@@ -53,10 +61,19 @@ enum Phase {
     /// Tracing up from the frontier; a step in progress, if any.
     Up(Option<Box<Stepper>>),
     /// Solving grid value `idx` afresh (after a gap, past a fold, or when
-    /// no start was found), then tracing on from it.
+    /// no start was found), then tracing on from it. `held`: the failed
+    /// point of the value before, emitted once this one is settled (and
+    /// tried again from it first, if it converges: [`Phase::Mend`]).
     Restart {
         idx: usize,
         attempt: Option<Fresh>,
+        held: Option<Box<SweepPoint>>,
+    },
+    /// A failed restart value tried again from the converged point of the
+    /// next value (`next`, with its frontier), before both are emitted.
+    Mend {
+        held: Box<SweepPoint>,
+        next: Box<(SweepPoint, Frontier)>,
     },
     Done,
 }
@@ -97,17 +114,49 @@ struct Below {
     /// Guess for the next: the last converged point.
     guess: Vector,
     current: Option<Fresh>,
+    /// A failed value above the last one solved (nearer the trace), to be
+    /// tried again from it: its index in the trace's points and the guess.
+    mend: Option<(usize, Vector)>,
 }
 
 /// One grid value solved afresh, one solver run per poll.
 struct Fresh {
     lambda: f64,
     stage: Attempt,
+    /// The unknowns of a converged sane neighbour on the grid, tried after
+    /// the last good point (issue 8: a value a warm solve from a converged
+    /// neighbour reaches is not reported failed).
+    neighbour: Option<Vector>,
+    /// An end of the grid next to a sane neighbour: the cold solve's
+    /// fall-backs (K homotopy) are its last try too, since no value beyond
+    /// it can lead the curve there. (Tried at every value next to a sane
+    /// neighbour, it cost the figure set 40 % more work and reached no more
+    /// values: inside the range the neighbours reach what it reaches.)
+    edge: bool,
+}
+
+impl Fresh {
+    fn new(lambda: f64, stage: Attempt) -> Fresh {
+        Fresh {
+            lambda,
+            stage,
+            neighbour: None,
+            edge: false,
+        }
+    }
+
+    /// The same value at its next stage.
+    fn then(self, stage: Attempt) -> Fresh {
+        Fresh { stage, ..self }
+    }
 }
 
 enum Attempt {
     /// Newton from the last good point (restart options).
     FromLast(Vector),
+    /// Newton from a converged neighbour (restart options), on a workspace
+    /// of its own ([`Tracer::neighbour_newton`]).
+    FromNeighbour(Vector),
     /// Newton from the static guess (restart options).
     Static,
     /// A cold solve's first Newton run (from the static guess).
@@ -133,6 +182,9 @@ struct Crossing {
     /// In the order of travel (popped from the front).
     values: VecDeque<f64>,
     points: Vec<SweepPoint>,
+    /// The last value failed from the chord: the converged neighbours'
+    /// unknowns still to try it from, one per poll.
+    retry: Vec<Vector>,
 }
 
 /// What one run of a step gave.
@@ -169,6 +221,8 @@ pub struct Tracer {
     path: u32,
     /// Unknowns of a nearby converged point to start from.
     hint: Option<Vector>,
+    /// The last sane point emitted: its value and unknowns.
+    last_sane: Option<(f64, Vector)>,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -218,6 +272,7 @@ impl Tracer {
             steps: 0,
             path: 0,
             hint: None,
+            last_sane: None,
             phase: Phase::Begin,
             reported: (0, 0),
         }
@@ -283,7 +338,8 @@ impl Tracer {
             Phase::Start(s) => self.start_step(s),
             Phase::Down(d) => self.down_step(d),
             Phase::Up(stepper) => self.up_step(stepper),
-            Phase::Restart { idx, attempt } => self.restart_step(idx, attempt),
+            Phase::Restart { idx, attempt, held } => self.restart_step(idx, attempt, held),
+            Phase::Mend { held, next } => self.mend_step(*held, *next),
             Phase::Done => Phase::Done,
         };
     }
@@ -319,7 +375,30 @@ impl Tracer {
     /// Queue a point and remember the highest λ reached.
     fn emit(&mut self, point: SweepPoint) {
         self.highest = self.highest.max(point.given);
+        if let Some(pt) = point
+            .solution
+            .converged_point()
+            .filter(|p| p.warnings.is_empty())
+        {
+            self.last_sane = Some((point.given, solver::unknowns_from(&self.model, pt)));
+        }
         self.queue.push_back(point);
+    }
+
+    /// The unknowns of the converged sane point at grid value `g` among
+    /// `points`, if any.
+    fn sane_at(&self, points: &[SweepPoint], g: Option<f64>) -> Option<Vector> {
+        let g = g?;
+        points
+            .iter()
+            .rev()
+            .filter(|p| p.given == g)
+            .find_map(|p| {
+                p.solution
+                    .converged_point()
+                    .filter(|q| q.warnings.is_empty())
+            })
+            .map(|pt| solver::unknowns_from(&self.model, pt))
     }
 
     // --- solver runs ----------------------------------------------------
@@ -334,40 +413,82 @@ impl Tracer {
     /// followed, if it fails, by Newton from the static guess (the full
     /// cold start, with the K homotopy, is kept for the first point of a
     /// curve: restarts past a gap are many).
-    fn fresh_step(&mut self, f: Fresh) -> Result<NewtonOutcome, Fresh> {
+    fn fresh_step(&mut self, mut f: Fresh) -> Result<NewtonOutcome, Box<Fresh>> {
         let lambda = f.lambda;
-        let (model, ws) = (&self.model, &mut self.ws);
-        match f.stage {
+        let stage = std::mem::replace(&mut f.stage, Attempt::Static);
+        match stage {
             Attempt::FromLast(guess) => {
-                let out = solver::newton(model, guess, lambda, ws, &RESTART);
+                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
+                if out.converged() {
+                    return Ok(out);
+                }
+                let next = match f.neighbour.take() {
+                    Some(n) if n != guess => Attempt::FromNeighbour(n),
+                    _ => Attempt::Static,
+                };
+                Err(Box::new(f.then(next)))
+            }
+            Attempt::FromNeighbour(guess) => {
+                let out = self.neighbour_newton(guess, lambda);
                 if out.converged() {
                     Ok(out)
                 } else {
-                    Err(Fresh {
-                        lambda,
-                        stage: Attempt::Static,
-                    })
+                    Err(Box::new(f.then(Attempt::Static)))
                 }
             }
             Attempt::Static => {
-                let guess = solver::initial_guess(model, lambda);
-                Ok(solver::newton(model, guess, lambda, ws, &RESTART))
+                let guess = solver::initial_guess(&self.model, lambda);
+                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
+                let sane = out.converged() && solver::plausible(&self.model, &out.u);
+                if !sane && f.edge && solver::cold_needs_fallbacks(&self.model, &out) {
+                    f.edge = false;
+                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new(out)))));
+                }
+                Ok(out)
             }
             Attempt::ColdFirst => {
-                let first = solver::cold_first(model, lambda, ws, &self.opts);
-                if solver::cold_needs_fallbacks(model, &first) {
-                    Err(Fresh {
-                        lambda,
-                        stage: Attempt::ColdRest(Box::new(first)),
-                    })
+                let first = solver::cold_first(&self.model, lambda, &mut self.ws, &self.opts);
+                if solver::cold_needs_fallbacks(&self.model, &first) {
+                    Err(Box::new(f.then(Attempt::ColdRest(Box::new(first)))))
                 } else {
                     Ok(first)
                 }
             }
             Attempt::ColdRest(first) => Ok(solver::cold_fallbacks(
-                model, lambda, ws, &self.opts, *first,
+                &self.model,
+                lambda,
+                &mut self.ws,
+                &self.opts,
+                *first,
             )),
         }
+    }
+
+    /// Newton from a converged neighbour's unknowns on a workspace of its
+    /// own (as a warm solve of that value would be), its work charged to
+    /// the curve's: the curve's first guesses stay as they were.
+    fn neighbour_newton(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        let mut ws = solver::sub_workspace(&self.model, &self.ws);
+        let out = solver::newton(&self.model, guess, lambda, &mut ws, &RESTART);
+        solver::charge(&mut self.ws, &ws);
+        self.ws.solves += ws.solves;
+        out
+    }
+
+    /// Run `f` (a second try at a failed value) without changing the
+    /// node solves' first guesses and the span deflections the curve goes on
+    /// from: its work is counted, but the rest of the curve is computed
+    /// exactly as if it had not run.
+    fn aside<R>(&mut self, f: impl FnOnce(&mut Self) -> R) -> R {
+        let guesses = (self.ws.guesses_outer.clone(), self.ws.guesses_inner.clone());
+        let deflections = (
+            self.ws.deflection_outer_cm.clone(),
+            self.ws.deflection_inner_cm.clone(),
+        );
+        let r = f(self);
+        (self.ws.guesses_outer, self.ws.guesses_inner) = guesses;
+        (self.ws.deflection_outer_cm, self.ws.deflection_inner_cm) = deflections;
+        r
     }
 
     // --- phases ---------------------------------------------------------
@@ -415,19 +536,13 @@ impl Tracer {
                 let idx = s.order[s.next];
                 s.next += 1;
                 let lambda = self.frame.grid[idx];
-                Some((
-                    idx,
-                    Fresh {
-                        lambda,
-                        stage: Attempt::ColdFirst,
-                    },
-                ))
+                Some((idx, Fresh::new(lambda, Attempt::ColdFirst)))
             }
             None => None,
         };
         if let Some((idx, f)) = cold {
             match self.fresh_step(f) {
-                Err(f) => s.cold = Some((idx, f)),
+                Err(f) => s.cold = Some((idx, *f)),
                 Ok(out) if out.converged() && solver::plausible(&self.model, &out.u) => {
                     return self.begin_down(idx, out);
                 }
@@ -508,6 +623,7 @@ impl Tracer {
                     values: self.frame.beyond(d.lowest, -1.0),
                     guess: d.state.0.u,
                     current: None,
+                    mend: None,
                 });
             }
         }
@@ -515,13 +631,43 @@ impl Tracer {
     }
 
     fn below_step(&mut self, mut d: Box<DownTrace>, mut below: Below) -> Phase {
+        if let Some((i, guess)) = below.mend.take() {
+            // A value that failed from the guess above it, tried again from
+            // the converged value below it (issue 8: a warm solve from a
+            // converged neighbour must not be reachable where a sweep fails).
+            let lambda = d.points[i].given;
+            let out = self.neighbour_newton(guess, lambda);
+            let u = out.u;
+            let mended = out
+                .converged()
+                .then(|| self.aside(|t| t.solution_at(lambda, out)));
+            if let Some(mended) = mended {
+                if super::is_sane(&mended.solution) {
+                    let old = std::mem::replace(&mut d.points[i], mended);
+                    let report = &mut d.points[i].solution.report;
+                    report.evaluations += old.solution.report.evaluations;
+                    report.work_nodes += old.solution.report.work_nodes;
+                    below.mend = self.failed_above(&d, i).map(|j| (j, u));
+                } else {
+                    // Not kept: its work goes to the next point made.
+                    self.reported.0 -= mended.solution.report.evaluations;
+                    self.reported.1 -= mended.solution.report.work_nodes;
+                }
+            }
+            d.below = Some(below);
+            return Phase::Down(d);
+        }
         let current = match below.current.take() {
             Some(f) => f,
             None => match below.values.pop() {
-                Some(g) => Fresh {
-                    lambda: g,
-                    stage: Attempt::FromLast(below.guess),
-                },
+                Some(g) => {
+                    let neighbour = self.sane_at(&d.points, self.frame.next_grid(g, 1.0));
+                    Fresh {
+                        edge: neighbour.is_some() && self.frame.is_end(g),
+                        neighbour,
+                        ..Fresh::new(g, Attempt::FromLast(below.guess))
+                    }
+                }
                 None => {
                     let DownTrace {
                         first,
@@ -540,17 +686,32 @@ impl Tracer {
         };
         let lambda = current.lambda;
         match self.fresh_step(current) {
-            Err(f) => below.current = Some(f),
+            Err(f) => below.current = Some(*f),
             Ok(out) => {
-                if out.converged() {
-                    below.guess = out.u;
+                let u = out.u;
+                let converged = out.converged();
+                if converged {
+                    below.guess = u;
                 }
                 let p = self.solution_at(lambda, out);
+                let sane = super::is_sane(&p.solution);
                 d.points.push(p);
+                if converged && sane {
+                    below.mend = self.failed_above(&d, d.points.len() - 1).map(|j| (j, u));
+                }
             }
         }
         d.below = Some(below);
         Phase::Down(d)
+    }
+
+    /// The failed point of the downward part just above point `i` (the grid
+    /// value next above it, tried before it), if there is one.
+    fn failed_above(&self, d: &DownTrace, i: usize) -> Option<usize> {
+        let j = i.checked_sub(1)?;
+        let above = self.frame.next_grid(d.points[i].given, 1.0)?;
+        let p = &d.points[j];
+        (p.given == above && !p.solution.converged()).then_some(j)
     }
 
     /// One run of the upward trace; a new step begins at the frontier.
@@ -620,7 +781,11 @@ impl Tracer {
         } else {
             0
         };
-        Phase::Restart { idx, attempt: None }
+        Phase::Restart {
+            idx,
+            attempt: None,
+            held: None,
+        }
     }
 
     /// One run of a restart at grid value `idx` (Newton from the last good
@@ -628,17 +793,40 @@ impl Tracer {
     /// yet); once it is done the value is emitted, and tracing goes on from
     /// it if it converged, else the next value is tried. Past the grid, the
     /// curve is done.
-    fn restart_step(&mut self, idx: usize, attempt: Option<Fresh>) -> Phase {
+    fn restart_step(
+        &mut self,
+        idx: usize,
+        attempt: Option<Fresh>,
+        held: Option<Box<SweepPoint>>,
+    ) -> Phase {
         let attempt = match attempt {
             Some(a) => a,
-            None if idx >= self.frame.grid.len() => return Phase::Done,
-            None => Fresh {
-                lambda: self.frame.grid[idx],
-                stage: match &self.frontier {
-                    Some((pt, _)) => Attempt::FromLast(pt.u),
-                    None => Attempt::ColdFirst,
-                },
-            },
+            None if idx >= self.frame.grid.len() => {
+                if let Some(h) = held {
+                    self.emit(*h);
+                }
+                return Phase::Done;
+            }
+            None => {
+                let lambda = self.frame.grid[idx];
+                let below = self.frame.next_grid(lambda, -1.0);
+                let neighbour = self
+                    .last_sane
+                    .as_ref()
+                    .filter(|(g, _)| Some(*g) == below)
+                    .map(|(_, u)| *u);
+                Fresh {
+                    edge: neighbour.is_some() && self.frame.is_end(lambda),
+                    neighbour,
+                    ..Fresh::new(
+                        lambda,
+                        match &self.frontier {
+                            Some((pt, _)) => Attempt::FromLast(pt.u),
+                            None => Attempt::ColdFirst,
+                        },
+                    )
+                }
+            }
         };
         let lambda = attempt.lambda;
         let out = match self.fresh_step(attempt) {
@@ -646,23 +834,72 @@ impl Tracer {
             Err(next) => {
                 return Phase::Restart {
                     idx,
-                    attempt: Some(next),
+                    attempt: Some(*next),
+                    held,
                 };
             }
         };
         let on = OnCurve::of(&out, lambda);
         let point = self.solution_at(lambda, out);
-        self.emit(point);
-        match on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t))) {
-            Some(next) => {
+        let next = on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t)));
+        match (next, held) {
+            (Some(next), Some(h)) if super::is_sane(&point.solution) => Phase::Mend {
+                held: h,
+                next: Box::new((point, next)),
+            },
+            (Some(next), held) => {
+                if let Some(h) = held {
+                    self.emit(*h);
+                }
+                self.emit(point);
                 self.frontier = Some(next);
                 Phase::Up(None)
             }
-            None => Phase::Restart {
-                idx: idx + 1,
-                attempt: None,
-            },
+            (None, held) => {
+                if let Some(h) = held {
+                    self.emit(*h);
+                }
+                let held = (!point.solution.converged()).then(|| Box::new(point.clone()));
+                if held.is_none() {
+                    self.emit(point);
+                }
+                Phase::Restart {
+                    idx: idx + 1,
+                    attempt: None,
+                    held,
+                }
+            }
         }
+    }
+
+    /// One run: the held failed value, tried from the converged point of
+    /// the value after it (issue 8: where a warm solve from a converged
+    /// neighbour reaches a sane point, the sweep must too); then both are
+    /// emitted in grid order and tracing goes on from the latter.
+    fn mend_step(&mut self, held: SweepPoint, next: (SweepPoint, Frontier)) -> Phase {
+        let (point, frontier) = next;
+        let lambda = held.given;
+        let guess = frontier.0.u;
+        let out = self.neighbour_newton(guess, lambda);
+        let mended = out
+            .converged()
+            .then(|| self.aside(|t| t.solution_at(lambda, out)));
+        let mut first = held;
+        if let Some(mended) = mended {
+            if super::is_sane(&mended.solution) {
+                let old = std::mem::replace(&mut first, mended);
+                first.solution.report.evaluations += old.solution.report.evaluations;
+                first.solution.report.work_nodes += old.solution.report.work_nodes;
+            } else {
+                first.solution.report.evaluations += mended.solution.report.evaluations;
+                first.solution.report.work_nodes += mended.solution.report.work_nodes;
+            }
+        }
+        first.path = point.path;
+        self.emit(first);
+        self.emit(point);
+        self.frontier = Some(frontier);
+        Phase::Up(None)
     }
 
     // --- one continuation step -------------------------------------------
@@ -738,13 +975,18 @@ impl Tracer {
             next,
             values,
             points: vec![],
+            retry: vec![],
         });
         StepPoll::Pending(Box::new(s))
     }
 
     /// Solve one grid value crossed by an accepted arclength step, from the
     /// chord between the step's ends.
-    fn crossing_run(&mut self, mut s: Stepper, mut c: Crossing) -> StepPoll {
+    fn crossing_run(&mut self, s: Stepper, mut c: Crossing) -> StepPoll {
+        if let Some(guess) = c.retry.pop() {
+            self.retry_crossed(&mut c, guess);
+            return self.crossing_next(s, c);
+        }
         let Some(g) = c.values.pop_front() else {
             return StepPoll::Moved(c.points, Box::new(c.next));
         };
@@ -753,11 +995,59 @@ impl Tracer {
         let guess = a.u + (b.u - a.u) * frac;
         let out = self.natural(guess, g);
         let point = self.solution_at(g, out);
+        if !point.solution.converged() {
+            // Issue 8: try it again from its converged neighbours (the
+            // value crossed before it, the step's ends where they sit on
+            // the grid next to it), nearest in travel first.
+            let (before, after) = (
+                self.frame.next_grid(g, -(b.lambda - a.lambda).signum()),
+                self.frame.next_grid(g, (b.lambda - a.lambda).signum()),
+            );
+            let mut tries = vec![];
+            if after == Some(b.lambda) {
+                tries.push(b.u);
+            }
+            if before == Some(a.lambda) {
+                tries.push(a.u);
+            }
+            if let Some(u) = self.sane_at(&c.points, before) {
+                tries.push(u);
+            }
+            c.retry = tries;
+        }
         c.points.push(point);
-        if c.values.is_empty() {
+        self.crossing_next(s, c)
+    }
+
+    /// After a crossed value: the step moves once every value is settled.
+    fn crossing_next(&mut self, mut s: Stepper, c: Crossing) -> StepPoll {
+        if c.values.is_empty() && c.retry.is_empty() {
             return StepPoll::Moved(c.points, Box::new(c.next));
         }
         s.crossing = Some(c);
         StepPoll::Pending(Box::new(s))
+    }
+
+    /// One run: the failed last crossed value from a neighbour's unknowns;
+    /// a sane point found replaces it (and ends the retries).
+    fn retry_crossed(&mut self, c: &mut Crossing, guess: Vector) {
+        let Some(last) = c.points.last() else { return };
+        let lambda = last.given;
+        let out = self.neighbour_newton(guess, lambda);
+        if !out.converged() {
+            return;
+        }
+        let mended = self.aside(|t| t.solution_at(lambda, out));
+        let last = c.points.last_mut().expect("a point");
+        if super::is_sane(&mended.solution) {
+            let old = std::mem::replace(last, mended);
+            last.solution.report.evaluations += old.solution.report.evaluations;
+            last.solution.report.work_nodes += old.solution.report.work_nodes;
+            last.path = old.path;
+            c.retry.clear();
+        } else {
+            last.solution.report.evaluations += mended.solution.report.evaluations;
+            last.solution.report.work_nodes += mended.solution.report.work_nodes;
+        }
     }
 }
