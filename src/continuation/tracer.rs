@@ -161,8 +161,10 @@ enum Attempt {
     Static,
     /// A cold solve's first Newton run (from the static guess).
     ColdFirst,
-    /// A cold solve's fall-backs (K homotopy, full-closure start).
-    ColdRest(Box<NewtonOutcome>),
+    /// A cold solve's fall-backs (K homotopy, full-closure start), after
+    /// the first run's outcome; with the cold solve's own workspace when it
+    /// has one.
+    ColdRest(Box<(NewtonOutcome, Option<Workspace>)>),
 }
 
 /// One continuation step from a frontier, in progress: the natural step
@@ -442,26 +444,62 @@ impl Tracer {
                 let sane = out.converged() && solver::plausible(&self.model, &out.u);
                 if !sane && f.edge && solver::cold_needs_fallbacks(&self.model, &out) {
                     f.edge = false;
-                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new(out)))));
+                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new((out, None))))));
                 }
                 Ok(out)
             }
             Attempt::ColdFirst => {
-                let first = solver::cold_first(&self.model, lambda, &mut self.ws, &self.opts);
+                // A cold solve on a workspace of its own, as `trackturn
+                // solve` makes it: what earlier trials left in the curve's
+                // first guesses must not steer it (issue 8: a start search
+                // that found only the rolled-over branch where a cold solve
+                // finds the physical one).
+                let mut cws = solver::sub_workspace(&self.model, &self.ws);
+                let first = solver::cold_first(&self.model, lambda, &mut cws, &self.opts);
                 if solver::cold_needs_fallbacks(&self.model, &first) {
-                    Err(Box::new(f.then(Attempt::ColdRest(Box::new(first)))))
+                    Err(Box::new(
+                        f.then(Attempt::ColdRest(Box::new((first, Some(cws))))),
+                    ))
                 } else {
+                    self.adopt(cws);
                     Ok(first)
                 }
             }
-            Attempt::ColdRest(first) => Ok(solver::cold_fallbacks(
-                &self.model,
-                lambda,
-                &mut self.ws,
-                &self.opts,
-                *first,
-            )),
+            Attempt::ColdRest(rest) => {
+                let (first, cws) = *rest;
+                match cws {
+                    Some(mut cws) => {
+                        cws.budget = self.ws.remaining();
+                        let out = solver::cold_fallbacks(
+                            &self.model,
+                            lambda,
+                            &mut cws,
+                            &self.opts,
+                            first,
+                        );
+                        self.adopt(cws);
+                        Ok(out)
+                    }
+                    None => Ok(solver::cold_fallbacks(
+                        &self.model,
+                        lambda,
+                        &mut self.ws,
+                        &self.opts,
+                        first,
+                    )),
+                }
+            }
         }
+    }
+
+    /// Take over a cold solve's workspace: its work is charged to the
+    /// curve's, and its first guesses are the curve's from now on (they are
+    /// those of the point the curve may go on from).
+    fn adopt(&mut self, cws: Workspace) {
+        solver::charge(&mut self.ws, &cws);
+        self.ws.solves += cws.solves;
+        self.ws.guesses_outer = cws.guesses_outer;
+        self.ws.guesses_inner = cws.guesses_inner;
     }
 
     /// Newton from a converged neighbour's unknowns on a workspace of its
