@@ -150,6 +150,16 @@ check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
 {
   const page = first.page;
   const k0 = Number(await attr(page, "steeringRatio"));
+  // Wall-clock frame intervals during the drag (requestAnimationFrame): our
+  // work, the browser's and the drawing (software GL in CI) together.
+  await page.evaluate(() => {
+    window.__frames = [];
+    const tick = (t) => {
+      window.__frames.push(t);
+      if (window.__frames.length < 100000) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
   await page.mouse.move(27, 116);
   await page.mouse.down();
   // The slider spans K = 1…5 over ~100 px: x = 37 is about K = 2.
@@ -158,6 +168,19 @@ check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
     await page.waitForTimeout(30);
   }
   await page.mouse.up();
+  const frames = await page.evaluate(() => window.__frames.slice());
+  const gaps = frames.slice(1).map((t, i) => t - frames[i]);
+  const gapMean = gaps.reduce((a, b) => a + b, 0) / Math.max(gaps.length, 1);
+  const gapWorst = Math.max(0, ...gaps);
+  const [fm, fw, sm, sw] = await Promise.all(
+    ["frameMsMean", "frameMsWorst", "solverMsMean", "solverMsWorst"].map((n) => attr(page, n)),
+  );
+  console.log(
+    `     K drag: ${gaps.length} frames, wall-clock interval mean ${gapMean.toFixed(1)} ms, worst ${gapWorst.toFixed(0)} ms ` +
+      `(drawing with software GL included); our work per frame (last 120 frames) mean ${fm} ms, worst ${fw} ms, ` +
+      `of which the solver mean ${sm} ms, worst ${sw} ms`,
+  );
+  check(fm !== "" && sm !== "" && Number(sw) <= Number(fw), "the page reports our work per frame and the solver's part");
   await page.waitForFunction((k) => Number(document.body.dataset.steeringRatio) > k, k0, { timeout: 30_000 }).catch(() => {});
   const k1 = Number(await attr(page, "steeringRatio"));
   const r1 = await radius(page);

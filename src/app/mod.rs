@@ -108,6 +108,8 @@ pub struct Message {
 pub struct Perf {
     /// Our work per frame (inputs, solve, curves, layout), ms, last 120 frames.
     pub frame_ms: VecDeque<f64>,
+    /// Of it, the solver's (operating point, continuation search, curves), ms.
+    pub solver_ms: VecDeque<f64>,
     pub curve_points_last_frame: usize,
     /// When the current curve computation started.
     curves_started: Option<Instant>,
@@ -115,19 +117,36 @@ pub struct Perf {
     pub last_curve_set_ms: Option<f64>,
 }
 
+/// Frames kept by [`Perf`].
+const PERF_FRAMES: usize = 120;
+
 impl Perf {
-    fn record(&mut self, ms: f64) {
-        if self.frame_ms.len() == 120 {
-            self.frame_ms.pop_front();
+    fn record(&mut self, frame_ms: f64, solver_ms: f64) {
+        for (q, v) in [
+            (&mut self.frame_ms, frame_ms),
+            (&mut self.solver_ms, solver_ms),
+        ] {
+            if q.len() == PERF_FRAMES {
+                q.pop_front();
+            }
+            q.push_back(v);
         }
-        self.frame_ms.push_back(ms);
     }
+    /// Mean and worst of our work per frame, ms.
     fn mean_max(&self) -> (f64, f64) {
-        let n = self.frame_ms.len().max(1) as f64;
-        let sum: f64 = self.frame_ms.iter().sum();
-        let max = self.frame_ms.iter().copied().fold(0.0, f64::max);
-        (sum / n, max)
+        mean_max(&self.frame_ms)
     }
+    /// Mean and worst of the solver's part, ms.
+    fn solver_mean_max(&self) -> (f64, f64) {
+        mean_max(&self.solver_ms)
+    }
+}
+
+fn mean_max(q: &VecDeque<f64>) -> (f64, f64) {
+    let n = q.len().max(1) as f64;
+    let sum: f64 = q.iter().sum();
+    let max = q.iter().copied().fold(0.0, f64::max);
+    (sum / n, max)
 }
 
 /// The app.
@@ -849,6 +868,15 @@ impl TrackturnApp {
                     "frame work: mean {mean:.1} ms, max {max:.1} ms (last {} frames)",
                     self.perf.frame_ms.len()
                 ));
+                let (smean, smax) = self.perf.solver_mean_max();
+                ui.label(format!(
+                    "of it the solver: mean {smean:.1} ms, max {smax:.1} ms{}",
+                    if self.curves.is_threaded() {
+                        " (curves on worker threads)"
+                    } else {
+                        ""
+                    }
+                ));
                 ui.label(format!(
                     "curve points last frame: {}",
                     self.perf.curve_points_last_frame
@@ -886,9 +914,11 @@ impl TrackturnApp {
                 }
             });
         // Same frame: solve what the panel changed, then advance the curves.
+        let t_solver = Instant::now();
         self.refresh();
         let dt_ms = f64::from(ctx.input(|i| i.stable_dt)) * 1e3;
         self.work_curves(dt_ms);
+        let solver_ms = t_solver.elapsed().as_secs_f64() * 1e3;
         if self.view.show_numbers {
             egui::Panel::right("numbers")
                 .resizable(true)
@@ -911,7 +941,8 @@ impl TrackturnApp {
         }
         #[cfg(target_arch = "wasm32")]
         self.sync_page();
-        self.perf.record(t0.elapsed().as_secs_f64() * 1e3);
+        self.perf
+            .record(t0.elapsed().as_secs_f64() * 1e3, solver_ms);
     }
 
     /// Mirror the state to the web page: the share link in the URL, and
@@ -945,6 +976,14 @@ impl TrackturnApp {
             "data-share-error",
             self.share_error.clone().unwrap_or_default(),
         ));
+        // Our work per frame and the solver's part of it, last frames (the
+        // browser test's figure; the GPU's drawing is not in it).
+        let (fm, fw) = self.perf.mean_max();
+        let (sm, sw) = self.perf.solver_mean_max();
+        attrs.push(("data-frame-ms-mean", format!("{fm:.1}")));
+        attrs.push(("data-frame-ms-worst", format!("{fw:.1}")));
+        attrs.push(("data-solver-ms-mean", format!("{sm:.1}")));
+        attrs.push(("data-solver-ms-worst", format!("{sw:.1}")));
         self.page.attributes(attrs);
     }
 }
