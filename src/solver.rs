@@ -436,35 +436,125 @@ pub fn plausible(model: &Model, u: &Vector) -> bool {
         && [u[0], u[1], u[0] + so, u[1] + so].iter().all(|s| *s >= 0.0)
 }
 
-/// Homotopy in K from straight running to the model's K (see [`solve_cold`]).
+/// Homotopy in K from straight running to the model's K (see [`solve_cold`]),
+/// run to its end.
 fn k_homotopy(
     model: &Model,
     lambda: f64,
     ws: &mut Workspace,
     opts: &SolveOptions,
 ) -> Option<NewtonOutcome> {
-    let k_target = model.params.operation.steering_ratio;
-    let at_k = |k: f64| {
-        let mut p = model.params.clone();
-        p.operation.steering_ratio = k;
-        Model::new(&p)
-    };
-    let m1 = at_k(1.0);
-    let mut ws_h = sub_workspace(&m1, ws);
-    let base = newton(&m1, initial_guess(&m1, lambda), lambda, &mut ws_h, opts);
-    if !base.converged() {
-        charge(ws, &ws_h);
-        return None;
+    let mut h = KHomotopy::new(model, lambda, ws);
+    loop {
+        if let Some(done) = h.step(model, ws, opts) {
+            return done;
+        }
     }
-    let (mut s_prev, mut u_prev) = (0.0, base.u);
-    let mut back: Option<(f64, Vector)> = None;
-    let mut h: f64 = 0.1;
-    let mut iterations = base.iterations;
-    while s_prev < 1.0 {
-        let s = (s_prev + h).min(1.0);
-        let k = 1.0 + (k_target - 1.0) * s;
-        let mk = at_k(k);
-        let guess = match back {
+}
+
+/// The homotopy in K of a cold solve (MODEL.md §9: straight running, K = 1,
+/// converges from the static guess), one Newton run per [`KHomotopy::step`]
+/// so that a caller can spread it over frames: K = 1 from the static guess,
+/// then steps in K toward the model's (secant predictor; the step grows
+/// ×1.5 after a plausible point, up to a quarter of the way, and halves
+/// after a failure, giving up below 1e-3), then Newton at the model's K on
+/// the caller's workspace. The helper models work on a workspace of their
+/// own; each step charges its work to the caller's (and one solver run).
+pub struct KHomotopy {
+    lambda: f64,
+    ws_h: Workspace,
+    /// Work of `ws_h` already charged to the caller's workspace
+    /// (evaluations, node solves, solver runs).
+    charged: (u64, u64, u64),
+    /// The last plausible point: homotopy parameter s ∈ [0, 1] and unknowns.
+    last: Option<(f64, Vector)>,
+    /// The one before it (for the secant predictor).
+    back: Option<(f64, Vector)>,
+    h: f64,
+    iterations: usize,
+}
+
+impl KHomotopy {
+    pub fn new(model: &Model, lambda: f64, parent: &Workspace) -> KHomotopy {
+        KHomotopy {
+            lambda,
+            ws_h: sub_workspace(model, parent),
+            charged: (0, 0, 0),
+            last: None,
+            back: None,
+            h: 0.1,
+            iterations: 0,
+        }
+    }
+
+    fn at_k(model: &Model, s: f64) -> Model {
+        let k_target = model.params.operation.steering_ratio;
+        let mut p = model.params.clone();
+        p.operation.steering_ratio = 1.0 + (k_target - 1.0) * s;
+        Model::new(&p)
+    }
+
+    /// One Newton run; `Some` when the homotopy has ended: the outcome at
+    /// the model's K, or `None` if it failed on the way.
+    pub fn step(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        opts: &SolveOptions,
+    ) -> Option<Option<NewtonOutcome>> {
+        let done = self.run(model, ws, opts);
+        self.settle(ws);
+        done
+    }
+
+    /// Charge the helper workspace's new work, and its runs, to `ws`.
+    fn settle(&mut self, ws: &mut Workspace) {
+        let (e, n, r) = self.charged;
+        ws.evaluations += self.ws_h.evaluations - e;
+        ws.work_nodes += self.ws_h.work_nodes - n;
+        ws.solves += self.ws_h.solves - r;
+        self.charged = (
+            self.ws_h.evaluations,
+            self.ws_h.work_nodes,
+            self.ws_h.solves,
+        );
+    }
+
+    fn run(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        opts: &SolveOptions,
+    ) -> Option<Option<NewtonOutcome>> {
+        let lambda = self.lambda;
+        let Some((s_prev, u_prev)) = self.last else {
+            let m1 = Self::at_k(model, 0.0);
+            let base = newton(
+                &m1,
+                initial_guess(&m1, lambda),
+                lambda,
+                &mut self.ws_h,
+                opts,
+            );
+            if !base.converged() {
+                return Some(None);
+            }
+            self.iterations = base.iterations;
+            self.last = Some((0.0, base.u));
+            return None;
+        };
+        if s_prev >= 1.0 {
+            // Go on from the homotopy's node guesses (work only).
+            self.settle(ws);
+            ws.guesses_outer = self.ws_h.guesses_outer.clone();
+            ws.guesses_inner = self.ws_h.guesses_inner.clone();
+            let mut fin = newton(model, u_prev, lambda, ws, opts);
+            fin.iterations += self.iterations;
+            return Some(Some(fin));
+        }
+        let s = (s_prev + self.h).min(1.0);
+        let mk = Self::at_k(model, s);
+        let guess = match self.back {
             Some((sb, ub)) if s_prev > sb => {
                 u_prev + (u_prev - ub) * ((s - s_prev) / (s_prev - sb))
             }
@@ -474,37 +564,25 @@ fn k_homotopy(
             &mk,
             guess,
             lambda,
-            &mut ws_h,
+            &mut self.ws_h,
             &SolveOptions {
                 max_iterations: 12,
                 ..*opts
             },
         );
-        iterations += out.iterations;
+        self.iterations += out.iterations;
         if out.converged() && plausible(&mk, &out.u) {
-            back = Some((s_prev, u_prev));
-            s_prev = s;
-            u_prev = out.u;
-            h = (h * 1.5).min(0.25);
-            if s >= 1.0 {
-                // Go on from the homotopy's node guesses (work only).
-                charge(ws, &ws_h);
-                ws.guesses_outer = ws_h.guesses_outer;
-                ws.guesses_inner = ws_h.guesses_inner;
-                let mut fin = newton(model, u_prev, lambda, ws, opts);
-                fin.iterations += iterations;
-                return Some(fin);
-            }
+            self.back = self.last;
+            self.last = Some((s, out.u));
+            self.h = (self.h * 1.5).min(0.25);
         } else {
-            h *= 0.5;
-            if h < 1e-3 || ws_h.exhausted() {
-                charge(ws, &ws_h);
-                return None;
+            self.h *= 0.5;
+            if self.h < 1e-3 || self.ws_h.exhausted() {
+                return Some(None);
             }
         }
+        None
     }
-    charge(ws, &ws_h);
-    None
 }
 
 /// Turn a Newton outcome into a [`Solution`] (with the sanity check).

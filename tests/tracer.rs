@@ -97,13 +97,13 @@ fn no_poll_makes_more_than_one_solver_run() {
             "{id} K {k}: {} runs",
             r.solves
         );
-        // One Newton run of 25 iterations with its line searches, or a
-        // cold solve's fall-backs (K homotopy on helper workspaces, whose
-        // evaluations are charged to the curve): measured worst 135 (the
-        // bulldozer's K = 2.2). Before the restart loops were split
-        // (99c0c69), one poll of that curve made 1,496 evaluations.
+        // One Newton run of up to 25 iterations with its line searches, or
+        // one corrector run (the K homotopy of a cold solve is one Newton
+        // run per poll too): measured worst 135 (the bulldozer's K = 2.2).
+        // Before the restart loops were split (99c0c69), one poll of the
+        // K = 3.2 curve made 1,496 evaluations.
         assert!(
-            r.worst_evaluations <= 700,
+            r.worst_evaluations <= 300,
             "{id} K {k}: a poll made {} evaluations",
             r.worst_evaluations
         );

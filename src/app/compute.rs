@@ -53,42 +53,62 @@ pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Sol
     crate::solver::finish(&model, lambda, out, &mut ws, &FAST)
 }
 
-/// The operating point's slow path, blocking: the whole cold solve (static
-/// guess, K homotopy), then, if that is not sane, the continuation search
-/// ([`Rescue`]), asking `abandon()` between its solver runs. `None` if
-/// abandoned; else `Some` of the sane solution found (with profiles), or of
-/// the cold solve's converged but flagged one, or `None` inside when
-/// neither converged.
+/// The operating point's slow path, blocking: a [`Rescue`] run to its end,
+/// asking `abandon()` between its solver runs. `None` if abandoned; else
+/// what the rescue found.
 pub fn solve_slow(params: &Params, abandon: &dyn Fn() -> bool) -> Option<Option<Solution>> {
-    let cold = crate::solve_with(params, &FAST);
-    if is_sane(&cold) {
-        return Some(Some(cold));
-    }
     let mut rescue = Rescue::new(params);
     loop {
         if abandon() {
             return None;
         }
         if let Some(found) = rescue.work(&mut || abandon()) {
-            return Some(found.or_else(|| cold.converged().then_some(cold)));
+            return Some(found);
         }
     }
 }
 
-/// The continuation fall-back of the operating point, spread over frames:
-/// the core's [`Fallback`] (the same search, with the same rules, as the
-/// blocking [`crate::driver`]), one solver run per poll, then a warm
-/// re-solve at the point found for the profiles of the views.
+/// The operating point's slow path, one solver run per step: the whole
+/// cold solve (Newton from the static guess, then the K homotopy one
+/// Newton run at a time, [`crate::solver::KHomotopy`]) and, if that gives
+/// no sane point, the continuation search of the core's [`Fallback`] (the
+/// same search, with the same rules, as the blocking [`crate::driver`]),
+/// then a warm re-solve at the point found for the profiles of the views.
+/// Polled over frames in the browser, run on its own thread natively.
 pub struct Rescue {
     params: Params,
-    search: Fallback,
+    stage: Stage,
+}
+
+enum Stage {
+    /// The cold solve: its model, workspace, first run and homotopy.
+    Cold {
+        model: Box<crate::model::Model>,
+        ws: Box<crate::model::Workspace>,
+        first: Option<Box<crate::solver::NewtonOutcome>>,
+        homotopy: Option<Box<crate::solver::KHomotopy>>,
+    },
+    /// The continuation search, with the cold solve's converged but
+    /// flagged result (shown if the search finds no sane point).
+    Search {
+        fallback: Box<Fallback>,
+        flagged: Option<Box<Solution>>,
+    },
 }
 
 impl Rescue {
     pub fn new(params: &Params) -> Rescue {
+        let model = crate::model::Model::new(params);
+        let mut ws = model.workspace();
+        ws.budget = model.solve_budget();
         Rescue {
             params: params.clone(),
-            search: Fallback::new(params),
+            stage: Stage::Cold {
+                model: Box::new(model),
+                ws: Box::new(ws),
+                first: None,
+                homotopy: None,
+            },
         }
     }
 
@@ -97,22 +117,78 @@ impl Rescue {
         &self.params
     }
 
-    /// Advance until `out_of_time()`; `Some(result)` when the search ended:
-    /// the sane solution found (with profiles), or `None` if the curve
-    /// never passes the value sanely.
+    /// Advance until `out_of_time()` (at least one run); `Some(result)`
+    /// when the search ended: the sane solution found (with profiles), else
+    /// the cold solve's converged but flagged one, else `None`.
     pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> Option<Option<Solution>> {
         loop {
-            if let FallbackPoll::Finished(found) = self.search.poll() {
-                let sane = found.filter(|s| is_sane(s));
-                return Some(sane.and_then(|s| {
-                    let pt = s.point.as_ref().expect("sane");
-                    let full = crate::solve_warm(&self.params, pt, &FAST);
-                    is_sane(&full).then_some(full)
-                }));
+            if let Some(done) = self.step() {
+                return Some(done);
             }
             if out_of_time() {
                 return None;
             }
+        }
+    }
+
+    /// One solver run; `Some` when the rescue has ended.
+    fn step(&mut self) -> Option<Option<Solution>> {
+        use crate::solver;
+        let (_, lambda) = crate::model::Given::of(self.params.operation.mode);
+        match &mut self.stage {
+            Stage::Cold {
+                model,
+                ws,
+                first,
+                homotopy,
+            } => {
+                let out = match first.take() {
+                    None => {
+                        let f = solver::cold_first(model, lambda, ws, &FAST);
+                        if !solver::cold_needs_fallbacks(model, &f) {
+                            f
+                        } else if model.params.operation.closure == crate::Closure::Paper {
+                            solver::cold_fallbacks(model, lambda, ws, &FAST, f)
+                        } else {
+                            *first = Some(Box::new(f));
+                            return None;
+                        }
+                    }
+                    Some(f) => {
+                        let h = homotopy.get_or_insert_with(|| {
+                            Box::new(solver::KHomotopy::new(model, lambda, ws))
+                        });
+                        match h.step(model, ws, &FAST) {
+                            None => {
+                                *first = Some(f);
+                                return None;
+                            }
+                            Some(Some(o)) if o.converged() => o,
+                            Some(_) => *f,
+                        }
+                    }
+                };
+                let cold = solver::finish(model, lambda, out, ws, &FAST);
+                if is_sane(&cold) {
+                    return Some(Some(cold));
+                }
+                self.stage = Stage::Search {
+                    fallback: Box::new(Fallback::new(&self.params)),
+                    flagged: cold.converged().then(|| Box::new(cold)),
+                };
+                None
+            }
+            Stage::Search { fallback, flagged } => match fallback.poll() {
+                FallbackPoll::Pending => None,
+                FallbackPoll::Finished(found) => {
+                    let sane = found.filter(|s| is_sane(s)).and_then(|s| {
+                        let pt = s.point.as_ref().expect("sane");
+                        let full = crate::solve_warm(&self.params, pt, &FAST);
+                        is_sane(&full).then_some(full)
+                    });
+                    Some(sane.or_else(|| flagged.take().map(|b| *b)))
+                }
+            },
         }
     }
 }
@@ -127,7 +203,7 @@ pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>)
     let mut rescue = Rescue::new(params);
     loop {
         if let Some(found) = rescue.work(&mut || false) {
-            return found.unwrap_or(first);
+            return found.filter(is_sane).unwrap_or(first);
         }
     }
 }
@@ -676,7 +752,11 @@ mod tests {
 
     #[test]
     fn rescue_finds_the_same_point_as_the_blocking_driver() {
-        let p = base();
+        // The tractor on clay at K = 1.3, i_o = 0.1: Newton from the static
+        // guess and the K homotopy fail, the continuation search finds it
+        // (tests/physics.rs), one solver run per frame here.
+        let mut p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+        p.operation.mode = Mode::OuterSlip(0.1);
         let mut rescue = Rescue::new(&p);
         let mut frames = 0;
         let found = loop {

@@ -4,19 +4,21 @@
 //! 1. takes file-dialog and screenshot results,
 //! 2. draws the inputs panel, which edits the raw preset ([`inputs`]),
 //! 3. validates the raw preset and, if the parameters changed, re-solves the
-//!    operating point in the same frame ([`compute::solve_fast`], warm
-//!    started; a [`compute::Rescue`] search over the next frames if that
-//!    gives no sane point) and asks the curve set for the curves of the new
-//!    inputs,
+//!    operating point in the same frame with one Newton run
+//!    ([`compute::solve_in_frame`], warm started; a [`compute::Rescue`]
+//!    — cold solve, K homotopy, continuation search — over the next frames
+//!    or on its own thread if that gives no sane point) and asks the curve
+//!    set for the curves of the new inputs,
 //! 4. advances the rescue and then the curves that are still being traced
-//!    within a time budget ([`compute::CurveSet::work`]) and asks for
-//!    another frame if any is left,
+//!    within a time budget ([`compute::CurveSet::work`]), or collects what
+//!    the worker threads sent, and asks for another frame if any is left,
 //! 5. draws the numbers panel and the plots from that state ([`plots`]).
 //!
 //! Nothing is recomputed when nothing changed. The same code runs natively
-//! and in the browser: no threads or blocking calls in the UI path (file
-//! dialogs are futures, [`files`]), and the per-frame budget uses
-//! `web_time::Instant`.
+//! and in the browser: no blocking calls in the UI path (file dialogs are
+//! futures, [`files`]), the per-frame budget uses `web_time::Instant`, and
+//! the worker threads ([`worker`], [`TrackturnApp::with_worker_threads`])
+//! are native only; the browser polls the same work within frames.
 
 pub mod compute;
 pub mod fields;
@@ -235,10 +237,10 @@ impl TrackturnApp {
         self.rescue.is_some()
     }
 
-    /// Solve the operating point of a changed input within the frame:
-    /// natively with worker threads, one Newton run here and the slow path
-    /// on its thread; else the fast solve here and the continuation search
-    /// over the next frames.
+    /// Solve the operating point of a changed input within the frame: one
+    /// Newton run here ([`compute::solve_in_frame`]); the slow path
+    /// ([`compute::Rescue`]) natively with worker threads on its thread,
+    /// else over the next frames.
     fn solve_now(&mut self, params: &Params) -> crate::Solution {
         #[cfg(not(target_arch = "wasm32"))]
         if let Some((worker, id, pending)) = self.slow.as_mut() {
@@ -254,8 +256,9 @@ impl TrackturnApp {
             self.rescue = None;
             return solution;
         }
-        let solution = compute::solve_fast(params, self.warm.as_ref());
-        // No sane point from Newton: search along the curve, over frames.
+        let solution = compute::solve_in_frame(params, self.warm.as_ref());
+        // No sane point from one Newton run: the cold solve's fall-backs and
+        // the search along the curve, one solver run at a time over frames.
         self.rescue = (!compute::is_sane(&solution)).then(|| Rescue::new(params));
         solution
     }

@@ -23,7 +23,7 @@
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
 use super::{SweepPoint, SweepVariable};
 use crate::model::{LAMBDA, Model, Workspace};
-use crate::params::{Mode, Params};
+use crate::params::{Closure, Mode, Params};
 use crate::solution::Termination;
 use crate::solver::{self, NewtonOutcome, SolveOptions, Vector};
 use std::collections::VecDeque;
@@ -164,7 +164,16 @@ enum Attempt {
     /// A cold solve's fall-backs (K homotopy, full-closure start), after
     /// the first run's outcome; with the cold solve's own workspace when it
     /// has one.
-    ColdRest(Box<(NewtonOutcome, Option<Workspace>)>),
+    ColdRest(Box<ColdRest>),
+}
+
+/// A cold solve's fall-backs in progress: the first run's outcome (the
+/// result if they fail), the cold solve's own workspace if it has one, and
+/// the K homotopy, one Newton run per poll.
+struct ColdRest {
+    first: NewtonOutcome,
+    cws: Option<Workspace>,
+    homotopy: Option<solver::KHomotopy>,
 }
 
 /// One continuation step from a frontier, in progress: the natural step
@@ -444,7 +453,11 @@ impl Tracer {
                 let sane = out.converged() && solver::plausible(&self.model, &out.u);
                 if !sane && f.edge && solver::cold_needs_fallbacks(&self.model, &out) {
                     f.edge = false;
-                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new((out, None))))));
+                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new(ColdRest {
+                        first: out,
+                        cws: None,
+                        homotopy: None,
+                    })))));
                 }
                 Ok(out)
             }
@@ -457,37 +470,39 @@ impl Tracer {
                 let mut cws = solver::sub_workspace(&self.model, &self.ws);
                 let first = solver::cold_first(&self.model, lambda, &mut cws, &self.opts);
                 if solver::cold_needs_fallbacks(&self.model, &first) {
-                    Err(Box::new(
-                        f.then(Attempt::ColdRest(Box::new((first, Some(cws))))),
-                    ))
+                    Err(Box::new(f.then(Attempt::ColdRest(Box::new(ColdRest {
+                        first,
+                        cws: Some(cws),
+                        homotopy: None,
+                    })))))
                 } else {
                     self.adopt(cws);
                     Ok(first)
                 }
             }
-            Attempt::ColdRest(rest) => {
-                let (first, cws) = *rest;
-                match cws {
-                    Some(mut cws) => {
-                        cws.budget = self.ws.remaining();
-                        let out = solver::cold_fallbacks(
-                            &self.model,
-                            lambda,
-                            &mut cws,
-                            &self.opts,
-                            first,
-                        );
-                        self.adopt(cws);
-                        Ok(out)
-                    }
-                    None => Ok(solver::cold_fallbacks(
-                        &self.model,
-                        lambda,
-                        &mut self.ws,
-                        &self.opts,
-                        first,
-                    )),
+            Attempt::ColdRest(mut rest) => {
+                if let Some(c) = rest.cws.as_mut() {
+                    c.budget = self.ws.remaining();
                 }
+                let ws = rest.cws.as_mut().unwrap_or(&mut self.ws);
+                let out = if self.model.params.operation.closure == Closure::Paper {
+                    // The paper closure's fall-back (a full-closure solve
+                    // first) is one poll.
+                    solver::cold_fallbacks(&self.model, lambda, ws, &self.opts, rest.first)
+                } else {
+                    let h = rest
+                        .homotopy
+                        .get_or_insert_with(|| solver::KHomotopy::new(&self.model, lambda, ws));
+                    match h.step(&self.model, ws, &self.opts) {
+                        None => return Err(Box::new(f.then(Attempt::ColdRest(rest)))),
+                        Some(Some(o)) if o.converged() => o,
+                        Some(_) => rest.first,
+                    }
+                };
+                if let Some(cws) = rest.cws {
+                    self.adopt(cws);
+                }
+                Ok(out)
             }
         }
     }

@@ -114,9 +114,10 @@ pub struct Workspace {
     pub evaluations: u64,
     /// Solver runs made with this workspace: Newton runs
     /// (`solver::newton`) and arclength corrector runs
-    /// (`continuation::step::corrector`); helper workspaces' runs are not
-    /// added (`solver::charge` adds their work only). The unit of a
-    /// tracer's poll.
+    /// (`continuation::step::corrector`), with those of the K homotopy's
+    /// helper workspace (`solver::KHomotopy` charges each step); other
+    /// helper workspaces' runs are not added (`solver::charge` adds their
+    /// work only). The unit of a tracer's poll.
     pub solves: u64,
     /// Node solves of the pressure march (every span march of every
     /// evaluation), with those of helper workspaces charged to it
