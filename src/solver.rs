@@ -347,73 +347,132 @@ pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
     ])
 }
 
-/// A cold solve: Newton from [`initial_guess`] ([`cold_first`]); if that
-/// fails, the fall-backs of [`cold_fallbacks`].
+/// A cold solve, run to its end (see [`ColdSolve`]).
 pub fn solve_cold(
     model: &Model,
     lambda: f64,
     ws: &mut Workspace,
     opts: &SolveOptions,
 ) -> NewtonOutcome {
-    let first = cold_first(model, lambda, ws, opts);
-    if cold_needs_fallbacks(model, &first) {
-        cold_fallbacks(model, lambda, ws, opts, first)
-    } else {
-        first
-    }
-}
-
-/// A cold solve's first run: Newton from [`initial_guess`].
-pub fn cold_first(
-    model: &Model,
-    lambda: f64,
-    ws: &mut Workspace,
-    opts: &SolveOptions,
-) -> NewtonOutcome {
-    newton(model, initial_guess(model, lambda), lambda, ws, opts)
-}
-
-/// Whether a cold solve goes on past its first run: the first run gave
-/// no plausible point and a fall-back applies (the paper closure, or K > 1).
-pub fn cold_needs_fallbacks(model: &Model, first: &NewtonOutcome) -> bool {
-    let done = first.converged() && plausible(model, &first.u);
-    let op = &model.params.operation;
-    !done && (op.closure == Closure::Paper || op.steering_ratio > 1.0)
-}
-
-/// A cold solve's fall-backs after a `first` run that failed or is not
-/// plausible: for the paper closure (6a, ill-conditioned, MODEL.md §8),
-/// Newton from the full-closure solution of the same point; otherwise a
-/// homotopy in the steering ratio from straight running (K = 1, MODEL.md
-/// §9, which converges from the static guess) up to the requested K, each
-/// step warm started from the last with a secant predictor. The helper
-/// models work on workspaces of their own ([`sub_workspace`], charged to
-/// `ws`), so this makes one Newton run on `ws` itself.
-pub fn cold_fallbacks(
-    model: &Model,
-    lambda: f64,
-    ws: &mut Workspace,
-    opts: &SolveOptions,
-    first: NewtonOutcome,
-) -> NewtonOutcome {
-    if model.params.operation.closure == Closure::Paper {
-        let mut p = model.params.clone();
-        p.operation.closure = Closure::Full;
-        let full = Model::new(&p);
-        let mut wf = sub_workspace(&full, ws);
-        let f = solve_cold(&full, lambda, &mut wf, opts);
-        charge(ws, &wf);
-        if f.converged() {
-            let out = newton(model, f.u, lambda, ws, opts);
-            if out.converged() || !first.converged() {
-                return out;
-            }
+    let mut cold = ColdSolve::new(lambda);
+    loop {
+        if let Some(out) = cold.step(model, ws, opts) {
+            return out;
         }
-        return first;
     }
-    match k_homotopy(model, lambda, ws, opts) {
-        Some(h) if h.converged() => h,
-        _ => first,
+}
+
+/// A cold solve, one Newton run per [`ColdSolve::step`] (so a caller can
+/// spread it over frames or polls):
+///
+/// 1. Newton from [`initial_guess`]; done if that gives a plausible point,
+///    or for straight running (K = 1, full closure);
+/// 2. Newton from the same guess with the sinkages doubled: the guess
+///    takes the static sinkage and a fraction of the slip sinkage, too
+///    shallow at high slip (issue 8's example, W = 406.36 N, k2 = 10.281,
+///    K = 2.8215, i_o = 0.70977, where the first run stops at the kinematic
+///    limit and this one reaches the physical root, R = 42.59 cm, in 8
+///    evaluations);
+/// 3. for the paper closure (6a, ill-conditioned, MODEL.md §8), Newton from
+///    the full-closure solution of the same point (one step); otherwise the
+///    homotopy in K from straight running ([`KHomotopy`], one Newton run a
+///    step).
+///
+/// If all fail, the result is the first run's outcome (or the second's, if
+/// only that one converged).
+pub struct ColdSolve {
+    lambda: f64,
+    stage: ColdStage,
+    /// The outcome reported if nothing plausible is found.
+    fallback: Option<NewtonOutcome>,
+}
+
+enum ColdStage {
+    First,
+    Deeper,
+    Paper,
+    Homotopy(Box<KHomotopy>),
+}
+
+impl ColdSolve {
+    pub fn new(lambda: f64) -> ColdSolve {
+        ColdSolve {
+            lambda,
+            stage: ColdStage::First,
+            fallback: None,
+        }
+    }
+
+    /// The cold solve's fall-backs (steps 2 and 3) after a first run made
+    /// elsewhere (a Newton run from the static guess).
+    pub fn after(lambda: f64, first: NewtonOutcome) -> ColdSolve {
+        ColdSolve {
+            lambda,
+            stage: ColdStage::Deeper,
+            fallback: Some(first),
+        }
+    }
+
+    /// One Newton run; `Some` with the outcome when the cold solve is done.
+    pub fn step(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        opts: &SolveOptions,
+    ) -> Option<NewtonOutcome> {
+        let lambda = self.lambda;
+        let sane = |o: &NewtonOutcome| o.converged() && plausible(model, &o.u);
+        match &mut self.stage {
+            ColdStage::First => {
+                let first = newton(model, initial_guess(model, lambda), lambda, ws, opts);
+                let op = &model.params.operation;
+                let more = op.closure == Closure::Paper || op.steering_ratio > 1.0;
+                if sane(&first) || !more {
+                    return Some(first);
+                }
+                self.fallback = Some(first);
+                self.stage = ColdStage::Deeper;
+                None
+            }
+            ColdStage::Deeper => {
+                let mut guess = initial_guess(model, lambda);
+                guess[0] *= 2.0;
+                guess[1] *= 2.0;
+                let out = newton(model, guess, lambda, ws, opts);
+                if sane(&out) {
+                    return Some(out);
+                }
+                if out.converged() && !self.fallback.as_ref().is_some_and(|f| f.converged()) {
+                    self.fallback = Some(out);
+                }
+                self.stage = if model.params.operation.closure == Closure::Paper {
+                    ColdStage::Paper
+                } else {
+                    ColdStage::Homotopy(Box::new(KHomotopy::new(model, lambda, ws)))
+                };
+                None
+            }
+            ColdStage::Paper => {
+                let first = self.fallback.take().expect("a first run");
+                let mut p = model.params.clone();
+                p.operation.closure = Closure::Full;
+                let full = Model::new(&p);
+                let mut wf = sub_workspace(&full, ws);
+                let f = solve_cold(&full, lambda, &mut wf, opts);
+                charge(ws, &wf);
+                if f.converged() {
+                    let out = newton(model, f.u, lambda, ws, opts);
+                    if out.converged() || !first.converged() {
+                        return Some(out);
+                    }
+                }
+                Some(first)
+            }
+            ColdStage::Homotopy(h) => match h.step(model, ws, opts)? {
+                Some(o) if o.converged() => Some(o),
+                _ => Some(self.fallback.take().expect("a first run")),
+            },
+        }
     }
 }
 
@@ -434,22 +493,6 @@ pub fn plausible(model: &Model, u: &Vector) -> bool {
         && u[2].abs() <= ROLL_LIMIT_DEG.to_radians()
         && ((u[1] - u[0]) / d).atan().abs() <= PITCH_LIMIT_DEG.to_radians()
         && [u[0], u[1], u[0] + so, u[1] + so].iter().all(|s| *s >= 0.0)
-}
-
-/// Homotopy in K from straight running to the model's K (see [`solve_cold`]),
-/// run to its end.
-fn k_homotopy(
-    model: &Model,
-    lambda: f64,
-    ws: &mut Workspace,
-    opts: &SolveOptions,
-) -> Option<NewtonOutcome> {
-    let mut h = KHomotopy::new(model, lambda, ws);
-    loop {
-        if let Some(done) = h.step(model, ws, opts) {
-            return done;
-        }
-    }
 }
 
 /// The homotopy in K of a cold solve (MODEL.md §9: straight running, K = 1,

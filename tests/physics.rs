@@ -685,3 +685,27 @@ fn no_left_turn_is_reported_as_such() {
     assert_eq!(s.report.termination.code(), "outside_domain", "{why}");
     assert!(why.contains("straight-running limit"), "{why}");
 }
+
+#[test]
+fn a_cold_solve_finds_the_physical_root_not_the_rolled_over_one() {
+    // Issue 8's example: the bulldozer with W = 406.36 N, k2 = 10.281 at
+    // K = 2.8215, i_o = 0.70977 "converged" to a root with pitch 47.8° and
+    // the front of both tracks above the soil; an independent solver finds
+    // the physical root, R ≈ 42.6 cm. Newton from the static guess stops at
+    // the kinematic limit there; from the guess with doubled sinkages it
+    // reaches the physical root (solver::ColdSolve, step 2).
+    let mut p = load_builtin("model_bulldozer").unwrap().params;
+    p.vehicle.weight_n = 406.36;
+    p.soil.k2 = 10.281;
+    p.operation.steering_ratio = 2.8215;
+    p.operation.mode = Mode::OuterSlip(0.70977);
+    let s = trackturn::solve(&p);
+    let pt = s.point.expect("converges");
+    assert!(pt.warnings.is_empty(), "{:?}", pt.warnings);
+    assert!(
+        (pt.turning_radius_cm - 42.6).abs() < 0.1,
+        "R = {}",
+        pt.turning_radius_cm
+    );
+    assert!(pt.pitch_rad.to_degrees().abs() < 10.0);
+}

@@ -48,7 +48,10 @@ pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Sol
             let guess = crate::solver::unknowns_from(&model, prev);
             crate::solver::newton(&model, guess, lambda, &mut ws, &FAST)
         }
-        None => crate::solver::cold_first(&model, lambda, &mut ws, &FAST),
+        None => {
+            let guess = crate::solver::initial_guess(&model, lambda);
+            crate::solver::newton(&model, guess, lambda, &mut ws, &FAST)
+        }
     };
     crate::solver::finish(&model, lambda, out, &mut ws, &FAST)
 }
@@ -69,8 +72,8 @@ pub fn solve_slow(params: &Params, abandon: &dyn Fn() -> bool) -> Option<Option<
 }
 
 /// The operating point's slow path, one solver run per step: the whole
-/// cold solve (Newton from the static guess, then the K homotopy one
-/// Newton run at a time, [`crate::solver::KHomotopy`]) and, if that gives
+/// cold solve ([`crate::solver::ColdSolve`]: the static guess, doubled
+/// sinkages, the K homotopy one Newton run at a time) and, if that gives
 /// no sane point, the continuation search of the core's [`Fallback`] (the
 /// same search, with the same rules, as the blocking [`crate::driver`]),
 /// then a warm re-solve at the point found for the profiles of the views.
@@ -81,12 +84,11 @@ pub struct Rescue {
 }
 
 enum Stage {
-    /// The cold solve: its model, workspace, first run and homotopy.
+    /// The cold solve: its model, workspace and progress.
     Cold {
         model: Box<crate::model::Model>,
         ws: Box<crate::model::Workspace>,
-        first: Option<Box<crate::solver::NewtonOutcome>>,
-        homotopy: Option<Box<crate::solver::KHomotopy>>,
+        cold: Box<crate::solver::ColdSolve>,
     },
     /// The continuation search, with the cold solve's converged but
     /// flagged result (shown if the search finds no sane point).
@@ -98,6 +100,7 @@ enum Stage {
 
 impl Rescue {
     pub fn new(params: &Params) -> Rescue {
+        let (_, lambda) = crate::model::Given::of(params.operation.mode);
         let model = crate::model::Model::new(params);
         let mut ws = model.workspace();
         ws.budget = model.solve_budget();
@@ -106,8 +109,7 @@ impl Rescue {
             stage: Stage::Cold {
                 model: Box::new(model),
                 ws: Box::new(ws),
-                first: None,
-                homotopy: None,
+                cold: Box::new(crate::solver::ColdSolve::new(lambda)),
             },
         }
     }
@@ -136,38 +138,8 @@ impl Rescue {
         use crate::solver;
         let (_, lambda) = crate::model::Given::of(self.params.operation.mode);
         match &mut self.stage {
-            Stage::Cold {
-                model,
-                ws,
-                first,
-                homotopy,
-            } => {
-                let out = match first.take() {
-                    None => {
-                        let f = solver::cold_first(model, lambda, ws, &FAST);
-                        if !solver::cold_needs_fallbacks(model, &f) {
-                            f
-                        } else if model.params.operation.closure == crate::Closure::Paper {
-                            solver::cold_fallbacks(model, lambda, ws, &FAST, f)
-                        } else {
-                            *first = Some(Box::new(f));
-                            return None;
-                        }
-                    }
-                    Some(f) => {
-                        let h = homotopy.get_or_insert_with(|| {
-                            Box::new(solver::KHomotopy::new(model, lambda, ws))
-                        });
-                        match h.step(model, ws, &FAST) {
-                            None => {
-                                *first = Some(f);
-                                return None;
-                            }
-                            Some(Some(o)) if o.converged() => o,
-                            Some(_) => *f,
-                        }
-                    }
-                };
+            Stage::Cold { model, ws, cold } => {
+                let out = cold.step(model, ws, &FAST)?;
                 let cold = solver::finish(model, lambda, out, ws, &FAST);
                 if is_sane(&cold) {
                     return Some(Some(cold));

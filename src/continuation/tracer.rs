@@ -23,7 +23,7 @@
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
 use super::{SweepPoint, SweepVariable};
 use crate::model::{LAMBDA, Model, Workspace};
-use crate::params::{Closure, Mode, Params};
+use crate::params::{Mode, Params};
 use crate::solution::Termination;
 use crate::solver::{self, NewtonOutcome, SolveOptions, Vector};
 use std::collections::VecDeque;
@@ -159,21 +159,28 @@ enum Attempt {
     FromNeighbour(Vector),
     /// Newton from the static guess (restart options).
     Static,
-    /// A cold solve's first Newton run (from the static guess).
-    ColdFirst,
-    /// A cold solve's fall-backs (K homotopy, full-closure start), after
-    /// the first run's outcome; with the cold solve's own workspace when it
-    /// has one.
-    ColdRest(Box<ColdRest>),
+    /// A cold solve ([`solver::ColdSolve`]), one Newton run per poll.
+    Cold(Box<ColdRun>),
 }
 
-/// A cold solve's fall-backs in progress: the first run's outcome (the
-/// result if they fail), the cold solve's own workspace if it has one, and
-/// the K homotopy, one Newton run per poll.
-struct ColdRest {
-    first: NewtonOutcome,
+/// A cold solve in progress, with its own workspace if it has one (its
+/// work charged to the curve's after every run).
+struct ColdRun {
+    cold: solver::ColdSolve,
     cws: Option<Workspace>,
-    homotopy: Option<solver::KHomotopy>,
+    /// Work of `cws` already charged (evaluations, node solves, runs).
+    charged: (u64, u64, u64),
+}
+
+impl ColdRun {
+    /// A cold solve on a workspace of its own.
+    fn fresh(lambda: f64, curve: &Workspace, model: &Model) -> ColdRun {
+        ColdRun {
+            cold: solver::ColdSolve::new(lambda),
+            cws: Some(solver::sub_workspace(model, curve)),
+            charged: (0, 0, 0),
+        }
+    }
 }
 
 /// One continuation step from a frontier, in progress: the natural step
@@ -451,70 +458,50 @@ impl Tracer {
                 let guess = solver::initial_guess(&self.model, lambda);
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
                 let sane = out.converged() && solver::plausible(&self.model, &out.u);
-                if !sane && f.edge && solver::cold_needs_fallbacks(&self.model, &out) {
+                if !sane && f.edge {
                     f.edge = false;
-                    return Err(Box::new(f.then(Attempt::ColdRest(Box::new(ColdRest {
-                        first: out,
+                    return Err(Box::new(f.then(Attempt::Cold(Box::new(ColdRun {
+                        cold: solver::ColdSolve::after(lambda, out),
                         cws: None,
-                        homotopy: None,
+                        charged: (0, 0, 0),
                     })))));
                 }
                 Ok(out)
             }
-            Attempt::ColdFirst => {
-                // A cold solve on a workspace of its own, as `trackturn
-                // solve` makes it: what earlier trials left in the curve's
-                // first guesses must not steer it (issue 8: a start search
-                // that found only the rolled-over branch where a cold solve
-                // finds the physical one).
-                let mut cws = solver::sub_workspace(&self.model, &self.ws);
-                let first = solver::cold_first(&self.model, lambda, &mut cws, &self.opts);
-                if solver::cold_needs_fallbacks(&self.model, &first) {
-                    Err(Box::new(f.then(Attempt::ColdRest(Box::new(ColdRest {
-                        first,
-                        cws: Some(cws),
-                        homotopy: None,
-                    })))))
-                } else {
-                    self.adopt(cws);
-                    Ok(first)
-                }
-            }
-            Attempt::ColdRest(mut rest) => {
-                if let Some(c) = rest.cws.as_mut() {
-                    c.budget = self.ws.remaining();
-                }
-                let ws = rest.cws.as_mut().unwrap_or(&mut self.ws);
-                let out = if self.model.params.operation.closure == Closure::Paper {
-                    // The paper closure's fall-back (a full-closure solve
-                    // first) is one poll.
-                    solver::cold_fallbacks(&self.model, lambda, ws, &self.opts, rest.first)
-                } else {
-                    let h = rest
-                        .homotopy
-                        .get_or_insert_with(|| solver::KHomotopy::new(&self.model, lambda, ws));
-                    match h.step(&self.model, ws, &self.opts) {
-                        None => return Err(Box::new(f.then(Attempt::ColdRest(rest)))),
-                        Some(Some(o)) if o.converged() => o,
-                        Some(_) => rest.first,
+            Attempt::Cold(mut run) => {
+                // A cold solve of the start search or a restart runs on a
+                // workspace of its own, as `trackturn solve` makes it: what
+                // earlier trials left in the curve's first guesses must not
+                // steer it (issue 8: a start search that found only the
+                // rolled-over branch where a cold solve finds the physical
+                // one).
+                let done = match run.cws.as_mut() {
+                    Some(cws) => {
+                        cws.budget = self.ws.remaining() + cws.work_nodes;
+                        let done = run.cold.step(&self.model, cws, &self.opts);
+                        let (e, n, r) = run.charged;
+                        self.ws.evaluations += cws.evaluations - e;
+                        self.ws.work_nodes += cws.work_nodes - n;
+                        self.ws.solves += cws.solves - r;
+                        run.charged = (cws.evaluations, cws.work_nodes, cws.solves);
+                        done
                     }
+                    None => run.cold.step(&self.model, &mut self.ws, &self.opts),
                 };
-                if let Some(cws) = rest.cws {
-                    self.adopt(cws);
+                match done {
+                    None => Err(Box::new(f.then(Attempt::Cold(run)))),
+                    Some(out) => {
+                        if let Some(cws) = run.cws {
+                            // Its first guesses are those of the point the
+                            // curve may go on from.
+                            self.ws.guesses_outer = cws.guesses_outer;
+                            self.ws.guesses_inner = cws.guesses_inner;
+                        }
+                        Ok(out)
+                    }
                 }
-                Ok(out)
             }
         }
-    }
-
-    /// Take over a cold solve's workspace: its work is charged to the
-    /// curve's, and its first guesses are the curve's from now on (they are
-    /// those of the point the curve may go on from).
-    fn adopt(&mut self, cws: Workspace) {
-        solver::charge(&mut self.ws, &cws);
-        self.ws.solves += cws.solves;
-        self.ws.guesses_outer = cws.guesses_outer;
-        self.ws.guesses_inner = cws.guesses_inner;
     }
 
     /// Newton from a converged neighbour's unknowns on a workspace of its
@@ -589,7 +576,13 @@ impl Tracer {
                 let idx = s.order[s.next];
                 s.next += 1;
                 let lambda = self.frame.grid[idx];
-                Some((idx, Fresh::new(lambda, Attempt::ColdFirst)))
+                Some((
+                    idx,
+                    Fresh::new(
+                        lambda,
+                        Attempt::Cold(Box::new(ColdRun::fresh(lambda, &self.ws, &self.model))),
+                    ),
+                ))
             }
             None => None,
         };
@@ -875,7 +868,11 @@ impl Tracer {
                         lambda,
                         match &self.frontier {
                             Some((pt, _)) => Attempt::FromLast(pt.u),
-                            None => Attempt::ColdFirst,
+                            None => Attempt::Cold(Box::new(ColdRun::fresh(
+                                lambda,
+                                &self.ws,
+                                &self.model,
+                            ))),
                         },
                     )
                 }
