@@ -1,5 +1,5 @@
 //! [`Tracer`]: follows one curve (one K) over a grid of λ as a phase
-//! machine ([`Phase`]) that does at most one solver run per [`Tracer::poll`]
+//! machine (`Phase`) that does at most one solver run per [`Tracer::poll`]
 //! — one Newton run (a natural step, a value crossed by an arclength step,
 //! a restart, a start trial) or one arclength corrector run — so a GUI can
 //! spread a curve over frames, and [`Tracer::next_point`] (the blocking
@@ -63,7 +63,7 @@ enum Phase {
     /// Solving grid value `idx` afresh (after a gap, past a fold, or when
     /// no start was found), then tracing on from it. `held`: the failed
     /// point of the value before, emitted once this one is settled (and
-    /// tried again from it first, if it converges: [`Phase::Mend`]).
+    /// tried again from it first, if it converges: `Phase::Mend`).
     Restart {
         idx: usize,
         attempt: Option<Fresh>,
