@@ -701,16 +701,14 @@ fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     }
     params.operation = validate_operation(&params, &base)?;
     // The tracer of the base K starts next to the base operating value
-    // (`Tracer::new`'s anchor): the preset's own, if it is of the swept
-    // kind, else none (the middle of the range). Not the first swept value,
-    // which was validated above: the low end of a range is where curves
-    // are hardest to start (a start search there settled on a rolled-over
-    // branch where a solve in mid-range finds the physical one).
-    params.operation.mode = match (variable, preset.params.operation.mode) {
-        (SweepVariable::OuterSlip, m @ Mode::OuterSlip(_))
-        | (SweepVariable::DrawbarPull, m @ Mode::DrawbarPull(_)) => m,
-        _ => mode(values[values.len() / 2]),
-    };
+    // (`Tracer::new`'s anchor). A sweep has none of its own: the middle of
+    // the swept values, as for the other curves. Not the first swept value
+    // (validated above): the low end of a range is where curves are hardest
+    // to start (a start search there settled on a rolled-over branch where
+    // a solve in mid-range finds the physical one); nor the preset's own
+    // value, which may lie in a gap of the curve (the bulldozer's K = 3.2 at
+    // i_o = 0.2: eight cold solves in the gap spent the curve's work).
+    params.operation.mode = mode(values[values.len() / 2]);
 
     let spec = SweepSpec {
         variable,

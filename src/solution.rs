@@ -30,6 +30,12 @@ pub enum Termination {
     /// same on every machine) before reaching a point; `evaluations` is the
     /// number of residual evaluations it made.
     WorkBudget { evaluations: u64 },
+    /// A sweep value no traced branch reached and that no fresh start
+    /// solved either (`starts` Newton runs: from the neighbouring points of
+    /// the curve, from the static guess, at a grid end the K homotopy);
+    /// `last` is how the last one ended. Where a curve has a gap (no
+    /// physical solution over a range of values) its values say this.
+    NotReached { starts: u32, last: Box<Termination> },
 }
 
 impl Termination {
@@ -43,6 +49,7 @@ impl Termination {
             Termination::OutsideDomain(_) => "outside_domain",
             Termination::NonFinite => "non_finite",
             Termination::WorkBudget { .. } => "work_budget",
+            Termination::NotReached { .. } => "not_reached",
         }
     }
 }
@@ -59,6 +66,12 @@ impl std::fmt::Display for Termination {
             Termination::WorkBudget { evaluations } => write!(
                 f,
                 "gave up after {evaluations} residual evaluations (the work limit of one solve)"
+            ),
+            Termination::NotReached { starts, last } => write!(
+                f,
+                "no solution found here: the curve does not reach this value and Newton from \
+                 {starts} fresh starts (the curve's neighbouring points, the static guess) did \
+                 not converge (the last: {last})"
             ),
         }
     }

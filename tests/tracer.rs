@@ -143,3 +143,27 @@ fn the_fallback_polls_one_run_at_a_time_and_finds_the_driver_point() {
         b.turning_radius_cm
     );
 }
+
+/// Issue 8, item 2: where the curve truly has no physical solution (the
+/// bulldozer at K = 3.2 below its fold), the values are reported failed
+/// with a reason that says so, not with the last Newton run's symptom.
+#[test]
+fn a_gap_says_that_no_solution_was_found() {
+    let p = load_builtin("model_bulldozer").unwrap().params;
+    let mut t = Tracer::new(&p, 3.2, SweepVariable::OuterSlip, &slip_grid());
+    let mut gap = vec![];
+    while let Some(pt) = t.next_point() {
+        if (0.1..=0.3).contains(&pt.given) {
+            gap.push(pt);
+        }
+    }
+    assert!(gap.len() >= 10);
+    for pt in &gap {
+        let why = &pt.solution.report.termination;
+        assert_eq!(why.code(), "not_reached", "i_o {}: {why}", pt.given);
+        assert!(
+            why.to_string().starts_with("no solution found here"),
+            "{why}"
+        );
+    }
+}

@@ -133,6 +133,8 @@ struct Fresh {
     /// neighbour, it cost the figure set 40 % more work and reached no more
     /// values: inside the range the neighbours reach what it reaches.)
     edge: bool,
+    /// The curve's solver runs when the first stage began.
+    runs_before: Option<u64>,
 }
 
 impl Fresh {
@@ -142,6 +144,7 @@ impl Fresh {
             stage,
             neighbour: None,
             edge: false,
+            runs_before: None,
         }
     }
 
@@ -203,6 +206,8 @@ struct Crossing {
     /// The last value failed from the chord: the converged neighbours'
     /// unknowns still to try it from, one per poll.
     retry: Vec<Vector>,
+    /// Runs made at the last value (the chord's and the retries).
+    runs: u32,
 }
 
 /// What one run of a step gave.
@@ -241,6 +246,8 @@ pub struct Tracer {
     hint: Option<Vector>,
     /// The last sane point emitted: its value and unknowns.
     last_sane: Option<(f64, Vector)>,
+    /// Solver runs of the last value solved afresh ([`Tracer::fresh_step`]).
+    fresh_runs: u32,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -291,6 +298,7 @@ impl Tracer {
             path: 0,
             hint: None,
             last_sane: None,
+            fresh_runs: 0,
             phase: Phase::Begin,
             reported: (0, 0),
         }
@@ -432,6 +440,34 @@ impl Tracer {
     /// cold start, with the K homotopy, is kept for the first point of a
     /// curve: restarts past a gap are many).
     fn fresh_step(&mut self, mut f: Fresh) -> Result<NewtonOutcome, Box<Fresh>> {
+        let runs_before = *f.runs_before.get_or_insert(self.ws.solves);
+        let r = self.fresh_stage(f);
+        if r.is_ok() {
+            self.fresh_runs = u32::try_from(self.ws.solves - runs_before).unwrap_or(u32::MAX);
+        }
+        r
+    }
+
+    /// Say why a value solved afresh (or retried) failed: no branch reached
+    /// it and `runs` fresh starts did not converge. A failure that already
+    /// says why (outside the model's domain, out of work) is kept as it is.
+    fn mark_not_reached(&self, p: &mut SweepPoint, runs: u32) {
+        let t = &mut p.solution.report.termination;
+        if matches!(
+            t,
+            Termination::IterationLimit
+                | Termination::StepTooSmall
+                | Termination::SingularJacobian
+                | Termination::NonFinite
+        ) {
+            *t = Termination::NotReached {
+                starts: runs,
+                last: Box::new(t.clone()),
+            };
+        }
+    }
+
+    fn fresh_stage(&mut self, mut f: Fresh) -> Result<NewtonOutcome, Box<Fresh>> {
         let lambda = f.lambda;
         let stage = std::mem::replace(&mut f.stage, Attempt::Static);
         match stage {
@@ -739,7 +775,8 @@ impl Tracer {
                 if converged {
                     below.guess = u;
                 }
-                let p = self.solution_at(lambda, out);
+                let mut p = self.solution_at(lambda, out);
+                self.mark_not_reached(&mut p, self.fresh_runs);
                 let sane = super::is_sane(&p.solution);
                 d.points.push(p);
                 if converged && sane {
@@ -890,7 +927,8 @@ impl Tracer {
             }
         };
         let on = OnCurve::of(&out, lambda);
-        let point = self.solution_at(lambda, out);
+        let mut point = self.solution_at(lambda, out);
+        self.mark_not_reached(&mut point, self.fresh_runs);
         let next = on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t)));
         match (next, held) {
             (Some(next), Some(h)) if super::is_sane(&point.solution) => Phase::Mend {
@@ -1026,6 +1064,7 @@ impl Tracer {
             values,
             points: vec![],
             retry: vec![],
+            runs: 0,
         });
         StepPoll::Pending(Box::new(s))
     }
@@ -1034,7 +1073,14 @@ impl Tracer {
     /// chord between the step's ends.
     fn crossing_run(&mut self, s: Stepper, mut c: Crossing) -> StepPoll {
         if let Some(guess) = c.retry.pop() {
+            c.runs += 1;
             self.retry_crossed(&mut c, guess);
+            if c.retry.is_empty()
+                && let Some(last) = c.points.last_mut()
+                && !last.solution.converged()
+            {
+                self.mark_not_reached(last, c.runs);
+            }
             return self.crossing_next(s, c);
         }
         let Some(g) = c.values.pop_front() else {
@@ -1064,6 +1110,11 @@ impl Tracer {
                 tries.push(u);
             }
             c.retry = tries;
+        }
+        c.runs = 1;
+        let mut point = point;
+        if c.retry.is_empty() {
+            self.mark_not_reached(&mut point, 1);
         }
         c.points.push(point);
         self.crossing_next(s, c)
