@@ -24,6 +24,14 @@ const FAST: SolveOptions = SolveOptions {
     continuation: false,
 };
 
+/// The frame's one Newton run: a slider step converges in 3–5 iterations
+/// from the previous point; a run that needs more is left to the slow path
+/// (a failing 60-iteration run cost a frame 100 ms, K = 3.4 in the gap).
+const IN_FRAME: SolveOptions = SolveOptions {
+    max_iterations: 15,
+    ..FAST
+};
+
 /// The fast solve of the operating point, in the frame an input changed:
 /// Newton warm from `previous` when there is one, else the cold path
 /// (static guess, then the K homotopy), no continuation.
@@ -34,7 +42,8 @@ pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solutio
     }
 }
 
-/// The operating point in one Newton run, for a frame that must not wait:
+/// The operating point in one Newton run (at most 15 iterations), for a
+/// frame that must not wait:
 /// from `previous` (a slider step) when there is one, else from the static
 /// guess. What it cannot solve sanely goes to [`solve_slow`] (natively, on
 /// the [`super::worker::SolveWorker`]).
@@ -46,11 +55,11 @@ pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Sol
     let out = match previous {
         Some(prev) => {
             let guess = crate::solver::unknowns_from(&model, prev);
-            crate::solver::newton(&model, guess, lambda, &mut ws, &FAST)
+            crate::solver::newton(&model, guess, lambda, &mut ws, &IN_FRAME)
         }
         None => {
             let guess = crate::solver::initial_guess(&model, lambda);
-            crate::solver::newton(&model, guess, lambda, &mut ws, &FAST)
+            crate::solver::newton(&model, guess, lambda, &mut ws, &IN_FRAME)
         }
     };
     crate::solver::finish(&model, lambda, out, &mut ws, &FAST)
