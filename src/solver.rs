@@ -285,6 +285,17 @@ pub fn sub_workspace(model: &Model, parent: &Workspace) -> Workspace {
     ws
 }
 
+/// Count what a [`sub_workspace`] did since `charged` (its evaluations,
+/// node solves and solver runs when last charged) against its parent, and
+/// update `charged`: for a helper that runs step by step.
+pub fn charge_since(parent: &mut Workspace, sub: &Workspace, charged: &mut (u64, u64, u64)) {
+    let (e, n, r) = *charged;
+    parent.evaluations += sub.evaluations - e;
+    parent.work_nodes += sub.work_nodes - n;
+    parent.solves += sub.solves - r;
+    *charged = (sub.evaluations, sub.work_nodes, sub.solves);
+}
+
 /// Count the work of a [`sub_workspace`] against its parent.
 pub fn charge(parent: &mut Workspace, sub: &Workspace) {
     parent.evaluations += sub.evaluations;
@@ -552,15 +563,7 @@ impl KHomotopy {
 
     /// Charge the helper workspace's new work, and its runs, to `ws`.
     fn settle(&mut self, ws: &mut Workspace) {
-        let (e, n, r) = self.charged;
-        ws.evaluations += self.ws_h.evaluations - e;
-        ws.work_nodes += self.ws_h.work_nodes - n;
-        ws.solves += self.ws_h.solves - r;
-        self.charged = (
-            self.ws_h.evaluations,
-            self.ws_h.work_nodes,
-            self.ws_h.solves,
-        );
+        charge_since(ws, &self.ws_h, &mut self.charged);
     }
 
     fn run(

@@ -32,16 +32,6 @@ const IN_FRAME: SolveOptions = SolveOptions {
     ..FAST
 };
 
-/// The fast solve of the operating point, in the frame an input changed:
-/// Newton warm from `previous` when there is one, else the cold path
-/// (static guess, then the K homotopy), no continuation.
-pub fn solve_fast(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
-    match previous {
-        Some(prev) => crate::solve_warm(params, prev, &FAST),
-        None => crate::solve_with(params, &FAST),
-    }
-}
-
 /// The operating point in one Newton run (at most 15 iterations), for a
 /// frame that must not wait:
 /// from `previous` (a slider step) when there is one, else from the static
@@ -174,17 +164,21 @@ impl Rescue {
     }
 }
 
-/// Solve the operating point to the end: the fast solve and, if it gives
-/// no sane point, the continuation search (blocking; tests and tools).
+/// Solve the operating point to the end, as the app does over frames: the
+/// frame's Newton run and, if it gives no sane point, the [`Rescue`]
+/// (blocking; tests and tools).
 pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
-    let first = solve_fast(params, previous);
+    let first = solve_in_frame(params, previous);
     if is_sane(&first) {
         return first;
     }
     let mut rescue = Rescue::new(params);
     loop {
         if let Some(found) = rescue.work(&mut || false) {
-            return found.filter(is_sane).unwrap_or(first);
+            return match found {
+                Some(s) if is_sane(&s) || !first.converged() => s,
+                _ => first,
+            };
         }
     }
 }

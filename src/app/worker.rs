@@ -58,10 +58,15 @@ struct Shared {
 
 impl Shared {
     fn lock(&self) -> MutexGuard<'_, Queue> {
-        // A worker that panicked mid-poll leaves a consistent queue (it
-        // held no lock while polling): go on with it.
-        self.queue.lock().unwrap_or_else(|e| e.into_inner())
+        lock(&self.queue)
     }
+}
+
+/// Lock `m`, going on after a panic elsewhere: no thread here panics while
+/// holding a lock with its data half-changed (polls and solves run
+/// unlocked), so the data is consistent.
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// Worker threads tracing curves.
@@ -196,7 +201,7 @@ struct SolveShared {
 
 impl SolveShared {
     fn lock(&self) -> MutexGuard<'_, SolveSlot> {
-        self.slot.lock().unwrap_or_else(|e| e.into_inner())
+        lock(&self.slot)
     }
 }
 

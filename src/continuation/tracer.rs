@@ -515,11 +515,7 @@ impl Tracer {
                     Some(cws) => {
                         cws.budget = self.ws.remaining() + cws.work_nodes;
                         let done = run.cold.step(&self.model, cws, &self.opts);
-                        let (e, n, r) = run.charged;
-                        self.ws.evaluations += cws.evaluations - e;
-                        self.ws.work_nodes += cws.work_nodes - n;
-                        self.ws.solves += cws.solves - r;
-                        run.charged = (cws.evaluations, cws.work_nodes, cws.solves);
+                        solver::charge_since(&mut self.ws, cws, &mut run.charged);
                         done
                     }
                     None => run.cold.step(&self.model, &mut self.ws, &self.opts),
@@ -546,8 +542,7 @@ impl Tracer {
     fn neighbour_newton(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
         let mut ws = solver::sub_workspace(&self.model, &self.ws);
         let out = solver::newton(&self.model, guess, lambda, &mut ws, &RESTART);
-        solver::charge(&mut self.ws, &ws);
-        self.ws.solves += ws.solves;
+        solver::charge_since(&mut self.ws, &ws, &mut (0, 0, 0));
         out
     }
 
@@ -717,24 +712,8 @@ impl Tracer {
             // A value that failed from the guess above it, tried again from
             // the converged value below it (issue 8: a warm solve from a
             // converged neighbour must not be reachable where a sweep fails).
-            let lambda = d.points[i].given;
-            let out = self.neighbour_newton(guess, lambda);
-            let u = out.u;
-            let mended = out
-                .converged()
-                .then(|| self.aside(|t| t.solution_at(lambda, out)));
-            if let Some(mended) = mended {
-                if super::is_sane(&mended.solution) {
-                    let old = std::mem::replace(&mut d.points[i], mended);
-                    let report = &mut d.points[i].solution.report;
-                    report.evaluations += old.solution.report.evaluations;
-                    report.work_nodes += old.solution.report.work_nodes;
-                    below.mend = self.failed_above(&d, i).map(|j| (j, u));
-                } else {
-                    // Not kept: its work goes to the next point made.
-                    self.reported.0 -= mended.solution.report.evaluations;
-                    self.reported.1 -= mended.solution.report.work_nodes;
-                }
+            if let Some(u) = self.retry_failed(&mut d.points[i], guess) {
+                below.mend = self.failed_above(&d, i).map(|j| (j, u));
             }
             d.below = Some(below);
             return Phase::Down(d);
@@ -966,23 +945,8 @@ impl Tracer {
     /// emitted in grid order and tracing goes on from the latter.
     fn mend_step(&mut self, held: SweepPoint, next: (SweepPoint, Frontier)) -> Phase {
         let (point, frontier) = next;
-        let lambda = held.given;
-        let guess = frontier.0.u;
-        let out = self.neighbour_newton(guess, lambda);
-        let mended = out
-            .converged()
-            .then(|| self.aside(|t| t.solution_at(lambda, out)));
         let mut first = held;
-        if let Some(mended) = mended {
-            if super::is_sane(&mended.solution) {
-                let old = std::mem::replace(&mut first, mended);
-                first.solution.report.evaluations += old.solution.report.evaluations;
-                first.solution.report.work_nodes += old.solution.report.work_nodes;
-            } else {
-                first.solution.report.evaluations += mended.solution.report.evaluations;
-                first.solution.report.work_nodes += mended.solution.report.work_nodes;
-            }
-        }
+        self.retry_failed(&mut first, frontier.0.u);
         first.path = point.path;
         self.emit(first);
         self.emit(point);
@@ -1132,23 +1096,38 @@ impl Tracer {
     /// One run: the failed last crossed value from a neighbour's unknowns;
     /// a sane point found replaces it (and ends the retries).
     fn retry_crossed(&mut self, c: &mut Crossing, guess: Vector) {
-        let Some(last) = c.points.last() else { return };
-        let lambda = last.given;
+        if let Some(last) = c.points.last_mut()
+            && self.retry_failed(last, guess).is_some()
+        {
+            c.retry.clear();
+        }
+    }
+
+    /// One run: the failed point `slot` tried again from a converged
+    /// neighbour's unknowns (on a workspace of its own, the curve's first
+    /// guesses untouched). A sane point found takes its place (its path
+    /// kept); either way the retry's work is added to the slot's, so the
+    /// curve's points still add up to its work. The sane point's unknowns,
+    /// if one was found.
+    fn retry_failed(&mut self, slot: &mut SweepPoint, guess: Vector) -> Option<Vector> {
+        let lambda = slot.given;
         let out = self.neighbour_newton(guess, lambda);
         if !out.converged() {
-            return;
+            return None;
         }
+        let u = out.u;
         let mended = self.aside(|t| t.solution_at(lambda, out));
-        let last = c.points.last_mut().expect("a point");
-        if super::is_sane(&mended.solution) {
-            let old = std::mem::replace(last, mended);
-            last.solution.report.evaluations += old.solution.report.evaluations;
-            last.solution.report.work_nodes += old.solution.report.work_nodes;
-            last.path = old.path;
-            c.retry.clear();
+        let sane = super::is_sane(&mended.solution);
+        let work = |p: &SweepPoint| (p.solution.report.evaluations, p.solution.report.work_nodes);
+        let (e, n) = if sane {
+            let old = std::mem::replace(slot, mended);
+            slot.path = old.path;
+            work(&old)
         } else {
-            last.solution.report.evaluations += mended.solution.report.evaluations;
-            last.solution.report.work_nodes += mended.solution.report.work_nodes;
-        }
+            work(&mended)
+        };
+        slot.solution.report.evaluations += e;
+        slot.solution.report.work_nodes += n;
+        sane.then_some(u)
     }
 }
