@@ -36,6 +36,10 @@ pub enum Termination {
     /// `last` is how the last one ended. Where a curve has a gap (no
     /// physical solution over a range of values) its values say this.
     NotReached { starts: u32, last: Box<Termination> },
+    /// Newton stopped making progress: the residuals did not fall by 1 %
+    /// in `iterations` iterations (a try of a sweep, which then tries
+    /// another start; see `SolveOptions::stall_window`).
+    Stalled { iterations: usize },
 }
 
 impl Termination {
@@ -50,6 +54,7 @@ impl Termination {
             Termination::NonFinite => "non_finite",
             Termination::WorkBudget { .. } => "work_budget",
             Termination::NotReached { .. } => "not_reached",
+            Termination::Stalled { .. } => "stalled",
         }
     }
 }
@@ -66,6 +71,10 @@ impl std::fmt::Display for Termination {
             Termination::WorkBudget { evaluations } => write!(
                 f,
                 "gave up after {evaluations} residual evaluations (the work limit of one solve)"
+            ),
+            Termination::Stalled { iterations } => write!(
+                f,
+                "Newton made no progress (the residuals fell by less than 1 % in {iterations} iterations)"
             ),
             Termination::NotReached { starts, last } => write!(
                 f,

@@ -27,7 +27,40 @@ pub struct SolveOptions {
     /// point (see [`crate::driver`]); this can cost as much as a sweep, so
     /// an interactive caller may turn it off and show the failure instead.
     pub continuation: bool,
+    /// Give up ([`Termination::Stalled`]) when the residuals' 2-norm is
+    /// still above [`STALL_RATIO`] times its value this many iterations
+    /// earlier; 0 never gives up early. For the many tries of a sweep,
+    /// where a failing run is common and another start follows; a single
+    /// solve keeps its full iteration limit.
+    pub stall_window: usize,
+    /// The line search gives up ([`Termination::StepTooSmall`]) below this
+    /// fraction of the Newton step. A sweep's tries use
+    /// [`TRY_MIN_STEP`] for their restarts: converging runs almost never
+    /// accept a step below 1e-3 (33 of 9,036 accepted steps, measured on 60
+    /// curves), failing runs do so in a quarter of their iterations, each
+    /// after several backtracking evaluations. (The curve's natural steps
+    /// keep 1e-6: at a kink of the residual, e.g. K = 1.6, i_o = 0.6, a
+    /// converging run crosses it with a step of 1e-5.)
+    pub min_step: f64,
 }
+
+/// [`SolveOptions::min_step`] of a single solve.
+pub const MIN_STEP: f64 = 1e-6;
+
+/// [`SolveOptions::min_step`] of a sweep's many tries.
+pub const TRY_MIN_STEP: f64 = 1e-3;
+
+/// See [`SolveOptions::stall_window`]: a run whose residual 2-norm has not
+/// fallen by 1 % in that many iterations is taken as lost. The 2-norm,
+/// not the max-norm, because the line search makes ½Σf² fall at every
+/// step while the max-norm may rise for a while in a run that converges
+/// (K = 2.2, i_o = 0.04 went 7.3e-3 → 9.5e-3 → converged). Measured on the
+/// tracer's Newton runs of 80 curves (four presets, K = 1.3…5, four grids)
+/// without this test: 91 % of their Newton work was in runs that failed;
+/// 6 of 4,071 converging runs were this flat over 5 iterations (their
+/// points were reached another way: with the test the 80 curves lose no
+/// point), and the test saves a quarter of the Newton work.
+pub const STALL_RATIO: f64 = 0.99;
 
 impl Default for SolveOptions {
     fn default() -> Self {
@@ -36,6 +69,8 @@ impl Default for SolveOptions {
             tolerance: 1e-10,
             max_iterations: 60,
             continuation: true,
+            stall_window: 0,
+            min_step: MIN_STEP,
         }
     }
 }
@@ -147,6 +182,7 @@ pub fn newton(
             };
         }
     };
+    let mut norms = Vec::with_capacity(opts.max_iterations.min(64) + 1);
     for it in 0..=opts.max_iterations {
         if !lin.f.iter().all(|v| v.is_finite()) {
             return NewtonOutcome {
@@ -164,6 +200,17 @@ pub fn newton(
                 last: Some(lin),
             };
         }
+        let norm = lin.f.norm();
+        let w = opts.stall_window;
+        if w > 0 && it >= w && norm > STALL_RATIO * norms[it - w] {
+            return NewtonOutcome {
+                u,
+                termination: Termination::Stalled { iterations: w },
+                iterations: it,
+                last: Some(lin),
+            };
+        }
+        norms.push(norm);
         if it == opts.max_iterations {
             break;
         }
@@ -217,7 +264,7 @@ pub fn newton(
                 }
                 _ => t *= 0.25,
             }
-            if t < 1e-6 {
+            if t < opts.min_step {
                 break None;
             }
         };

@@ -167,3 +167,55 @@ fn a_gap_says_that_no_solution_was_found() {
         );
     }
 }
+
+/// A sweep's try gives up on a plateau (issue 8: a gap must be cheap to
+/// establish): Newton with `stall_window = w` stops at the first iteration
+/// whose residual 2-norm is above `STALL_RATIO` times its value `w`
+/// iterations before — not earlier, and with less work than the full run.
+#[test]
+fn a_stalled_try_stops_at_the_first_flat_stretch() {
+    use trackturn::model::Model;
+    use trackturn::solver::{self, STALL_RATIO, SolveOptions};
+    let mut p = load_builtin("model_bulldozer").unwrap().params;
+    p.operation.steering_ratio = 3.2;
+    let lambda = 0.12; // in the K = 3.2 gap
+    p.operation.mode = SweepVariable::OuterSlip.mode(lambda);
+    let model = Model::new(&p);
+    let guess = solver::initial_guess(&model, lambda);
+    let run = |opts: &SolveOptions| {
+        let mut ws = model.workspace();
+        let out = solver::newton(&model, guess, lambda, &mut ws, opts);
+        (out, ws.evaluations)
+    };
+    let full = SolveOptions {
+        max_iterations: 20,
+        ..SolveOptions::default()
+    };
+    // The 2-norm after each iteration of the full run (the run is a
+    // function of its start: each prefix is the same run cut short).
+    let norms: Vec<f64> = (0..=full.max_iterations)
+        .map_while(|k| {
+            let (out, _) = run(&SolveOptions {
+                max_iterations: k,
+                ..full
+            });
+            (out.iterations == k).then(|| out.last.expect("evaluated").f.norm())
+        })
+        .collect();
+    let w = 5;
+    let flat = (w..norms.len())
+        .find(|&i| norms[i] > STALL_RATIO * norms[i - w])
+        .expect("the run in the gap has a plateau");
+    let (stalled, stalled_evals) = run(&SolveOptions {
+        stall_window: w,
+        ..full
+    });
+    assert_eq!(
+        stalled.termination,
+        trackturn::Termination::Stalled { iterations: w }
+    );
+    assert_eq!(stalled.iterations, flat, "norms {norms:?}");
+    let (whole, whole_evals) = run(&full);
+    assert!(!whole.converged(), "{:?}", whole.termination);
+    assert!(whole.iterations > flat && whole_evals > stalled_evals);
+}

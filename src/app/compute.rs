@@ -22,13 +22,19 @@ const FAST: SolveOptions = SolveOptions {
     tolerance: 1e-10,
     max_iterations: 60,
     continuation: false,
+    stall_window: 0,
+    min_step: crate::solver::MIN_STEP,
 };
 
 /// The frame's one Newton run: a slider step converges in 3–5 iterations
 /// from the previous point; a run that needs more is left to the slow path
 /// (a failing 60-iteration run cost a frame 100 ms, K = 3.4 in the gap).
+/// It gives up as early as a sweep's try does (a stall, a line search
+/// below 1e-3 of the step): what it leaves goes to the slow path anyway.
 const IN_FRAME: SolveOptions = SolveOptions {
     max_iterations: 15,
+    stall_window: 5,
+    min_step: crate::solver::TRY_MIN_STEP,
     ..FAST
 };
 

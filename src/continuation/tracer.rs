@@ -37,7 +37,16 @@ const RESTART: SolveOptions = SolveOptions {
     tolerance: 1e-10,
     max_iterations: 20,
     continuation: false,
+    stall_window: STALL_WINDOW,
+    min_step: solver::TRY_MIN_STEP,
 };
+
+/// A try of the curve (a step, a restart, a start) that has not cut its
+/// residual by 1 % in this many Newton iterations is given up
+/// ([`SolveOptions::stall_window`]); the next start or a smaller step
+/// follows. The no-false-gap test checks with full-length runs that
+/// nothing reachable is lost.
+const STALL_WINDOW: usize = 5;
 
 /// What [`Tracer::poll`] returns.
 #[derive(Debug)]
@@ -285,6 +294,7 @@ impl Tracer {
             ws,
             opts: SolveOptions {
                 max_iterations: 25,
+                stall_window: STALL_WINDOW,
                 ..SolveOptions::default()
             },
             frame,
@@ -459,6 +469,7 @@ impl Tracer {
                 | Termination::StepTooSmall
                 | Termination::SingularJacobian
                 | Termination::NonFinite
+                | Termination::Stalled { .. }
         ) {
             *t = Termination::NotReached {
                 starts: runs,
