@@ -150,6 +150,14 @@ impl Frame {
         }
     }
 
+    /// Whether a point at λ = `at` is next to grid value `g`: no grid value
+    /// lies strictly between them.
+    pub fn adjacent(&self, g: f64, at: f64) -> bool {
+        let eps = 1e-12 * (1.0 + g.abs());
+        let (lo, hi) = if at > g { (g, at) } else { (at, g) };
+        !self.grid.iter().any(|&v| v > lo + eps && v < hi - eps)
+    }
+
     /// The grid values a step from λ = `a` to λ = `b` crosses (beyond `a`,
     /// up to and including `b`), in the order of travel.
     pub fn crossed(&self, a: f64, b: f64) -> Vec<f64> {
@@ -311,4 +319,22 @@ pub fn corrector(
         y += dy;
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Frame;
+    use crate::model::Model;
+
+    #[test]
+    fn adjacent_means_no_grid_value_between() {
+        let p = crate::preset::load_builtin("model_bulldozer").unwrap().params;
+        let frame = Frame::new(&Model::new(&p), vec![0.1, 0.2, 0.3, 0.4]);
+        assert!(frame.adjacent(0.2, 0.3));
+        assert!(frame.adjacent(0.3, 0.2));
+        assert!(frame.adjacent(0.2, 0.25));
+        assert!(frame.adjacent(0.2, 0.2));
+        assert!(!frame.adjacent(0.1, 0.3));
+        assert!(!frame.adjacent(0.4, 0.15));
+    }
 }

@@ -458,6 +458,21 @@ impl Tracer {
         r
     }
 
+    /// The first try at grid value `g` of a restart, given the frontier `u`
+    /// at λ = `at`: Newton from it when it is next to `g`; from across a
+    /// gap the static guess (measured on 80 curves: the same points and 2
+    /// more, 1 % less work). (Below the downward trace the trace's end
+    /// stays the first start at every value: from it the K = 2.2 curve
+    /// reaches 0.02 and 0.04 across the failed 0.06, the static guess
+    /// does not.)
+    fn restart_start(&self, g: f64, u: Vector, at: f64) -> Attempt {
+        if self.frame.adjacent(g, at) {
+            Attempt::FromLast(u)
+        } else {
+            Attempt::Static
+        }
+    }
+
     /// Say why a value solved afresh (or retried) failed: no branch reached
     /// it and `runs` fresh starts did not converge. A failure that already
     /// says why (outside the model's domain, out of work) is kept as it is.
@@ -894,7 +909,7 @@ impl Tracer {
                     ..Fresh::new(
                         lambda,
                         match &self.frontier {
-                            Some((pt, _)) => Attempt::FromLast(pt.u),
+                            Some((pt, _)) => self.restart_start(lambda, pt.u, pt.lambda),
                             None => Attempt::Cold(Box::new(ColdRun::fresh(
                                 lambda,
                                 &self.ws,
