@@ -615,6 +615,44 @@ fn residuals_do_not_depend_on_the_history_of_evaluations() {
 }
 
 #[test]
+fn residuals_are_smooth_next_to_a_solution() {
+    // Near a node where the unloading curve is singular (z → s_e, dp/dz →
+    // ∞) the node solve converges only linearly; it used to stop after a
+    // step of 1e-9 cm with an error that depended on where it started, so
+    // the residual jumped by ~1e-9 between points 1e-7 apart (K 1.6,
+    // i_o 0.3: a solve took 106 Newton iterations once the span roots
+    // were looser) and was off by 1.6e-6 at K 3.2, i_o 0.88, where Newton
+    // "converged" to a point that is not a root. Next to a solution the
+    // residual must follow its linearisation to second order (with room
+    // for rounding and for the large curvature next to a nearly singular
+    // node: 1.4e-11 at K 3.2, i_o 0.88, 3e-7 away; the old node solve was
+    // off by 8.1e-10 at K 1.6, i_o 0.3, 1e-7 away, and 5.3e-10 at 0.88).
+    use trackturn::model::Model;
+    use trackturn::solver::{Vector, linearise, unknowns_from};
+    for (k, io) in [(1.6, 0.3), (3.2, 0.88), (2.2, 0.3), (1.6, 0.7)] {
+        let mut p = bulldozer();
+        p.operation.steering_ratio = k;
+        p.operation.mode = Mode::OuterSlip(io);
+        let model = Model::new(&p);
+        let sol = trackturn::solve(&p);
+        let u = unknowns_from(&model, sol.point.as_ref().expect("converges"));
+        let mut ws = model.workspace();
+        let l0 = linearise(&model, &u, io, &mut ws).unwrap();
+        assert!(l0.f.amax() < 1e-10, "K {k} i_o {io}: {:e}", l0.f.amax());
+        for j in 1..=20 {
+            let s = j as f64 * 1e-7;
+            let du = Vector::from_column_slice(&[s, -s, 0.0, 0.1 * s, 0.0, 0.0]);
+            let f = linearise(&model, &(u + du), io, &mut ws).unwrap().f;
+            let dev = (f - l0.f - l0.jac * du).amax();
+            assert!(
+                dev < 5e-11 + 10.0 * s * s,
+                "K {k} i_o {io}, step {s:e}: off its linearisation by {dev:e}"
+            );
+        }
+    }
+}
+
+#[test]
 fn the_curve_of_the_current_k_passes_through_the_current_solve() {
     // Where the model has several roots (the tractor on clay has two
     // branches at i_o = 0.14), the curve of the preset's own K must be the

@@ -12,6 +12,18 @@
 //! warnings) must be reproduced to 1e-6 relative (with a floor per
 //! quantity for values near zero), and a sweep must reach every such value
 //! again: faster code may close gaps, never open new ones.
+//!
+//! One departure is allowed, and counted: a saved sweep point that is not
+//! a root of today's equations (its scaled residual, rebuilt from the saved
+//! unknowns, above 1e-8) may be replaced by a root within 1e-3 of it. Until
+//! the node solve was made exact near singular points (the unloading curve
+//! at `z → s_e`, where `dp/dz → ∞`), it stopped after a step of 1e-9 cm
+//! there, with an error in `p` that could reach 1e-6 and depended on the
+//! first guess; four saved points of the figure sets (K 2.2 i_o 0.48,
+//! K 3.2 i_o 0.66 and 0.88 at n = 100; K 3.2 i_o 0.64 at n = 400), all at
+//! kinks of the curves, have residuals of 4e-7…2.4e-6 under the exact node
+//! solve, and today's points there moved by less than 1e-3 of each
+//! quantity's scale (the turning radius at K 3.2 i_o 0.88 by 1.4e-5).
 
 use serde_json::Value;
 use trackturn::preset::load_builtin;
@@ -50,6 +62,46 @@ fn compare(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>) -> Vec<String
             ((now - then).abs() > tol).then(|| format!("{name}: {now} now, {then} saved"))
         })
         .collect()
+}
+
+/// As [`compare`] with relative tolerance `rel`.
+fn compare_within(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>, rel: f64) -> Vec<String> {
+    quantities(pt)
+        .iter()
+        .filter_map(|&(name, now, floor)| {
+            let then = get(name)?;
+            let tol = rel * then.abs().max(floor);
+            ((now - then).abs() > tol).then(|| format!("{name}: {now} now, {then} saved"))
+        })
+        .collect()
+}
+
+/// A saved point whose residual max-norm under today's model exceeds this
+/// (100 times the solver's tolerance) was not a root of the equations.
+const NOT_A_ROOT: f64 = 1e-8;
+
+/// How near a departed point must still be (relative, per quantity).
+const NEAR: f64 = 1e-3;
+
+/// The scaled residual max-norm of a saved sweep point under today's
+/// model: its six unknowns rebuilt from the saved columns.
+fn saved_residual(p: &Params, k: f64, io: f64, get: impl Fn(&str) -> Option<f64>) -> f64 {
+    let mut p = p.clone();
+    p.operation.steering_ratio = k;
+    p.operation.mode = SweepVariable::OuterSlip.mode(io);
+    let model = trackturn::model::Model::new(&p);
+    let c2l = p.soil.slip_sinkage_long.c2;
+    let v = |name: &str| get(name).expect(name);
+    let u = trackturn::solver::Vector::from_column_slice(&[
+        v("inner_sinkage_front_cm"),
+        v("inner_sinkage_rear_cm"),
+        v("roll_deg").to_radians(),
+        v("drawbar_pull_n") / p.vehicle.weight_n,
+        trackturn::model::w_from_slip(v("inner_slip"), c2l),
+        v("pole_x_cm"),
+    ]);
+    let mut ws = model.workspace();
+    trackturn::solver::linearise(&model, &u, io, &mut ws).map_or(f64::INFINITY, |l| l.f.amax())
 }
 
 /// The CLI options of a saved solve applied to the preset's parameters.
@@ -165,6 +217,7 @@ fn check_figure_set(text: &str, sections: usize) {
     };
     let curves = trackturn::sweep(&p, &spec);
     let mut failures = vec![];
+    let mut departures = vec![];
     for (k, io, values) in &saved {
         let get = |name: &str| values.iter().find(|(h, _)| h == name).map(|(_, v)| *v);
         let curve = curves.iter().find(|c| c.steering_ratio == *k).unwrap();
@@ -181,11 +234,29 @@ fn check_figure_set(text: &str, sections: usize) {
         if candidates.is_empty() {
             failures.push(format!("K {k} i_o {io}: saved sane, now no sane point"));
         } else if !candidates.iter().any(|m| m.is_empty()) {
-            failures.push(format!("K {k} i_o {io}: {}", candidates[0].join("; ")));
+            let near: Vec<Vec<String>> = curve
+                .points
+                .iter()
+                .filter(|sp| (sp.given - io).abs() < 1e-9)
+                .filter_map(|sp| sp.solution.converged_point())
+                .filter(|pt| pt.warnings.is_empty())
+                .map(|pt| compare_within(pt, get, NEAR))
+                .collect();
+            let residual = saved_residual(&p, *k, *io, get);
+            if near.iter().any(|m| m.is_empty()) && residual > NOT_A_ROOT {
+                departures.push(format!("K {k} i_o {io}: saved residual {residual:.1e}"));
+            } else {
+                failures.push(format!(
+                    "K {k} i_o {io} (saved residual {residual:.1e}): {}",
+                    candidates[0].join("; ")
+                ));
+            }
         }
     }
     assert!(saved.len() > 100, "only {} saved points", saved.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    eprintln!("departures: {departures:?}");
+    assert!(departures.len() <= 3, "{departures:?}");
 }
 
 #[test]

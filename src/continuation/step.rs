@@ -328,7 +328,9 @@ mod tests {
 
     #[test]
     fn adjacent_means_no_grid_value_between() {
-        let p = crate::preset::load_builtin("model_bulldozer").unwrap().params;
+        let p = crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params;
         let frame = Frame::new(&Model::new(&p), vec![0.1, 0.2, 0.3, 0.4]);
         assert!(frame.adjacent(0.2, 0.3));
         assert!(frame.adjacent(0.3, 0.2));

@@ -237,11 +237,14 @@ fn node<T: Scalar>(
                 p_z += dp_z * dz;
                 inc_z += 0.5 * dinc_z * dp_z * dz;
                 z = next;
-            } else {
-                z = next;
-                (_, df, p_z, inc_z, _, _) = eval(z);
+                break;
             }
-            break;
+            // Near a singular point of the power laws Newton converges only
+            // linearly, so an error of about this step's size would remain,
+            // and it would depend on the first guess: stopping here made the
+            // residual jump by ~1e-9 between points 1e-7 apart, and by 1.6e-6
+            // at K = 3.2, i_o = 0.88 (test `residuals_are_smooth_next_to_a_
+            // solution`). Iterate on to the tolerance instead.
         }
         let next = if next > lo && next < hi && next.is_finite() {
             next
