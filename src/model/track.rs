@@ -4,7 +4,10 @@
 
 use super::geometry::{Grid, Span, line_sinkage};
 use super::soil::{LoadHistory, pressure_and_slope, shear_strength_mobilised};
-use crate::dual::Scalar;
+use crate::dual::{Dual, Scalar};
+
+/// A value with its derivative along the span deflection δ alone.
+type D1 = Dual<1>;
 use crate::params::{Soil, Vehicle};
 use crate::solution::Profile;
 
@@ -484,7 +487,12 @@ pub fn evaluate_track<T: Scalar>(
         ssl_prev: zero,
         last_increment: 0.0,
     };
-    let mut scratch = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // The span roots march with one derivative, ∂/∂δ (for Newton on h).
+    let s_line_d: Vec<D1> = s_line_re.iter().map(|&v| D1::cst(v)).collect();
+    let dl_d: Vec<D1> = dl_re.iter().map(|&v| D1::cst(v)).collect();
+    let dt_d: Vec<D1> = dt_re.iter().map(|&v| D1::cst(v)).collect();
+    let zero_d = D1::cst(0.0);
+    let mut scratch = (vec![zero_d; n], vec![zero_d; n], vec![zero_d; n]);
 
     for (j, span) in g.spans.iter().enumerate() {
         let dmax = ctx.max_deflection_cm;
@@ -495,16 +503,26 @@ pub fn evaluate_track<T: Scalar>(
         let (delta_val, free) = if dmax <= 0.0 {
             (0.0, false)
         } else {
-            let mut h_of = |delta: f64| -> f64 {
-                let mut st1 = st_re;
+            let mut h_of = |delta: f64| -> (f64, f64) {
+                let mut st1 = March::<D1>::from_re(&st_re);
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
                 *work_nodes += (span.last - span.first) as u64;
                 let zg = guesses.for_delta(delta, dmax);
                 let int = march_span(
-                    ctx, span, &s_line_re, &dl_re, &dt_re, delta, &mut st1, a, b, cc, zg,
+                    ctx,
+                    span,
+                    &s_line_d,
+                    &dl_d,
+                    &dt_d,
+                    D1::var(delta, 0),
+                    &mut st1,
+                    a,
+                    b,
+                    cc,
+                    zg,
                 );
-                last = Some((delta, st1));
-                delta - c * int
+                last = Some((delta, st1.re()));
+                (delta - c * int.re, 1.0 - c * int.eps[0])
             };
             deflection_root(&mut h_of, dmax)
         };
@@ -514,9 +532,9 @@ pub fn evaluate_track<T: Scalar>(
         {
             // Plain reals: the last real march is the answer.
             for m in span.first + 1..=span.last {
-                p[m] = T::cst(scratch.0[m]);
-                s[m] = T::cst(scratch.1[m]);
-                ssl[m] = T::cst(scratch.2[m]);
+                p[m] = T::cst(scratch.0[m].re);
+                s[m] = T::cst(scratch.1[m].re);
+                ssl[m] = T::cst(scratch.2[m].re);
             }
             st = March::from_re(&st1);
             continue;
@@ -628,75 +646,57 @@ pub fn evaluate_track<T: Scalar>(
     out
 }
 
-/// Scan points of the span root's upward bracketing (MODEL.md G4).
-const DEFLECTION_SCAN: usize = 2;
-
-/// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as the
-/// smallest root of `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when
-/// `h ≤ 0` up to it (capped). Returns `(δ, free)`, `free` when not capped.
+/// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as a root of
+/// `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when `h ≤ 0` up to it
+/// (capped). `h` returns `(h, h')`. Returns `(δ, free)`, `free` when not
+/// capped.
 ///
 /// `h` is not monotone in general: where a node reaches lift-off, pressure
 /// and slip sinkage have infinite slopes, and a span can have two roots a
-/// few µm apart. So the root is bracketed upward from 0 as MODEL.md says:
-/// `h(0) = −c·∫p(0) ≤ 0`, then `h` at `k·δmax/4` until it turns positive,
-/// then the Illinois variant of regula falsi inside that bracket, started
-/// from the bracket alone. The result depends only on the state of the
-/// span, never on an earlier evaluation, so the residual is a function of
-/// the unknowns alone (a warm start here made it history-dependent).
-fn deflection_root(h: &mut impl FnMut(f64) -> f64, dmax: f64) -> (f64, bool) {
-    let mut lo = 0.0;
-    let mut f_lo: Option<f64> = None;
-    let mut bracket = None;
-    for k in 1..=DEFLECTION_SCAN {
-        let x = dmax * k as f64 / DEFLECTION_SCAN as f64;
-        let fx = h(x);
-        if fx > 0.0 {
-            bracket = Some((x, fx));
-            break;
+/// few µm apart. So the root is bracketed from the span's state alone, as
+/// MODEL.md says: `h(0) = −c·∫p(0) ≤ 0`; `h(δmax/2)` decides the half
+/// (`(0, δmax/2]` if positive, else `(δmax/2, δmax]` if `h(δmax) > 0`, else
+/// capped); then Newton from the bracket end already evaluated, a
+/// bisection wherever a step leaves the bracket. The result depends only
+/// on the state of the span, never on an earlier evaluation, so the
+/// residual is a function of the unknowns alone (a warm start here made
+/// it history-dependent). It stops where the next Newton step would be
+/// below 1e-14 (relative to `1 + δmax`).
+fn deflection_root(h: &mut impl FnMut(f64) -> (f64, f64), dmax: f64) -> (f64, bool) {
+    let half = 0.5 * dmax;
+    let (f_half, d_half) = h(half);
+    let (mut a, mut b, mut x, mut fx, mut dx) = if f_half > 0.0 {
+        (0.0, half, half, f_half, d_half)
+    } else {
+        let (f_full, d_full) = h(dmax);
+        if f_full <= 0.0 {
+            return (dmax, false);
         }
-        lo = x;
-        f_lo = Some(fx);
-    }
-    let Some((mut b, mut fb)) = bracket else {
-        return (dmax, false);
+        if f_full < -f_half {
+            (half, dmax, dmax, f_full, d_full)
+        } else {
+            (half, dmax, half, f_half, d_half)
+        }
     };
-    let mut a = lo;
-    let mut fa = match f_lo {
-        Some(f) => f,
-        None => h(0.0),
-    };
-    if fa >= 0.0 {
-        // h(0) = 0: the span carries nothing even when straight.
-        let _ = h(a);
-        return (a, true);
-    }
-    // Secant steps from the bracket ends, kept inside the bracket (a
-    // regula-falsi step on the bracket where the secant leaves it).
     let tol = 1e-14 * (1.0 + dmax);
-    let (mut x0, mut f0) = (a, fa);
-    let (mut x1, mut f1) = (b, fb);
-    let mut x = a;
     for _ in 0..100 {
-        x = x1 - f1 * (x1 - x0) / (f1 - f0);
-        if !(x > a && x < b && x.is_finite()) {
-            x = (a * fb - b * fa) / (fb - fa);
-            if !(x > a && x < b) {
-                x = 0.5 * (a + b);
-            }
-        }
-        let fx = h(x);
+        let newton = x - fx / dx;
+        let next = if dx > 0.0 && newton >= a && newton <= b && newton.is_finite() {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        x = next;
+        (fx, dx) = h(x);
         if fx > 0.0 {
             b = x;
-            fb = fx;
         } else {
             a = x;
-            fa = fx;
         }
-        if fx.abs() <= 1e-15 * (1.0 + dmax) || b - a <= tol || (x - x1).abs() <= tol {
+        // Done when the next Newton step would be below the tolerance.
+        if fx.abs() <= 0.1 * tol || b - a <= tol || (dx > 0.0 && fx.abs() <= tol * dx) {
             return (x, true);
         }
-        (x0, f0) = (x1, f1);
-        (x1, f1) = (x, fx);
     }
     (x, true)
 }
