@@ -127,6 +127,22 @@ fn slip_increment<T: Scalar>(soil: &Soil, pbar: T, dl: T, dt: T) -> T {
     dl * pbar.powf(soil.slip_sinkage_long.c1) + dt * pbar.powf(soil.slip_sinkage_lat.c1)
 }
 
+/// One evaluation of a node's equation (MODEL.md P3) at static sinkage
+/// `z`: `f`, `f' = df/dz`, `p` and `dp/dz` (P1), the slip-sinkage increment
+/// `ΔS_sl` and `dΔS_sl/dp̄` (P2), and the powers `a = p̄^c1L`, `b = p̄^c1T`.
+#[derive(Debug, Clone, Copy)]
+struct NodeEval {
+    z: f64,
+    f: f64,
+    df: f64,
+    p: f64,
+    dp: f64,
+    inc: f64,
+    dinc: f64,
+    a: f64,
+    b: f64,
+}
+
 /// MODEL.md P3 at one node: solve `S(x_m) = s(p_m) + S_sl,m` for the static
 /// sinkage `z` (equivalently `p_m`), with lift-off `p_m = 0` when even zero
 /// pressure leaves the soil above the track. Iterates on real parts with a
@@ -153,16 +169,18 @@ fn node<T: Scalar>(
         dt.re(),
     );
     let (c1l, c1t) = (soil.slip_sinkage_long.c1, soil.slip_sinkage_lat.c1);
-    // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z.
-    // Returns (f, f', p, ΔS_sl, dp/dz, dΔS_sl/dp̄); powers as exp/ln so
-    // p̄^c1L and p̄^c1T share ln p̄.
-    let eval = |z: f64| -> (f64, f64, f64, f64, f64, f64) {
+    // f(z) = z + S_sl,m−1 + ΔS_sl(p̄(z)) − S, increasing in z; powers as
+    // exp/ln so p̄^c1L and p̄^c1T share ln p̄.
+    let eval = |z: f64| -> NodeEval {
         let (p, dp) = pressure_and_slope(soil, &h, z);
         let pbar = 0.5 * (p + p_prev);
-        let (inc, dinc) = if pbar > 0.0 {
+        let (a, b) = if pbar > 0.0 {
             let l = pbar.ln();
-            let a = (c1l * l).exp();
-            let b = (c1t * l).exp();
+            ((c1l * l).exp(), (c1t * l).exp())
+        } else {
+            (0.0, 0.0)
+        };
+        let (inc, dinc) = if pbar > 0.0 {
             (
                 dl_r * a + dt_r * b,
                 (dl_r * c1l * a + dt_r * c1t * b) / pbar,
@@ -170,14 +188,17 @@ fn node<T: Scalar>(
         } else {
             (0.0, 0.0)
         };
-        (
-            z + ssl_prev + inc - s,
-            1.0 + 0.5 * dinc * dp,
+        NodeEval {
+            z,
+            f: z + ssl_prev + inc - s,
+            df: 1.0 + 0.5 * dinc * dp,
             p,
-            inc,
             dp,
+            inc,
             dinc,
-        )
+            a,
+            b,
+        }
     };
     // Which branch of P1 a static sinkage is on (virgin 2, unloading 1, lifted 0).
     let branch = |z: f64| -> u8 {
@@ -203,7 +224,7 @@ fn node<T: Scalar>(
     let first = eval(z0);
     // Lift-off test (f at z = s_e, where p = 0) only when the first guess
     // does not already lie below the root.
-    if first.0 >= 0.0 && (z0 <= lo0 || eval(lo0).0 >= 0.0) {
+    if first.f >= 0.0 && (z0 <= lo0 || eval(lo0).f >= 0.0) {
         // Lift-off: the track is above the (rebounded) soil here.
         let p = T::cst(0.0);
         let ssl = st.ssl_prev + slip_increment(soil, st.p_prev * 0.5, dl, dt);
@@ -214,7 +235,11 @@ fn node<T: Scalar>(
     }
     let (mut lo, mut hi) = (lo0, hi0);
     let mut z = z0;
-    let (mut f, mut df, mut p_z, mut inc_z, mut dp_z, mut dinc_z) = first;
+    // The last evaluation (the dual step below starts from it), and the
+    // values at z (moved to first order past it by the last step).
+    let mut last = first;
+    let (mut f, mut df, mut p_z, mut inc_z, mut dp_z, mut dinc_z) =
+        (first.f, first.df, first.p, first.inc, first.dp, first.dinc);
     for _ in 0..100 {
         if f < 0.0 {
             lo = z;
@@ -258,7 +283,8 @@ fn node<T: Scalar>(
             break;
         }
         z = next;
-        (f, df, p_z, inc_z, dp_z, dinc_z) = eval(z);
+        last = eval(z);
+        (f, df, p_z, inc_z, dp_z, dinc_z) = (last.f, last.df, last.p, last.inc, last.dp, last.dinc);
     }
     if T::REAL {
         // Plain reals: the converged values are the answer.
@@ -273,33 +299,29 @@ fn node<T: Scalar>(
         st.ssl_prev = ssl;
         return (p, ssl, z);
     }
-    // One Newton step in T at the converged z (implicit derivatives), built
-    // from the real values and partial derivatives at z so that no power is
-    // evaluated in T.
-    let (p, dp, pbar, a, b) = {
-        let (p, dp) = pressure_and_slope(soil, &h, z);
-        let pbar = 0.5 * (p + p_prev);
-        let (a, b) = if pbar > 0.0 {
-            let l = pbar.ln();
-            ((c1l * l).exp(), (c1t * l).exp())
-        } else {
-            (0.0, 0.0)
-        };
-        (p, dp, pbar, a, b)
-    };
-    let dinc_dpbar = if pbar > 0.0 {
-        (dl_r * c1l * a + dt_r * c1t * b) / pbar
-    } else {
-        0.0
-    };
-    let virgin = z >= h.s_max_cm;
+    // One Newton step in T from the last evaluation (implicit derivatives),
+    // built from its real values and partial derivatives so that no power
+    // is evaluated in T, nor any evaluated again: its real part is the
+    // step the loop took last (or a zero step where it converged there).
+    let NodeEval {
+        z: z_e,
+        df,
+        p,
+        dp,
+        dinc: dinc_dpbar,
+        a,
+        b,
+        ..
+    } = last;
+    let pbar = 0.5 * (p + p_prev);
+    let virgin = z_e >= h.s_max_cm;
     // p at fixed z as a function of the load history (unloading branch only).
     let p0 = if virgin || p == 0.0 {
         T::cst(p)
     } else {
         let span = h.s_max_cm - h.s_e_cm;
         let d_pmax = p / h.p_max_n_per_cm2;
-        let d_se = soil.n2 * p * (z - h.s_max_cm) / ((z - h.s_e_cm) * span);
+        let d_se = soil.n2 * p * (z_e - h.s_max_cm) / ((z_e - h.s_e_cm) * span);
         let d_smax = -soil.n2 * p / span;
         T::cst(p)
             + (st.history.p_max_n_per_cm2 - h.p_max_n_per_cm2) * d_pmax
@@ -308,15 +330,15 @@ fn node<T: Scalar>(
     };
     let pbar0 = (p0 + st.p_prev) * 0.5;
     let inc0 = dl * a + dt * b + (pbar0 - pbar) * dinc_dpbar;
-    let f_t = st.ssl_prev + inc0 - sinkage_cm + z;
+    let f_t = st.ssl_prev + inc0 - sinkage_cm + z_e;
     let dz = -(f_t / df);
     let p_t = p0 + dz * dp;
     let ssl = st.ssl_prev + inc0 + (p_t - p0) * (0.5 * dinc_dpbar);
     if virgin && z > h.s_max_cm {
         // Reloaded past the previous maximum: virgin loading (P1).
-        let z_t = dz + z;
+        let z_t = dz + z_e;
         let rebound = (p / soil.k2).powf(1.0 / soil.n2);
-        let s_e = z - rebound;
+        let s_e = z_e - rebound;
         st.history = LoadHistory {
             s_max_cm: z_t,
             p_max_n_per_cm2: p_t,
