@@ -257,6 +257,10 @@ pub struct Tracer {
     last_sane: Option<(f64, Vector)>,
     /// Solver runs of the last value solved afresh ([`Tracer::fresh_step`]).
     fresh_runs: u32,
+    /// Cold solves of the start search that failed (grid index, outcome,
+    /// solver runs): a restart with no frontier, which would run the same
+    /// cold solve again, takes its outcome instead.
+    cold_failed: Vec<(usize, NewtonOutcome, u32)>,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -309,6 +313,7 @@ impl Tracer {
             hint: None,
             last_sane: None,
             fresh_runs: 0,
+            cold_failed: vec![],
             phase: Phase::Begin,
             reported: (0, 0),
         }
@@ -652,6 +657,8 @@ impl Tracer {
                 Ok(out) => {
                     if out.converged() && s.fallback.is_none() {
                         s.fallback = Some((idx, out));
+                    } else if !out.converged() {
+                        self.cold_failed.push((idx, out, self.fresh_runs));
                     }
                 }
             }
@@ -854,6 +861,16 @@ impl Tracer {
         }
     }
 
+    /// The outcome of the start search's failed cold solve at grid index
+    /// `idx`, if it made one (the same solve, on a workspace of its own, so
+    /// the same result): its runs become the value's fresh runs.
+    fn take_cold_failed(&mut self, idx: usize) -> Option<NewtonOutcome> {
+        let k = self.cold_failed.iter().position(|(i, _, _)| *i == idx)?;
+        let (_, out, runs) = self.cold_failed.swap_remove(k);
+        self.fresh_runs = runs;
+        Some(out)
+    }
+
     /// Start (or restart after a gap) a new path at the next grid value
     /// above the highest λ reached; the values are then tried in turn
     /// until one converges.
@@ -921,7 +938,11 @@ impl Tracer {
             }
         };
         let lambda = attempt.lambda;
-        let out = match self.fresh_step(attempt) {
+        let known = match (&attempt.stage, attempt.runs_before) {
+            (Attempt::Cold(_), None) => self.take_cold_failed(idx),
+            _ => None,
+        };
+        let out = match known.map_or_else(|| self.fresh_step(attempt), Ok) {
             Ok(out) => out,
             Err(next) => {
                 return Phase::Restart {
