@@ -82,11 +82,19 @@ pub fn virgin_sinkage_cm(soil: &Soil, p: f64) -> f64 {
     (p / soil.k1).max(0.0).powf(1.0 / soil.n1)
 }
 
-/// MODEL.md T1: shear-stress magnitude `(mc + mr·p)(1 − e^(−a·|j|))` for one
-/// direction; the caller multiplies by the sliding direction cosine.
+/// MODEL.md T1: the mobilised fraction `1 − e^(−a·|j|)` of a shear set at
+/// shear displacement `j` (shared by the lateral shear and the bulldozing).
 #[inline]
-pub fn shear_strength_mobilised<T: Scalar>(set: &ShearSet, p: T, j_cm: T) -> T {
-    (p * set.friction + set.cohesion_n_per_cm2) * (-((j_cm * (-set.modulus_per_cm)).exp()) + 1.0)
+pub fn mobilisation<T: Scalar>(set: &ShearSet, j_cm: T) -> T {
+    -((j_cm * (-set.modulus_per_cm)).exp()) + 1.0
+}
+
+/// MODEL.md T1: shear-stress magnitude `(mc + mr·p)·mob` for one direction,
+/// with `mob` from [`mobilisation`]; the caller multiplies by the sliding
+/// direction cosine.
+#[inline]
+pub fn shear_strength<T: Scalar>(set: &ShearSet, p: T, mobilised: T) -> T {
+    (p * set.friction + set.cohesion_n_per_cm2) * mobilised
 }
 
 /// MODEL.md T2: coefficients `(a2, a1)` of the passive side-face force per

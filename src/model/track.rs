@@ -3,7 +3,7 @@
 //! stresses and resultants (§7).
 
 use super::geometry::{Grid, Span, line_sinkage};
-use super::soil::{LoadHistory, pressure_and_slope, shear_strength_mobilised};
+use super::soil::{LoadHistory, mobilisation, pressure_and_slope, shear_strength};
 use crate::dual::{Dual, Scalar};
 
 /// A value with its derivative along the span deflection δ alone.
@@ -626,22 +626,24 @@ pub fn evaluate_track<T: Scalar>(
         let (tx, ty, qb) = if v2.re() > 0.0 {
             let v = v2.sqrt();
             let (cx, sy) = (vx / v, vy / v);
+            // One lateral mobilisation for the shear and the bulldozing.
+            let mob_lat = mobilisation(&soil.shear_lat, j);
             let (tx, ty) = if pm.re() > 0.0 {
                 // Choice (departs from T1 as written): no shear where the track
                 // has lifted off (p = 0), even with cohesion mc > 0: there is no
                 // contact to carry it. For mc > 0 this makes the residual jump
                 // by ~mc·B·(section length) when a node lifts off or lands.
+                let mob_long = mobilisation(&soil.shear_long, j);
                 (
-                    -(shear_strength_mobilised(&soil.shear_long, pm, j) * cx),
-                    -(shear_strength_mobilised(&soil.shear_lat, pm, j) * sy),
+                    -(shear_strength(&soil.shear_long, pm, mob_long) * cx),
+                    -(shear_strength(&soil.shear_lat, pm, mob_lat) * sy),
                 )
             } else {
                 (zero, zero)
             };
             let sm = s[m];
             let qb = if sm.re() > 0.0 && (a1 > 0.0 || a2 > 0.0) {
-                let mob = -((j * (-soil.shear_lat.modulus_per_cm)).exp()) + 1.0;
-                -((sm * a2 + a1) * sm * mob * sy)
+                -((sm * a2 + a1) * sm * mob_lat * sy)
             } else {
                 zero
             };
