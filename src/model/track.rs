@@ -5,11 +5,11 @@
 use super::geometry::{Grid, Span, line_sinkage};
 use super::soil::{LoadHistory, mobilisation, pressure_and_slope, shear_strength};
 use crate::dual::{Dual, Scalar};
+use crate::params::{Soil, Vehicle};
+use crate::solution::Profile;
 
 /// A value with its derivative along the span deflection δ alone.
 type D1 = Dual<1>;
-use crate::params::{Soil, Vehicle};
-use crate::solution::Profile;
 
 /// What the march of one track needs that does not change between
 /// residual evaluations.
