@@ -53,20 +53,9 @@ fn quantities(pt: &OperatingPoint) -> [(&'static str, f64, f64); 14] {
     ]
 }
 
-/// Compare `pt` with the saved record `get(name)`; the mismatches as text.
-fn compare(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>) -> Vec<String> {
-    quantities(pt)
-        .iter()
-        .filter_map(|&(name, now, floor)| {
-            let then = get(name)?;
-            let tol = REL * then.abs().max(floor);
-            ((now - then).abs() > tol).then(|| format!("{name}: {now} now, {then} saved"))
-        })
-        .collect()
-}
-
-/// As [`compare`] with relative tolerance `rel`.
-fn compare_within(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>, rel: f64) -> Vec<String> {
+/// Compare `pt` with the saved record `get(name)` to relative tolerance
+/// `rel` (with each quantity's floor); the mismatches as text.
+fn compare(pt: &OperatingPoint, get: impl Fn(&str) -> Option<f64>, rel: f64) -> Vec<String> {
     quantities(pt)
         .iter()
         .filter_map(|&(name, now, floor)| {
@@ -164,7 +153,7 @@ fn saved_operating_points_are_reproduced() {
                 None => saved[key].as_f64(),
             }
         };
-        for m in compare(pt, get) {
+        for m in compare(pt, get, REL) {
             failures.push(format!("{preset} {args}: {m}"));
         }
         checked += 1;
@@ -224,27 +213,20 @@ fn check_figure_set(text: &str, sections: usize) {
         let curve = curves.iter().find(|c| c.steering_ratio == *k).unwrap();
         // Where a curve folds, a value is passed more than once: the saved
         // point must match one of the sane points now at that value.
-        let candidates: Vec<Vec<String>> = curve
+        let sane: Vec<&OperatingPoint> = curve
             .points
             .iter()
             .filter(|sp| (sp.given - io).abs() < 1e-9)
             .filter_map(|sp| sp.solution.converged_point())
             .filter(|pt| pt.warnings.is_empty())
-            .map(|pt| compare(pt, get))
             .collect();
+        let candidates: Vec<Vec<String>> = sane.iter().map(|pt| compare(pt, get, REL)).collect();
         if candidates.is_empty() {
             failures.push(format!("K {k} i_o {io}: saved sane, now no sane point"));
         } else if !candidates.iter().any(|m| m.is_empty()) {
-            let near: Vec<Vec<String>> = curve
-                .points
-                .iter()
-                .filter(|sp| (sp.given - io).abs() < 1e-9)
-                .filter_map(|sp| sp.solution.converged_point())
-                .filter(|pt| pt.warnings.is_empty())
-                .map(|pt| compare_within(pt, get, NEAR))
-                .collect();
+            let near = sane.iter().any(|pt| compare(pt, get, NEAR).is_empty());
             let residual = saved_residual(&p, *k, *io, get);
-            if near.iter().any(|m| m.is_empty()) && residual > NOT_A_ROOT {
+            if near && residual > NOT_A_ROOT {
                 departures.push(format!("K {k} i_o {io}: saved residual {residual:.1e}"));
             } else {
                 failures.push(format!(
