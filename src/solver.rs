@@ -182,7 +182,8 @@ pub fn newton(
             };
         }
     };
-    let mut norms = Vec::with_capacity(opts.max_iterations.min(64) + 1);
+    // Residual 2-norms of the iterations, kept only for the stall test.
+    let mut norms = Vec::new();
     for it in 0..=opts.max_iterations {
         if !lin.f.iter().all(|v| v.is_finite()) {
             return NewtonOutcome {
@@ -200,17 +201,19 @@ pub fn newton(
                 last: Some(lin),
             };
         }
-        let norm = lin.f.norm();
         let w = opts.stall_window;
-        if w > 0 && it >= w && norm > STALL_RATIO * norms[it - w] {
-            return NewtonOutcome {
-                u,
-                termination: Termination::Stalled { iterations: w },
-                iterations: it,
-                last: Some(lin),
-            };
+        if w > 0 {
+            let norm = lin.f.norm();
+            if it >= w && norm > STALL_RATIO * norms[it - w] {
+                return NewtonOutcome {
+                    u,
+                    termination: Termination::Stalled { iterations: w },
+                    iterations: it,
+                    last: Some(lin),
+                };
+            }
+            norms.push(norm);
         }
-        norms.push(norm);
         if it == opts.max_iterations {
             break;
         }

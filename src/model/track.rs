@@ -491,9 +491,6 @@ pub fn evaluate_track<T: Scalar>(
         jl_prev = jl;
         jt_prev = jt;
     }
-    let s_line_re: Vec<f64> = s_line.iter().map(|v| v.re()).collect();
-    let dl_re: Vec<f64> = dl.iter().map(|v| v.re()).collect();
-    let dt_re: Vec<f64> = dt.iter().map(|v| v.re()).collect();
 
     // Node 0 (P4).
     let mut p = vec![zero; n];
@@ -510,16 +507,15 @@ pub fn evaluate_track<T: Scalar>(
         last_increment: 0.0,
     };
     // The span roots march with one derivative, ∂/∂δ (for Newton on h).
-    let s_line_d: Vec<D1> = s_line_re.iter().map(|&v| D1::cst(v)).collect();
-    let dl_d: Vec<D1> = dl_re.iter().map(|&v| D1::cst(v)).collect();
-    let dt_d: Vec<D1> = dt_re.iter().map(|&v| D1::cst(v)).collect();
+    let as_d1 = |v: &[T]| -> Vec<D1> { v.iter().map(|x| D1::cst(x.re())).collect() };
+    let (s_line_d, dl_d, dt_d) = (as_d1(&s_line), as_d1(&dl), as_d1(&dt));
     let zero_d = D1::cst(0.0);
     let mut scratch = (vec![zero_d; n], vec![zero_d; n], vec![zero_d; n]);
 
     for (j, span) in g.spans.iter().enumerate() {
         let dmax = ctx.max_deflection_cm;
         let c = span.compliance_cm_per_n_per_cm2 / span.length_cm;
-        // The span root (G4) on real parts: h(δ) = δ − c·∫p(δ) dx.
+        // The span root (G4) on values with ∂/∂δ: h(δ) = δ − c·∫p(δ) dx.
         let st_re = st.re();
         let mut last: Option<(f64, March<f64>)> = None;
         let (delta_val, free) = if dmax <= 0.0 {
