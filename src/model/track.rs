@@ -518,13 +518,34 @@ pub fn evaluate_track<T: Scalar>(
         // The span root (G4) on values with ∂/∂δ: h(δ) = δ − c·∫p(δ) dx.
         let st_re = st.re();
         let mut last: Option<(f64, March<f64>)> = None;
+        // A march in `T` at the root itself, made when the root iteration
+        // expects it to be the last (see `deflection_root`): its δ and end state.
+        let mut in_t: Option<(f64, March<T>, T)> = None;
         let (delta_val, free) = if dmax <= 0.0 {
             (0.0, false)
         } else {
-            let mut h_of = |delta: f64| -> (f64, f64) {
+            let mut h_of = |delta: f64, last_expected: bool| -> (f64, f64) {
+                *work_nodes += (span.last - span.first) as u64;
+                if last_expected && !T::REAL {
+                    let mut st_t = st;
+                    let int = march_span(
+                        ctx,
+                        span,
+                        &s_line,
+                        &dl,
+                        &dt,
+                        T::aux_var(delta),
+                        &mut st_t,
+                        &mut p,
+                        &mut s,
+                        &mut ssl,
+                        guesses.for_delta(delta, dmax),
+                    );
+                    in_t = Some((delta, st_t, int));
+                    return (delta - c * int.re(), 1.0 - c * int.aux());
+                }
                 let mut st1 = March::<D1>::from_re(&st_re);
                 let (a, b, cc) = (&mut scratch.0, &mut scratch.1, &mut scratch.2);
-                *work_nodes += (span.last - span.first) as u64;
                 let zg = guesses.for_delta(delta, dmax);
                 let int = march_span(
                     ctx,
@@ -557,26 +578,36 @@ pub fn evaluate_track<T: Scalar>(
             st = March::from_re(&st1);
             continue;
         }
-        let delta = if free {
-            T::aux_var(delta_val)
-        } else {
-            T::cst(delta_val)
+        let (int, delta_free) = match in_t.filter(|(d, _, _)| free && *d == delta_val) {
+            // The root iteration's last march was already in `T`.
+            Some((_, st_t, int)) => {
+                st = st_t;
+                (int, true)
+            }
+            None => {
+                let delta = if free {
+                    T::aux_var(delta_val)
+                } else {
+                    T::cst(delta_val)
+                };
+                *work_nodes += (span.last - span.first) as u64;
+                let int = march_span(
+                    ctx,
+                    span,
+                    &s_line,
+                    &dl,
+                    &dt,
+                    delta,
+                    &mut st,
+                    &mut p,
+                    &mut s,
+                    &mut ssl,
+                    guesses.for_delta(delta_val, dmax),
+                );
+                (int, free)
+            }
         };
-        *work_nodes += (span.last - span.first) as u64;
-        let int = march_span(
-            ctx,
-            span,
-            &s_line,
-            &dl,
-            &dt,
-            delta,
-            &mut st,
-            &mut p,
-            &mut s,
-            &mut ssl,
-            guesses.for_delta(delta_val, dmax),
-        );
-        if free {
+        if delta_free {
             let dd = T::implicit_aux(int * c);
             for m in span.first + 1..=span.last {
                 p[m] = p[m].eliminate_aux(dd);
@@ -668,8 +699,12 @@ pub fn evaluate_track<T: Scalar>(
 
 /// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as a root of
 /// `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when `h ≤ 0` up to it
-/// (capped). `h` returns `(h, h')`. Returns `(δ, free)`, `free` when not
-/// capped.
+/// (capped). `h(δ, last_expected)` returns `(h, h')`; `last_expected` says
+/// that the iteration expects this to be its last evaluation (the Newton
+/// step to δ was below [`LAST_STEP`], so by quadratic convergence the next
+/// one falls below the tolerance), so that the caller can make that march
+/// in the type it needs at the root and not march twice. Returns
+/// `(δ, free)`, `free` when not capped.
 ///
 /// `h` is not monotone in general: where a node reaches lift-off, pressure
 /// and slip sinkage have infinite slopes, and a span can have two roots a
@@ -682,13 +717,13 @@ pub fn evaluate_track<T: Scalar>(
 /// residual is a function of the unknowns alone (a warm start here made
 /// it history-dependent). It stops where the next Newton step would be
 /// below 1e-14 (relative to `1 + δmax`).
-fn deflection_root(h: &mut impl FnMut(f64) -> (f64, f64), dmax: f64) -> (f64, bool) {
+fn deflection_root(h: &mut impl FnMut(f64, bool) -> (f64, f64), dmax: f64) -> (f64, bool) {
     let half = 0.5 * dmax;
-    let (f_half, d_half) = h(half);
+    let (f_half, d_half) = h(half, false);
     let (mut a, mut b, mut x, mut fx, mut dx) = if f_half > 0.0 {
         (0.0, half, half, f_half, d_half)
     } else {
-        let (f_full, d_full) = h(dmax);
+        let (f_full, d_full) = h(dmax, false);
         if f_full <= 0.0 {
             return (dmax, false);
         }
@@ -698,16 +733,15 @@ fn deflection_root(h: &mut impl FnMut(f64) -> (f64, f64), dmax: f64) -> (f64, bo
             (half, dmax, half, f_half, d_half)
         }
     };
-    let tol = 1e-14 * (1.0 + dmax);
+    let scale = 1.0 + dmax;
+    let tol = 1e-14 * scale;
     for _ in 0..100 {
         let newton = x - fx / dx;
-        let next = if dx > 0.0 && newton >= a && newton <= b && newton.is_finite() {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let by_newton = dx > 0.0 && newton >= a && newton <= b && newton.is_finite();
+        let next = if by_newton { newton } else { 0.5 * (a + b) };
+        let last_expected = by_newton && (next - x).abs() <= LAST_STEP * scale;
         x = next;
-        (fx, dx) = h(x);
+        (fx, dx) = h(x, last_expected);
         if fx > 0.0 {
             b = x;
         } else {
@@ -720,3 +754,8 @@ fn deflection_root(h: &mut impl FnMut(f64) -> (f64, f64), dmax: f64) -> (f64, bo
     }
     (x, true)
 }
+
+/// A Newton step of the span root below this (relative to `1 + δmax`) is
+/// expected to be the last but one: with quadratic convergence the step
+/// after it is of order its square, below the root's 1e-14 tolerance.
+const LAST_STEP: f64 = 1e-6;
