@@ -444,6 +444,8 @@ pub fn solve_cold(
 pub struct ColdSolve {
     lambda: f64,
     stage: ColdStage,
+    /// Whether step 3's homotopy in K is tried (see [`ColdSolve::without_homotopy`]).
+    homotopy: bool,
     /// The outcome reported if nothing plausible is found.
     fallback: Option<NewtonOutcome>,
 }
@@ -460,6 +462,7 @@ impl ColdSolve {
         ColdSolve {
             lambda,
             stage: ColdStage::First,
+            homotopy: true,
             fallback: None,
         }
     }
@@ -470,8 +473,17 @@ impl ColdSolve {
         ColdSolve {
             lambda,
             stage: ColdStage::Deeper,
+            homotopy: true,
             fallback: Some(first),
         }
+    }
+
+    /// The same cold solve without the homotopy in K (steps 1 and 2, and
+    /// the paper closure's start): for a caller that has seen the homotopy
+    /// fail at neighbouring values of the same curve.
+    pub fn without_homotopy(mut self) -> ColdSolve {
+        self.homotopy = false;
+        self
     }
 
     /// One Newton run; `Some` with the outcome when the cold solve is done.
@@ -508,6 +520,8 @@ impl ColdSolve {
                 }
                 self.stage = if model.params.operation.closure == Closure::Paper {
                     ColdStage::Paper
+                } else if !self.homotopy {
+                    return Some(self.fallback.take().expect("a first run"));
                 } else {
                     ColdStage::Homotopy(Box::new(KHomotopy::new(model, lambda, ws)))
                 };

@@ -219,3 +219,39 @@ fn a_stalled_try_stops_at_the_first_flat_stretch() {
     assert!(!whole.converged(), "{:?}", whole.termination);
     assert!(whole.iterations > flat && whole_evals > stalled_evals);
 }
+
+/// A cold solve without the homotopy in K (what a curve's cold solves do
+/// once one of them has failed, issue 8: a gap must be cheap to establish)
+/// makes its first two runs only — the same runs as the full cold solve,
+/// with the same outcome when those fail — while the full one goes on to
+/// the homotopy's runs.
+#[test]
+fn a_cold_solve_without_the_homotopy_stops_after_its_two_newton_runs() {
+    use trackturn::model::Model;
+    use trackturn::solver::{ColdSolve, SolveOptions};
+    let mut p = load_builtin("m113_dry_sand").unwrap().params;
+    p.operation.steering_ratio = 5.0;
+    let lambda = 0.2; // no sane point at K = 5 here
+    p.operation.mode = SweepVariable::OuterSlip.mode(lambda);
+    let model = Model::new(&p);
+    let opts = SolveOptions {
+        max_iterations: 25,
+        stall_window: 5,
+        ..SolveOptions::default()
+    };
+    let run = |mut cold: ColdSolve| {
+        let mut ws = model.workspace();
+        loop {
+            if let Some(out) = cold.step(&model, &mut ws, &opts) {
+                return (out, ws.solves, ws.evaluations);
+            }
+        }
+    };
+    let (full, full_runs, full_evals) = run(ColdSolve::new(lambda));
+    let (short, short_runs, short_evals) = run(ColdSolve::new(lambda).without_homotopy());
+    assert!(!full.converged() && full_runs > 3, "{full_runs} runs");
+    assert_eq!(short_runs, 2);
+    assert!(short_evals < full_evals);
+    assert_eq!(short.termination, full.termination);
+    assert_eq!(short.u, full.u);
+}

@@ -48,6 +48,17 @@ const RESTART: SolveOptions = SolveOptions {
 /// nothing reachable is lost.
 const STALL_WINDOW: usize = 5;
 
+/// Failed cold solves of a curve after which its cold solves leave out the
+/// homotopy in K ([`solver::ColdSolve::without_homotopy`]). Measured on 80
+/// curves (four presets, K = 1.3…5, four grids): cold solves where no curve
+/// was found yet (the start search, restarts without a frontier) were 55 %
+/// of the work, a failed cold solve's homotopy three quarters of its work,
+/// and it reached no point there that the curve did not reach otherwise.
+/// After the first failure: the same 2,325 sane points with 31 % less work
+/// (after the second: 29 %; with none at all also the same points, but the
+/// first cold solve of a curve keeps what a cold `solve` has).
+const FULL_COLDS: u32 = 1;
+
 /// What [`Tracer::poll`] returns.
 #[derive(Debug)]
 pub enum Poll {
@@ -186,9 +197,14 @@ struct ColdRun {
 
 impl ColdRun {
     /// A cold solve on a workspace of its own.
-    fn fresh(lambda: f64, curve: &Workspace, model: &Model) -> ColdRun {
+    fn fresh(lambda: f64, curve: &Workspace, model: &Model, homotopy: bool) -> ColdRun {
+        let cold = solver::ColdSolve::new(lambda);
         ColdRun {
-            cold: solver::ColdSolve::new(lambda),
+            cold: if homotopy {
+                cold
+            } else {
+                cold.without_homotopy()
+            },
             cws: Some(solver::sub_workspace(model, curve)),
             charged: (0, 0, 0),
         }
@@ -261,6 +277,8 @@ pub struct Tracer {
     /// solver runs): a restart with no frontier, which would run the same
     /// cold solve again, takes its outcome instead.
     cold_failed: Vec<(usize, NewtonOutcome, u32)>,
+    /// Cold solves of this curve that found no plausible point.
+    failed_colds: u32,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -314,6 +332,7 @@ impl Tracer {
             last_sane: None,
             fresh_runs: 0,
             cold_failed: vec![],
+            failed_colds: 0,
             phase: Phase::Begin,
             reported: (0, 0),
         }
@@ -542,18 +561,27 @@ impl Tracer {
                 // steer it (issue 8: a start search that found only the
                 // rolled-over branch where a cold solve finds the physical
                 // one).
+                // A try like the restarts' (on 80 curves: the same points
+                // with 6 % less work than with the natural steps' 1e-6).
+                let opts = SolveOptions {
+                    min_step: solver::TRY_MIN_STEP,
+                    ..self.opts
+                };
                 let done = match run.cws.as_mut() {
                     Some(cws) => {
                         cws.budget = self.ws.remaining() + cws.work_nodes;
-                        let done = run.cold.step(&self.model, cws, &self.opts);
+                        let done = run.cold.step(&self.model, cws, &opts);
                         solver::charge_since(&mut self.ws, cws, &mut run.charged);
                         done
                     }
-                    None => run.cold.step(&self.model, &mut self.ws, &self.opts),
+                    None => run.cold.step(&self.model, &mut self.ws, &opts),
                 };
                 match done {
                     None => Err(Box::new(f.then(Attempt::Cold(run)))),
                     Some(out) => {
+                        if !(out.converged() && solver::plausible(&self.model, &out.u)) {
+                            self.failed_colds += 1;
+                        }
                         if let Some(cws) = run.cws {
                             // Its first guesses are those of the point the
                             // curve may go on from.
@@ -565,6 +593,12 @@ impl Tracer {
                 }
             }
         }
+    }
+
+    /// Whether a new cold solve of this curve tries the homotopy in K: not
+    /// once [`FULL_COLDS`] cold solves have failed.
+    fn homotopy_allowed(&self) -> bool {
+        self.failed_colds < FULL_COLDS
     }
 
     /// Newton from a converged neighbour's unknowns on a workspace of its
@@ -642,7 +676,12 @@ impl Tracer {
                     idx,
                     Fresh::new(
                         lambda,
-                        Attempt::Cold(Box::new(ColdRun::fresh(lambda, &self.ws, &self.model))),
+                        Attempt::Cold(Box::new(ColdRun::fresh(
+                            lambda,
+                            &self.ws,
+                            &self.model,
+                            self.homotopy_allowed(),
+                        ))),
                     ),
                 ))
             }
@@ -931,6 +970,7 @@ impl Tracer {
                                 lambda,
                                 &self.ws,
                                 &self.model,
+                                self.homotopy_allowed(),
                             ))),
                         },
                     )
