@@ -59,6 +59,19 @@ const STALL_WINDOW: usize = 5;
 /// first cold solve of a curve keeps what a cold `solve` has).
 const FULL_COLDS: u32 = 1;
 
+/// Sections of the coarse grid on which a value is tried from the static
+/// guess again when the try on the curve's grid found no plausible point
+/// (its Newton converges from where the fine grid's does not: a point's
+/// basin is not the same on both grids). Measured on 80 curves (four
+/// presets, K = 1.3…5, four grids): 183 more sane points (2,325 → 2,508;
+/// the M113's curves at K = 1.3…3.2 had stretches of 10–17 values missing
+/// that a cold `solve` reaches), none lost, for 7 % more time; values
+/// without a sane point where a cold `solve` finds one 198 → 94 (with the
+/// chain of mends of `Phase::Mend`). Tried first instead of the fine
+/// grid's try: 22 % faster, but lost K = 3.2's 0.02–0.06, which only the
+/// fine grid's try reaches.
+const COARSE_SECTIONS: usize = 25;
+
 /// What [`Tracer::poll`] returns.
 #[derive(Debug)]
 pub enum Poll {
@@ -82,17 +95,22 @@ enum Phase {
     Up(Option<Box<Stepper>>),
     /// Solving grid value `idx` afresh (after a gap, past a fold, or when
     /// no start was found), then tracing on from it. `held`: the failed
-    /// point of the value before, emitted once this one is settled (and
-    /// tried again from it first, if it converges: `Phase::Mend`).
+    /// points of the values just before (ascending), emitted once this one
+    /// is settled (and tried again from it first, if it converges:
+    /// `Phase::Mend`).
     Restart {
         idx: usize,
         attempt: Option<Fresh>,
-        held: Option<Box<SweepPoint>>,
+        held: Vec<SweepPoint>,
     },
-    /// A failed restart value tried again from the converged point of the
-    /// next value (`next`, with its frontier), before both are emitted.
+    /// The failed restart values before `next` (a sane point, with its
+    /// frontier) tried again, nearest first, each from the sane point
+    /// found above it (`guess`), until one fails; `mended` holds those
+    /// tried (descending). Then all are emitted in grid order.
     Mend {
-        held: Box<SweepPoint>,
+        held: Vec<SweepPoint>,
+        mended: Vec<SweepPoint>,
+        guess: Vector,
         next: Box<(SweepPoint, Frontier)>,
     },
     Done,
@@ -182,6 +200,12 @@ enum Attempt {
     FromNeighbour(Vector),
     /// Newton from the static guess (restart options).
     Static,
+    /// Where that found no plausible point (its outcome kept), Newton from
+    /// the static guess on the coarse grid ([`Tracer::coarse`]).
+    Coarse(Box<NewtonOutcome>),
+    /// Newton from the coarse grid's solution (restart options); the
+    /// static try's outcome is kept unless this one is plausible.
+    Polish(Vector, Box<NewtonOutcome>),
     /// A cold solve ([`solver::ColdSolve`]), one Newton run per poll.
     Cold(Box<ColdRun>),
 }
@@ -279,6 +303,10 @@ pub struct Tracer {
     cold_failed: Vec<(usize, NewtonOutcome, u32)>,
     /// Cold solves of this curve that found no plausible point.
     failed_colds: u32,
+    /// The same model on [`COARSE_SECTIONS`] sections, where the curve's
+    /// are more than twice as many (`Attempt::Coarse`). Its evaluations
+    /// count as evaluations; `work_nodes` counts their true work.
+    coarse: Option<Model>,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -311,7 +339,13 @@ impl Tracer {
         // A safety net, not a target: 4 solves' work plus one per 5 values.
         ws.budget = (4 + grid.len() as u64 / 5) * model.solve_budget();
         let frame = Frame::new(&model, grid);
+        let coarse = (p.operation.sections > 2 * COARSE_SECTIONS).then(|| {
+            let mut c = p.clone();
+            c.operation.sections = COARSE_SECTIONS;
+            Model::new(&c)
+        });
         Tracer {
+            coarse,
             model,
             ws,
             opts: SolveOptions {
@@ -399,7 +433,12 @@ impl Tracer {
             Phase::Down(d) => self.down_step(d),
             Phase::Up(stepper) => self.up_step(stepper),
             Phase::Restart { idx, attempt, held } => self.restart_step(idx, attempt, held),
-            Phase::Mend { held, next } => self.mend_step(*held, *next),
+            Phase::Mend {
+                held,
+                mended,
+                guess,
+                next,
+            } => self.mend_step(held, mended, guess, *next),
             Phase::Done => Phase::Done,
         };
     }
@@ -543,16 +582,33 @@ impl Tracer {
             Attempt::Static => {
                 let guess = solver::initial_guess(&self.model, lambda);
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
-                let sane = out.converged() && solver::plausible(&self.model, &out.u);
-                if !sane && f.edge {
-                    f.edge = false;
-                    return Err(Box::new(f.then(Attempt::Cold(Box::new(ColdRun {
-                        cold: solver::ColdSolve::after(lambda, out),
-                        cws: None,
-                        charged: (0, 0, 0),
-                    })))));
+                if self.coarse.is_some()
+                    && !(out.converged() && solver::plausible(&self.model, &out.u))
+                {
+                    return Err(Box::new(f.then(Attempt::Coarse(Box::new(out)))));
                 }
-                Ok(out)
+                self.after_static(f, out)
+            }
+            Attempt::Coarse(fine) => {
+                let Some(coarse) = &self.coarse else {
+                    return self.after_static(f, *fine);
+                };
+                let guess = solver::initial_guess(coarse, lambda);
+                let mut cws = solver::sub_workspace(coarse, &self.ws);
+                let out = solver::newton(coarse, guess, lambda, &mut cws, &RESTART);
+                solver::charge_since(&mut self.ws, &cws, &mut (0, 0, 0));
+                if out.converged() {
+                    return Err(Box::new(f.then(Attempt::Polish(out.u, fine))));
+                }
+                self.after_static(f, *fine)
+            }
+            Attempt::Polish(guess, fine) => {
+                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
+                if out.converged() && solver::plausible(&self.model, &out.u) {
+                    self.after_static(f, out)
+                } else {
+                    self.after_static(f, *fine)
+                }
             }
             Attempt::Cold(mut run) => {
                 // A cold solve of the start search or a restart runs on a
@@ -593,6 +649,27 @@ impl Tracer {
                 }
             }
         }
+    }
+
+    /// The end of a try from the static guess: at an end of the grid next
+    /// to a sane neighbour, a try that found no plausible point goes on
+    /// with the cold solve's fall-backs.
+    fn after_static(
+        &mut self,
+        mut f: Fresh,
+        out: NewtonOutcome,
+    ) -> Result<NewtonOutcome, Box<Fresh>> {
+        let sane = out.converged() && solver::plausible(&self.model, &out.u);
+        if !sane && f.edge {
+            f.edge = false;
+            let lambda = f.lambda;
+            return Err(Box::new(f.then(Attempt::Cold(Box::new(ColdRun {
+                cold: solver::ColdSolve::after(lambda, out),
+                cws: None,
+                charged: (0, 0, 0),
+            })))));
+        }
+        Ok(out)
     }
 
     /// Whether a new cold solve of this curve tries the homotopy in K: not
@@ -928,7 +1005,7 @@ impl Tracer {
         Phase::Restart {
             idx,
             attempt: None,
-            held: None,
+            held: vec![],
         }
     }
 
@@ -941,13 +1018,13 @@ impl Tracer {
         &mut self,
         idx: usize,
         attempt: Option<Fresh>,
-        held: Option<Box<SweepPoint>>,
+        mut held: Vec<SweepPoint>,
     ) -> Phase {
         let attempt = match attempt {
             Some(a) => a,
             None if idx >= self.frame.grid.len() => {
-                if let Some(h) = held {
-                    self.emit(*h);
+                for h in held {
+                    self.emit(h);
                 }
                 return Phase::Done;
             }
@@ -996,26 +1073,29 @@ impl Tracer {
         let mut point = self.solution_at(lambda, out);
         self.mark_not_reached(&mut point, self.fresh_runs);
         let next = on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t)));
-        match (next, held) {
-            (Some(next), Some(h)) if super::is_sane(&point.solution) => Phase::Mend {
-                held: h,
+        match next {
+            Some(next) if !held.is_empty() && super::is_sane(&point.solution) => Phase::Mend {
+                held,
+                mended: vec![],
+                guess: next.0.u,
                 next: Box::new((point, next)),
             },
-            (Some(next), held) => {
-                if let Some(h) = held {
-                    self.emit(*h);
+            Some(next) => {
+                for h in held {
+                    self.emit(h);
                 }
                 self.emit(point);
                 self.frontier = Some(next);
                 Phase::Up(None)
             }
-            (None, held) => {
-                if let Some(h) = held {
-                    self.emit(*h);
-                }
-                let held = (!point.solution.converged()).then(|| Box::new(point.clone()));
-                if held.is_none() {
+            None => {
+                if point.solution.converged() {
+                    for h in held.drain(..) {
+                        self.emit(h);
+                    }
                     self.emit(point);
+                } else {
+                    held.push(point);
                 }
                 Phase::Restart {
                     idx: idx + 1,
@@ -1026,16 +1106,39 @@ impl Tracer {
         }
     }
 
-    /// One run: the held failed value, tried from the converged point of
-    /// the value after it (issue 8: where a warm solve from a converged
-    /// neighbour reaches a sane point, the sweep must too); then both are
-    /// emitted in grid order and tracing goes on from the latter.
-    fn mend_step(&mut self, held: SweepPoint, next: (SweepPoint, Frontier)) -> Phase {
+    /// One run: the nearest held failed value tried again from the sane
+    /// point above it (issue 8: where a warm solve from a converged
+    /// neighbour reaches a sane point, the sweep must too; a chain, since
+    /// each value mended is the next one's neighbour). Once one fails, or
+    /// none is left, all are emitted in grid order and tracing goes on
+    /// from `next`.
+    fn mend_step(
+        &mut self,
+        mut held: Vec<SweepPoint>,
+        mut mended: Vec<SweepPoint>,
+        guess: Vector,
+        next: (SweepPoint, Frontier),
+    ) -> Phase {
         let (point, frontier) = next;
-        let mut first = held;
-        self.retry_failed(&mut first, frontier.0.u);
-        first.path = point.path;
-        self.emit(first);
+        if let Some(mut p) = held.pop() {
+            let found = self.retry_failed(&mut p, guess);
+            p.path = point.path;
+            mended.push(p);
+            if let Some(u) = found.filter(|_| !held.is_empty()) {
+                return Phase::Mend {
+                    held,
+                    mended,
+                    guess: u,
+                    next: Box::new((point, frontier)),
+                };
+            }
+        }
+        for h in held {
+            self.emit(h);
+        }
+        for m in mended.into_iter().rev() {
+            self.emit(m);
+        }
         self.emit(point);
         self.frontier = Some(frontier);
         Phase::Up(None)
