@@ -102,7 +102,8 @@ pub struct SolveReport {
     pub pitch_residual_ncm: f64,
     /// Residual evaluations spent; for a sweep point, those its curve spent
     /// since the curve's previous point (so a curve's points add up to its
-    /// work).
+    /// work, but for the tries of its last search for sane points that
+    /// found none after its last point: `Tracer::unreported`).
     pub evaluations: u64,
     /// Node solves of the pressure march spent (for a sweep point, as
     /// `evaluations`): what the work budget of a solve bounds

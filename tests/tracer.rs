@@ -255,3 +255,48 @@ fn a_cold_solve_without_the_homotopy_stops_after_its_two_newton_runs() {
     assert_eq!(short.termination, full.termination);
     assert_eq!(short.u, full.u);
 }
+
+/// Issue 8, item 2: where the traced branch is not physical (the rubber
+/// tractor at K = 1.6 rolls by 4° at low slip on the branch the curve
+/// follows down from its start), the last search of the curve finds the
+/// sane point a cold solve finds there, as a point of a path of its own;
+/// the points and the work left unreported add up to the curve's work.
+#[test]
+fn the_last_search_finds_sane_points_beside_a_rolled_branch() {
+    use trackturn::Mode;
+    let p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    let grid: Vec<f64> = (1..=45).map(|i| i as f64 * 0.02).collect();
+    let mut t = Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &grid);
+    let mut points = vec![];
+    while let Some(sp) = t.next_point() {
+        points.push(sp);
+    }
+    let io = 0.1;
+    let at: Vec<&SweepPoint> = points
+        .iter()
+        .filter(|sp| (sp.given - io).abs() < 1e-12)
+        .collect();
+    let rolled = at
+        .iter()
+        .find(|sp| sp.solution.converged() && !trackturn::continuation::is_sane(&sp.solution))
+        .expect("the traced branch's point");
+    let sane = at
+        .iter()
+        .find(|sp| trackturn::continuation::is_sane(&sp.solution))
+        .expect("a sane point too");
+    assert_ne!(rolled.path, sane.path);
+    let mut q = p.clone();
+    q.operation.steering_ratio = 1.6;
+    q.operation.mode = Mode::OuterSlip(io);
+    let cold = trackturn::solve(&q).point.expect("a cold solve converges");
+    let found = sane.solution.point.as_ref().unwrap();
+    let rel = (found.turning_radius_cm - cold.turning_radius_cm).abs() / cold.turning_radius_cm;
+    assert!(
+        rel < 1e-6,
+        "R {} vs {}",
+        found.turning_radius_cm,
+        cold.turning_radius_cm
+    );
+    let sum: u64 = points.iter().map(|sp| sp.solution.report.evaluations).sum();
+    assert_eq!(sum + t.unreported().0, t.workspace().evaluations);
+}

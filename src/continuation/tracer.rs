@@ -113,7 +113,31 @@ enum Phase {
         guess: Vector,
         next: Box<(SweepPoint, Frontier)>,
     },
+    /// The curve traced: each grid value still without a sane point is
+    /// tried once more for one (see [`Fill`]).
+    Fill(Box<Fill>),
     Done,
+}
+
+/// The last search of a curve, for the values it has no sane point at
+/// (failed, or only a point of another, non-physical, branch: issue 8, a
+/// sweep must not miss a sane point that a cold solve finds). Ascending,
+/// each value is solved from the sane point the search found at the value
+/// below it, else from the static guess (fine grid, then coarse) unless
+/// the curve tried that already; a sane point found is emitted as a point
+/// of its own path (so a value can have two points, as past a fold).
+struct Fill {
+    values: VecDeque<f64>,
+    current: Option<Fresh>,
+    /// The last sane point found: its value, unknowns and path.
+    last: Option<(f64, Vector, u32)>,
+    /// The values passed since without a sane point (ascending), tried
+    /// again from a sane point found above them (`mending`).
+    missed: Vec<f64>,
+    /// A sane point found after missed values, held while they are tried
+    /// from it, nearest first, each from the one found above it; the
+    /// points found (descending) and the unknowns of the last.
+    mending: Option<(SweepPoint, Vec<SweepPoint>, Vector)>,
 }
 
 /// The search for a physically plausible starting point: grid values
@@ -173,6 +197,9 @@ struct Fresh {
     edge: bool,
     /// The curve's solver runs when the first stage began.
     runs_before: Option<u64>,
+    /// The curve tried this value from the static guess already: after
+    /// the last good point, no more tries.
+    skip_static: bool,
 }
 
 impl Fresh {
@@ -183,6 +210,7 @@ impl Fresh {
             neighbour: None,
             edge: false,
             runs_before: None,
+            skip_static: false,
         }
     }
 
@@ -307,6 +335,10 @@ pub struct Tracer {
     /// are more than twice as many (`Attempt::Coarse`). Its evaluations
     /// count as evaluations; `work_nodes` counts their true work.
     coarse: Option<Model>,
+    /// Grid values tried from the static guess, and those emitted with a
+    /// sane point (for [`Fill`]).
+    static_tried: Vec<f64>,
+    sane_given: Vec<f64>,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -346,6 +378,8 @@ impl Tracer {
         });
         Tracer {
             coarse,
+            static_tried: vec![],
+            sane_given: vec![],
             model,
             ws,
             opts: SolveOptions {
@@ -387,6 +421,16 @@ impl Tracer {
     pub fn with_hint(mut self, pt: &crate::solution::OperatingPoint) -> Tracer {
         self.hint = Some(solver::unknowns_from(&self.model, pt));
         self
+    }
+
+    /// Work not in any point's report (evaluations, node solves): the tries
+    /// of the last search for sane points ([`Fill`]) after the last point
+    /// it found.
+    pub fn unreported(&self) -> (u64, u64) {
+        (
+            self.ws.evaluations - self.reported.0,
+            self.ws.work_nodes - self.reported.1,
+        )
     }
 
     /// The curve's workspace: its evaluations, solver runs and work so far.
@@ -439,6 +483,7 @@ impl Tracer {
                 guess,
                 next,
             } => self.mend_step(held, mended, guess, *next),
+            Phase::Fill(fl) => self.fill_step(fl),
             Phase::Done => Phase::Done,
         };
     }
@@ -480,6 +525,7 @@ impl Tracer {
             .filter(|p| p.warnings.is_empty())
         {
             self.last_sane = Some((point.given, solver::unknowns_from(&self.model, pt)));
+            self.sane_given.push(point.given);
         }
         self.queue.push_back(point);
     }
@@ -562,7 +608,7 @@ impl Tracer {
         match stage {
             Attempt::FromLast(guess) => {
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
-                if out.converged() {
+                if out.converged() || (f.skip_static && f.neighbour.is_none()) {
                     return Ok(out);
                 }
                 let next = match f.neighbour.take() {
@@ -580,6 +626,7 @@ impl Tracer {
                 }
             }
             Attempt::Static => {
+                self.static_tried.push(lambda);
                 let guess = solver::initial_guess(&self.model, lambda);
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
                 if self.coarse.is_some()
@@ -886,6 +933,9 @@ impl Tracer {
                         ..
                     } = *d;
                     for p in points.into_iter().rev() {
+                        if super::is_sane(&p.solution) {
+                            self.sane_given.push(p.given);
+                        }
                         self.queue.push_back(p);
                     }
                     self.emit(first);
@@ -1026,7 +1076,7 @@ impl Tracer {
                 for h in held {
                     self.emit(h);
                 }
-                return Phase::Done;
+                return self.begin_fill();
             }
             None => {
                 let lambda = self.frame.grid[idx];
@@ -1142,6 +1192,132 @@ impl Tracer {
         self.emit(point);
         self.frontier = Some(frontier);
         Phase::Up(None)
+    }
+
+    /// The curve is traced: the search for sane points at the values
+    /// without one ([`Fill`]), unless the work budget is spent.
+    fn begin_fill(&mut self) -> Phase {
+        if self.ws.exhausted() {
+            return Phase::Done;
+        }
+        let values: VecDeque<f64> = self
+            .frame
+            .grid
+            .iter()
+            .copied()
+            .filter(|g| !self.sane_given.contains(g))
+            .collect();
+        if values.is_empty() {
+            return Phase::Done;
+        }
+        Phase::Fill(Box::new(Fill {
+            values,
+            current: None,
+            last: None,
+            missed: vec![],
+            mending: None,
+        }))
+    }
+
+    /// One run of the search for sane points ([`Fill`]). Values it has
+    /// nothing to try at are passed without a run.
+    fn fill_step(&mut self, mut fl: Box<Fill>) -> Phase {
+        if let Some((found, mended, guess)) = fl.mending.take() {
+            return self.fill_mend(fl, found, mended, guess);
+        }
+        let current = match fl.current.take() {
+            Some(f) => f,
+            None => loop {
+                let Some(v) = fl.values.pop_front() else {
+                    return Phase::Done;
+                };
+                let below = self.frame.next_grid(v, -1.0);
+                let tried = self.static_tried.contains(&v);
+                match fl.last.filter(|(g, _, _)| Some(*g) == below) {
+                    Some((_, u, _)) => {
+                        break Fresh {
+                            skip_static: tried,
+                            ..Fresh::new(v, Attempt::FromLast(u))
+                        };
+                    }
+                    None if !tried => break Fresh::new(v, Attempt::Static),
+                    None => {
+                        fl.last = None;
+                        fl.missed.push(v);
+                    }
+                }
+            },
+        };
+        let v = current.lambda;
+        match self.fresh_step(current) {
+            Err(f) => fl.current = Some(*f),
+            Ok(out) => {
+                let u = out.u;
+                let reported = self.reported;
+                let mut p = self.solution_at(v, out);
+                if !super::is_sane(&p.solution) {
+                    // Nothing found: its work goes with the next point.
+                    self.reported = reported;
+                    fl.last = None;
+                    fl.missed.push(v);
+                    return Phase::Fill(fl);
+                }
+                let below = self.frame.next_grid(v, -1.0);
+                p.path = match fl.last {
+                    Some((g, _, path)) if Some(g) == below => path,
+                    _ => {
+                        self.path += 1;
+                        self.path
+                    }
+                };
+                fl.last = Some((v, u, p.path));
+                if fl.missed.last().copied() == below && below.is_some() {
+                    fl.mending = Some((p, vec![], u));
+                } else {
+                    fl.missed.clear();
+                    self.emit(p);
+                }
+            }
+        }
+        Phase::Fill(fl)
+    }
+
+    /// One run: the nearest missed value below `found` (or below the last
+    /// point mended) from the sane point above it; once one fails or none
+    /// is left, the points found are emitted in grid order.
+    fn fill_mend(
+        &mut self,
+        mut fl: Box<Fill>,
+        found: SweepPoint,
+        mut mended: Vec<SweepPoint>,
+        guess: Vector,
+    ) -> Phase {
+        let lowest = mended.last().map_or(found.given, |m| m.given);
+        let next = fl
+            .missed
+            .pop()
+            .filter(|&w| self.frame.next_grid(lowest, -1.0) == Some(w));
+        if let Some(w) = next {
+            let out = self.neighbour_newton(guess, w);
+            if out.converged() {
+                let u = out.u;
+                let reported = self.reported;
+                let mut p = self.solution_at(w, out);
+                if super::is_sane(&p.solution) {
+                    p.path = found.path;
+                    mended.push(p);
+                    fl.mending = Some((found, mended, u));
+                    return Phase::Fill(fl);
+                }
+                self.reported = reported;
+            }
+        }
+        fl.missed.clear();
+        for m in mended.into_iter().rev() {
+            self.emit(m);
+        }
+        self.emit(found);
+        Phase::Fill(fl)
     }
 
     // --- one continuation step -------------------------------------------
