@@ -10,15 +10,18 @@
 //! or else nearest the middle of the grid, traces down to the low end
 //! (queued reversed), tries the values below where the downward trace
 //! ended, and then traces up, restarting above the highest value reached
-//! where the curve is lost or leaves the grid range.
+//! where the curve is lost or leaves the grid range. Last, each value still
+//! without a sane point is tried once more (`Phase::Fill`), and a sane
+//! point found there is added as a path of its own.
 //!
 //! No false gaps (issue 8): a value is reported failed only after Newton
 //! from its converged sane grid neighbours failed too — tried when the
 //! value is solved afresh, when a crossed value fails, and once more from
-//! the neighbour solved after it — and, at an end of the grid, the K
-//! homotopy of a cold solve. These retries run on workspaces of their own
-//! or restore the curve's first guesses, so the curve's other points are
-//! computed exactly as without them.
+//! the neighbour solved after it (a chain of them after a restart) — and
+//! from the static guess on the curve's grid and on a coarse one, and, at
+//! an end of the grid, the K homotopy of a cold solve. These retries run
+//! on workspaces of their own or restore the curve's first guesses, so the
+//! curve's other points are computed exactly as without them.
 
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
 use super::{SweepPoint, SweepVariable};
