@@ -177,7 +177,7 @@ check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
   );
   console.log(
     `     K drag: ${gaps.length} frames, wall-clock interval mean ${gapMean.toFixed(1)} ms, worst ${gapWorst.toFixed(0)} ms ` +
-      `(drawing with software GL included); our work per frame (last 120 frames) mean ${fm} ms, worst ${fw} ms, ` +
+      `(drawing with software GL included); our work per frame (last 30 frames: the drag) mean ${fm} ms, worst ${fw} ms, ` +
       `of which the solver mean ${sm} ms, worst ${sw} ms`,
   );
   check(fm !== "" && sm !== "" && Number(sw) <= Number(fw), "the page reports our work per frame and the solver's part");

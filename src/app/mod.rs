@@ -108,7 +108,8 @@ pub struct Message {
 /// Frame and compute timings, shown in the numbers panel.
 #[derive(Debug, Default)]
 pub struct Perf {
-    /// Our work per frame (inputs, solve, curves, layout), ms, last 120 frames.
+    /// Our work per frame (inputs, solve, curves, layout), ms, last 30 frames
+    /// (the browser test reads them right after a drag of about that many).
     pub frame_ms: VecDeque<f64>,
     /// Of it, the solver's (operating point, continuation search, curves), ms.
     pub solver_ms: VecDeque<f64>,
@@ -120,7 +121,7 @@ pub struct Perf {
 }
 
 /// Frames kept by [`Perf`].
-const PERF_FRAMES: usize = 120;
+const PERF_FRAMES: usize = 30;
 
 impl Perf {
     fn record(&mut self, frame_ms: f64, solver_ms: f64) {
