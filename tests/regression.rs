@@ -406,9 +406,10 @@ fn sweep_points_add_up_to_the_curve_work() {
 /// for every value of a curve without a sane point, a cold `solve` of it.
 /// Prints each value where the cold solve finds a sane point (a false gap)
 /// and the totals; fails if there are more than `TRACKTURN_FALSE_GAPS`
-/// (default 9, the count of 2026-12-15: all on the 0.04 and 0.05 grids). Slow (a cold solve of a value without a solution runs
-/// to its work budget): `cargo test --release --test regression --
-/// --ignored --nocapture false_gap_survey`.
+/// (default 5, the count of 2026-12-15: the M113 on the 0.02 and 0.05
+/// grids). Slow (a cold solve of a value without a solution runs to its
+/// work budget): `cargo test --release --test regression -- --ignored
+/// --nocapture false_gap_survey`.
 #[test]
 #[ignore]
 fn false_gap_survey() {
@@ -462,6 +463,6 @@ fn false_gap_survey() {
     let allowed: usize = std::env::var("TRACKTURN_FALSE_GAPS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(9);
+        .unwrap_or(5);
     assert!(false_gaps <= allowed, "{false_gaps} false gaps");
 }

@@ -203,6 +203,9 @@ struct Fresh {
     /// The curve tried this value from the static guess already: after
     /// the last good point, no more tries.
     skip_static: bool,
+    /// After the tries from the static guess, one from the deeper guess
+    /// ([`Attempt::Deeper`]).
+    deeper: bool,
 }
 
 impl Fresh {
@@ -214,6 +217,7 @@ impl Fresh {
             edge: false,
             runs_before: None,
             skip_static: false,
+            deeper: false,
         }
     }
 
@@ -237,6 +241,10 @@ enum Attempt {
     /// Newton from the coarse grid's solution (restart options); the
     /// static try's outcome is kept unless this one is plausible.
     Polish(Vector, Box<NewtonOutcome>),
+    /// Newton from the static guess with the sinkages doubled (the cold
+    /// solve's second start), for a value of the last search next to a
+    /// sane point.
+    Deeper,
     /// A cold solve ([`solver::ColdSolve`]), one Newton run per poll.
     Cold(Box<ColdRun>),
 }
@@ -611,7 +619,14 @@ impl Tracer {
         match stage {
             Attempt::FromLast(guess) => {
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
-                if out.converged() || (f.skip_static && f.neighbour.is_none()) {
+                if out.converged() {
+                    return Ok(out);
+                }
+                if f.skip_static && f.neighbour.is_none() {
+                    if f.deeper {
+                        f.deeper = false;
+                        return Err(Box::new(f.then(Attempt::Deeper)));
+                    }
                     return Ok(out);
                 }
                 let next = match f.neighbour.take() {
@@ -659,6 +674,18 @@ impl Tracer {
                 } else {
                     self.after_static(f, *fine)
                 }
+            }
+            Attempt::Deeper => {
+                let mut guess = solver::initial_guess(&self.model, lambda);
+                guess[0] *= 2.0;
+                guess[1] *= 2.0;
+                Ok(solver::newton(
+                    &self.model,
+                    guess,
+                    lambda,
+                    &mut self.ws,
+                    &RESTART,
+                ))
             }
             Attempt::Cold(mut run) => {
                 // A cold solve of the start search or a restart runs on a
@@ -710,6 +737,10 @@ impl Tracer {
         out: NewtonOutcome,
     ) -> Result<NewtonOutcome, Box<Fresh>> {
         let sane = out.converged() && solver::plausible(&self.model, &out.u);
+        if !sane && f.deeper {
+            f.deeper = false;
+            return Err(Box::new(f.then(Attempt::Deeper)));
+        }
         if !sane && f.edge {
             f.edge = false;
             let lambda = f.lambda;
@@ -1235,15 +1266,30 @@ impl Tracer {
                     return Phase::Done;
                 };
                 let below = self.frame.next_grid(v, -1.0);
+                let above = self.frame.next_grid(v, 1.0);
                 let tried = self.static_tried.contains(&v);
-                match fl.last.filter(|(g, _, _)| Some(*g) == below) {
+                let last = fl.last.filter(|(g, _, _)| Some(*g) == below);
+                // Next to a sane point (an edge of a gap): one more start.
+                let deeper = last.is_some()
+                    || [below, above]
+                        .iter()
+                        .flatten()
+                        .any(|g| self.sane_given.contains(g));
+                match last {
                     Some((_, u, _)) => {
                         break Fresh {
                             skip_static: tried,
+                            deeper,
                             ..Fresh::new(v, Attempt::FromLast(u))
                         };
                     }
-                    None if !tried => break Fresh::new(v, Attempt::Static),
+                    None if !tried => {
+                        break Fresh {
+                            deeper,
+                            ..Fresh::new(v, Attempt::Static)
+                        };
+                    }
+                    None if deeper => break Fresh::new(v, Attempt::Deeper),
                     None => {
                         fl.last = None;
                         fl.missed.push(v);
