@@ -521,6 +521,13 @@ pub fn evaluate_track<T: Scalar>(
         // A march in `T` at the root itself, made when the root iteration
         // expects it to be the last (see `deflection_root`): its δ and end state.
         let mut in_t: Option<(f64, March<T>, T)> = None;
+        // The span's march in `T` (into p, s, ssl), at the root or as the
+        // root iteration's expected last march.
+        let mut march_t = |delta: T, st: &mut March<T>, z_guess: &mut [f64]| -> T {
+            march_span(
+                ctx, span, &s_line, &dl, &dt, delta, st, &mut p, &mut s, &mut ssl, z_guess,
+            )
+        };
         let (delta_val, free) = if dmax <= 0.0 {
             (0.0, false)
         } else {
@@ -528,19 +535,7 @@ pub fn evaluate_track<T: Scalar>(
                 *work_nodes += (span.last - span.first) as u64;
                 if last_expected && !T::REAL {
                     let mut st_t = st;
-                    let int = march_span(
-                        ctx,
-                        span,
-                        &s_line,
-                        &dl,
-                        &dt,
-                        T::aux_var(delta),
-                        &mut st_t,
-                        &mut p,
-                        &mut s,
-                        &mut ssl,
-                        guesses.for_delta(delta, dmax),
-                    );
+                    let int = march_t(T::aux_var(delta), &mut st_t, guesses.for_delta(delta, dmax));
                     in_t = Some((delta, st_t, int));
                     return (delta - c * int.re(), 1.0 - c * int.aux());
                 }
@@ -591,19 +586,7 @@ pub fn evaluate_track<T: Scalar>(
                     T::cst(delta_val)
                 };
                 *work_nodes += (span.last - span.first) as u64;
-                let int = march_span(
-                    ctx,
-                    span,
-                    &s_line,
-                    &dl,
-                    &dt,
-                    delta,
-                    &mut st,
-                    &mut p,
-                    &mut s,
-                    &mut ssl,
-                    guesses.for_delta(delta_val, dmax),
-                );
+                let int = march_t(delta, &mut st, guesses.for_delta(delta_val, dmax));
                 (int, free)
             }
         };
