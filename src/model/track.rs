@@ -127,6 +127,43 @@ fn slip_increment<T: Scalar>(soil: &Soil, pbar: T, dl: T, dt: T) -> T {
     dl * pbar.powf(soil.slip_sinkage_long.c1) + dt * pbar.powf(soil.slip_sinkage_lat.c1)
 }
 
+/// What a node solve leaves for the next solve of the same node (MODEL.md
+/// P3), for its first guess: the root `z` (NaN for none, or where the node
+/// lifted off), the sinkage available there, `S − S_sl,m−1`, the slope
+/// `f' = df/dz` at the root, and what the slip-sinkage increment depends
+/// on. The next guess is `z − Δf/f'`, with `Δf` the change of `f` at `z`
+/// to first order in what changed since (the track sinkage, the slip
+/// sinkage and pressure before the node, the slip-path increments): on the
+/// figure set 1.7 evaluations a node solve instead of 2.2.
+#[derive(Debug, Clone, Copy)]
+pub struct NodeGuess {
+    z: f64,
+    avail_cm: f64,
+    slope: f64,
+    /// `p_m−1`, the slip-path increments `ΔJ` (P2) and, at the root,
+    /// `p̄^c1L`, `p̄^c1T` and `dΔS_sl/dp̄`: the increment's change to first order.
+    p_prev: f64,
+    dl: f64,
+    dt: f64,
+    a: f64,
+    b: f64,
+    dinc: f64,
+}
+
+impl NodeGuess {
+    const NONE: NodeGuess = NodeGuess {
+        z: f64::NAN,
+        avail_cm: f64::NAN,
+        slope: f64::NAN,
+        p_prev: f64::NAN,
+        dl: f64::NAN,
+        dt: f64::NAN,
+        a: f64::NAN,
+        b: f64::NAN,
+        dinc: f64::NAN,
+    };
+}
+
 /// One evaluation of a node's equation (MODEL.md P3) at static sinkage
 /// `z`: `f`, `f' = df/dz`, `p` and `dp/dz` (P1), the slip-sinkage increment
 /// `ΔS_sl` and `dΔS_sl/dp̄` (P2), and the powers `a = p̄^c1L`, `b = p̄^c1T`.
@@ -149,8 +186,9 @@ struct NodeEval {
 /// bracketed Newton method, then takes one Newton step in `T` so that the
 /// derivatives follow by the implicit function theorem.
 ///
-/// `z_hint` is a first guess of the static sinkage (NaN for none). Returns
-/// `(p_m, S_sl,m, z)` (z NaN where lifted off) and advances the march.
+/// `hint` is what the node's previous solve left for a first guess.
+/// Returns `(p_m, S_sl,m)` and this solve's [`NodeGuess`], and advances the
+/// march.
 #[inline]
 fn node<T: Scalar>(
     soil: &Soil,
@@ -158,8 +196,9 @@ fn node<T: Scalar>(
     dl: T,
     dt: T,
     st: &mut March<T>,
-    z_hint: f64,
-) -> (T, T, f64) {
+    hint: NodeGuess,
+) -> (T, T, NodeGuess) {
+    let z_hint = hint.z;
     let h = st.history.re();
     let (s, p_prev, ssl_prev, dl_r, dt_r) = (
         sinkage_cm.re(),
@@ -212,18 +251,34 @@ fn node<T: Scalar>(
     };
     let lo0 = h.s_e_cm;
     let hi0 = s - ssl_prev;
-    // First guess: this node's root at the previous march of the span (the
-    // root is unique, so a guess only changes the work, never the answer),
-    // else the track sinkage less the previous increment.
+    let guess_after = |z: f64, e: &NodeEval| NodeGuess {
+        z,
+        avail_cm: hi0,
+        slope: e.df,
+        p_prev,
+        dl: dl_r,
+        dt: dt_r,
+        a: e.a,
+        b: e.b,
+        dinc: e.dinc,
+    };
+    // First guess: from this node's root at the previous march of the span
+    // (the root is unique, so a guess only changes the work, never the
+    // answer), else the track sinkage less the previous increment.
     let guess = if z_hint.is_finite() {
-        z_hint
+        // f at the old root, to first order in what changed since.
+        let df_moved = -(hi0 - hint.avail_cm)
+            + (dl_r - hint.dl) * hint.a
+            + (dt_r - hint.dt) * hint.b
+            + 0.5 * hint.dinc * (p_prev - hint.p_prev);
+        z_hint - df_moved / hint.slope
     } else {
         s - ssl_prev - st.last_increment
     };
     let z0 = guess.clamp(lo0, hi0.max(lo0));
-    let first = eval(z0);
     // Lift-off test (f at z = s_e, where p = 0) only when the first guess
     // does not already lie below the root.
+    let first = eval(z0);
     if first.f >= 0.0 && (z0 <= lo0 || eval(lo0).f >= 0.0) {
         // Lift-off: the track is above the (rebounded) soil here.
         let p = T::cst(0.0);
@@ -231,7 +286,7 @@ fn node<T: Scalar>(
         st.last_increment = ssl.re() - ssl_prev;
         st.p_prev = p;
         st.ssl_prev = ssl;
-        return (p, ssl, f64::NAN);
+        return (p, ssl, NodeGuess::NONE);
     }
     let (mut lo, mut hi) = (lo0, hi0);
     let mut z = z0;
@@ -297,7 +352,7 @@ fn node<T: Scalar>(
         st.last_increment = inc_z;
         st.p_prev = p;
         st.ssl_prev = ssl;
-        return (p, ssl, z);
+        return (p, ssl, guess_after(z, &last));
     }
     // One Newton step in T from the last evaluation (implicit derivatives),
     // built from its real values and partial derivatives so that no power
@@ -352,7 +407,7 @@ fn node<T: Scalar>(
     st.last_increment = ssl.re() - ssl_prev;
     st.p_prev = p_t;
     st.ssl_prev = ssl;
-    (p_t, ssl, z)
+    (p_t, ssl, guess_after(z, &last))
 }
 
 /// March span `j` with deflection `δ` (MODEL.md G4, P1–P3), writing node
@@ -369,7 +424,7 @@ fn march_span<T: Scalar>(
     p: &mut [T],
     s: &mut [T],
     ssl: &mut [T],
-    z_guess: &mut [f64],
+    z_guess: &mut [NodeGuess],
 ) -> T {
     let g = &ctx.grid;
     let mut integral = T::cst(0.0);
@@ -417,21 +472,21 @@ fn rotation_terms<T: Scalar>(phi: T) -> (T, T, T, T) {
 /// (P3), so a guess changes only the work done, never the result.
 #[derive(Debug, Clone)]
 pub struct SinkageGuesses {
-    half: Vec<f64>,
-    full: Vec<f64>,
-    root: Vec<f64>,
+    half: Vec<NodeGuess>,
+    full: Vec<NodeGuess>,
+    root: Vec<NodeGuess>,
 }
 
 impl SinkageGuesses {
     pub fn new(nodes: usize) -> Self {
         SinkageGuesses {
-            half: vec![f64::NAN; nodes],
-            full: vec![f64::NAN; nodes],
-            root: vec![f64::NAN; nodes],
+            half: vec![NodeGuess::NONE; nodes],
+            full: vec![NodeGuess::NONE; nodes],
+            root: vec![NodeGuess::NONE; nodes],
         }
     }
 
-    fn for_delta(&mut self, delta: f64, dmax: f64) -> &mut [f64] {
+    fn for_delta(&mut self, delta: f64, dmax: f64) -> &mut [NodeGuess] {
         if dmax > 0.0 && delta == dmax {
             &mut self.full
         } else if dmax > 0.0 && delta == 0.5 * dmax {
@@ -523,7 +578,7 @@ pub fn evaluate_track<T: Scalar>(
         let mut in_t: Option<(f64, March<T>, T)> = None;
         // The span's march in `T` (into p, s, ssl), at the root or as the
         // root iteration's expected last march.
-        let mut march_t = |delta: T, st: &mut March<T>, z_guess: &mut [f64]| -> T {
+        let mut march_t = |delta: T, st: &mut March<T>, z_guess: &mut [NodeGuess]| -> T {
             march_span(
                 ctx, span, &s_line, &dl, &dt, delta, st, &mut p, &mut s, &mut ssl, z_guess,
             )
