@@ -19,6 +19,8 @@ struct Polled {
     /// Polls made, and the solver runs of them all.
     polls: u64,
     solves: u64,
+    /// Residual evaluations of them all.
+    solves_evaluations: u64,
 }
 
 /// Drive a tracer by `poll` to the end.
@@ -29,6 +31,7 @@ fn polled(mut t: Tracer) -> Polled {
         worst_solves: 0,
         polls: 0,
         solves: 0,
+        solves_evaluations: 0,
     };
     loop {
         let (evaluations, solves) = (t.workspace().evaluations, t.workspace().solves);
@@ -39,6 +42,7 @@ fn polled(mut t: Tracer) -> Polled {
             .max(t.workspace().evaluations - evaluations);
         out.worst_solves = out.worst_solves.max(t.workspace().solves - solves);
         out.solves = t.workspace().solves;
+        out.solves_evaluations = t.workspace().evaluations;
         match r {
             Poll::Ready(p) => out.points.push(*p),
             Poll::Pending => {}
@@ -298,5 +302,97 @@ fn the_last_search_finds_sane_points_beside_a_rolled_branch() {
         cold.turning_radius_cm
     );
     let sum: u64 = points.iter().map(|sp| sp.solution.report.evaluations).sum();
+    assert_eq!(sum + t.unreported().0, t.workspace().evaluations);
+}
+
+/// The points of a tracer run to the end.
+fn traced(mut t: Tracer) -> (Vec<SweepPoint>, Tracer) {
+    let mut points = vec![];
+    while let Some(sp) = t.next_point() {
+        points.push(sp);
+    }
+    (points, t)
+}
+
+/// The sane points of a curve: (value, turning radius).
+fn sane_radii(points: &[SweepPoint]) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .filter(|sp| trackturn::continuation::is_sane(&sp.solution))
+        .filter_map(|sp| Some((sp.given, sp.solution.point.as_ref()?.turning_radius_cm)))
+        .collect()
+}
+
+/// A curve re-traced from the curve before a small change of k1 (what the
+/// app does while a soil number is dragged) has a sane point wherever the
+/// curve traced afresh has one, the same one, every value reported, for
+/// much less work (the figure set's three curves: measured 1,530
+/// evaluations against 3,110); polled, no poll makes more than one run.
+#[test]
+fn a_seeded_curve_finds_what_a_fresh_trace_finds_for_less_work() {
+    let p = load_builtin("model_bulldozer").unwrap().params;
+    let mut q = p.clone();
+    q.soil.k1 *= 1.02;
+    let (mut e_fresh, mut e_seeded) = (0, 0);
+    for k in [1.6, 2.2, 3.2] {
+        let (before, _) = traced(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid()));
+        let (fresh, tf) = traced(Tracer::new(&q, k, SweepVariable::OuterSlip, &slip_grid()));
+        let seeded_tracer =
+            Tracer::new(&q, k, SweepVariable::OuterSlip, &slip_grid()).with_seed(&before);
+        let r = polled(seeded_tracer);
+        assert!(
+            r.worst_solves <= 1,
+            "K {k}: a poll made {} runs",
+            r.worst_solves
+        );
+        let seeded = r.points;
+        let (a, b) = (sane_radii(&fresh), sane_radii(&seeded));
+        assert!(a.len() >= 29, "K {k}: {} sane points traced", a.len());
+        for (g, radius) in &a {
+            assert!(
+                b.iter()
+                    .any(|(h, s)| h == g && ((s - radius) / radius).abs() < 1e-6),
+                "K {k}, i_o {g}: R {radius} traced, seeded {:?}",
+                b.iter().filter(|(h, _)| h == g).collect::<Vec<_>>()
+            );
+        }
+        for g in slip_grid() {
+            assert!(
+                seeded.iter().any(|sp| sp.given == g),
+                "K {k}: no point at {g}"
+            );
+        }
+        e_fresh += tf.workspace().evaluations;
+        e_seeded += r.solves_evaluations;
+    }
+    println!("{e_fresh} evaluations traced, {e_seeded} seeded");
+    assert!(10 * e_seeded < 7 * e_fresh, "{e_seeded} vs {e_fresh}");
+}
+
+/// A seed with only the first ten points of a curve still gives the whole
+/// curve: the last search goes on from the sane points the seed gave, so
+/// every value is reached from its neighbour.
+#[test]
+fn a_partial_seed_gives_the_whole_curve() {
+    let p = load_builtin("model_bulldozer").unwrap().params;
+    let (before, _) = traced(Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &slip_grid()));
+    let first: Vec<SweepPoint> = before
+        .iter()
+        .filter(|sp| sp.given < 0.205)
+        .cloned()
+        .collect();
+    assert_eq!(first.len(), 10);
+    let (seeded, t) =
+        traced(Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &slip_grid()).with_seed(&first));
+    let (mut a, mut b) = (sane_radii(&before), sane_radii(&seeded));
+    a.sort_by(|x, y| x.0.total_cmp(&y.0));
+    b.sort_by(|x, y| x.0.total_cmp(&y.0));
+    assert_eq!(a.len(), slip_grid().len());
+    assert_eq!(b.len(), a.len());
+    for ((g, r), (h, s)) in a.iter().zip(&b) {
+        assert_eq!(g, h);
+        assert!(((s - r) / r).abs() < 1e-6, "i_o {g}: R {s} vs {r}");
+    }
+    let sum: u64 = seeded.iter().map(|sp| sp.solution.report.evaluations).sum();
     assert_eq!(sum + t.unreported().0, t.workspace().evaluations);
 }

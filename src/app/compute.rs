@@ -255,6 +255,50 @@ impl Curve {
     }
 }
 
+/// Largest relative change of K or of any editable number for which a
+/// curve is re-traced from another ([`CurveSet::seed_for`]); a larger
+/// change (another preset) traces it afresh.
+const SEED_CHANGE: f64 = 0.25;
+
+/// Whether `b` differs from `a` only in editable numbers ([`super::fields`])
+/// and each by at most [`SEED_CHANGE`] relative (K and the operating point
+/// aside).
+fn near(a: &Params, b: &Params) -> bool {
+    let raw = |p: &Params| {
+        let mut q = p.clone();
+        q.operation.mode = Mode::OuterSlip(0.0);
+        crate::preset::Preset {
+            name: String::new(),
+            description: String::new(),
+            params: q,
+        }
+        .to_raw()
+    };
+    let (mut ra, mut rb) = (raw(a), raw(b));
+    for table in super::fields::all_tables() {
+        for f in table {
+            let (x, y) = (*(f.get)(&mut ra), *(f.get)(&mut rb));
+            let scale = x.abs().max(y.abs());
+            if scale > 0.0 && (x - y).abs() > SEED_CHANGE * scale {
+                return false;
+            }
+            *(f.get)(&mut ra) = y;
+        }
+    }
+    ra.operation.steering_ratio = rb.operation.steering_ratio;
+    ra == rb
+}
+
+/// Whether two points at the same value of nearby parameters lie on the
+/// same branch of their curves: turning radius and drawbar pull within
+/// 10 % (of the larger; for the pull at least of the tracks' normal load).
+fn same_branch(a: &OperatingPoint, b: &OperatingPoint) -> bool {
+    let close = |x: f64, y: f64, floor: f64| (x - y).abs() <= 0.1 * x.abs().max(y.abs()).max(floor);
+    let load = a.outer.normal_force_n.abs() + a.inner.normal_force_n.abs();
+    close(a.turning_radius_cm, b.turning_radius_cm, 0.0)
+        && close(a.drawbar_pull_n, b.drawbar_pull_n, load)
+}
+
 /// The cache key of a curve: everything it depends on (the parameters with
 /// the operating value removed, and its own K).
 fn curve_key(params: &Params, k: f64) -> String {
@@ -266,6 +310,8 @@ fn curve_key(params: &Params, k: f64) -> String {
 
 struct Entry {
     key: String,
+    /// The parameters of the curve (its K and the operating value aside).
+    params: Params,
     /// The id of the curve's tracer on the worker threads.
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     id: u64,
@@ -402,11 +448,15 @@ impl CurveSet {
                     if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
                         tracer = tracer.with_hint(pt);
                     }
+                    if let Some(seed) = self.seed_for(params, k) {
+                        tracer = tracer.with_seed(&seed);
+                    }
                     self.next_id += 1;
                     let id = self.next_id;
                     let tracer = self.place(id, tracer);
                     self.entries.push(Entry {
                         key: key.clone(),
+                        params: params.clone(),
                         id,
                         curve: Curve {
                             steering_ratio: k,
@@ -449,6 +499,58 @@ impl CurveSet {
                 .collect();
             w.want(&ids);
         }
+    }
+
+    /// The points a new curve of `k` for `params` is re-traced from
+    /// ([`Tracer::with_seed`]), if a curve is near (see [`near`]): a
+    /// finished curve whose K is within [`SEED_CHANGE`] of `k` (the
+    /// nearest K first, then the one last wanted), its points replaced by
+    /// those of the unfinished curve of the same K being replaced where
+    /// that has one of the same branch (a drag replaces its curves every
+    /// frame, before they finish: their points so far are the nearest).
+    /// So a dragged number or K re-traces its curves in a few Newton
+    /// iterations a point. The seed keeps the finished curve's order and
+    /// paths, so the new curve's lines join as that curve's did.
+    fn seed_for(&self, params: &Params, k: f64) -> Option<Vec<SweepPoint>> {
+        let done = self
+            .entries
+            .iter()
+            .filter(|e| e.curve.done && (e.curve.steering_ratio - k).abs() <= SEED_CHANGE * k)
+            .filter(|e| near(&e.params, params))
+            .min_by(|a, b| {
+                let d = |e: &Entry| (e.curve.steering_ratio - k).abs();
+                d(a).total_cmp(&d(b)).then(b.used.cmp(&a.used))
+            })?;
+        let partial: Vec<&SweepPoint> = self
+            .entries
+            .iter()
+            .filter(|e| !e.curve.done && e.curve.steering_ratio == k)
+            .filter(|e| near(&e.params, params))
+            .max_by_key(|e| e.used)
+            .map_or(vec![], |e| e.curve.points.iter().collect());
+        let seed = done
+            .curve
+            .points
+            .iter()
+            .map(|p| {
+                let newer = p.solution.converged_point().and_then(|a| {
+                    partial.iter().find(|q| {
+                        q.given == p.given
+                            && q.solution
+                                .converged_point()
+                                .is_some_and(|b| same_branch(a, b))
+                    })
+                });
+                match newer {
+                    Some(q) => SweepPoint {
+                        path: p.path,
+                        ..(*q).clone()
+                    },
+                    None => p.clone(),
+                }
+            })
+            .collect();
+        Some(seed)
     }
 
     /// Take the points the worker threads sent; the number taken.
@@ -660,6 +762,89 @@ mod tests {
             set.work(&mut || false);
         }
         assert!(set.ghosts().is_empty(), "the new curves replace them");
+    }
+
+    /// Solver steps (polls) until every wanted curve is done.
+    fn steps_to_finish(set: &mut CurveSet) -> usize {
+        let mut steps = 0;
+        while set.pending() > 0 {
+            let mut first = true;
+            set.work(&mut || !std::mem::take(&mut first));
+            steps += 1;
+        }
+        steps
+    }
+
+    /// After a small change of a soil number or of K, the curves are
+    /// re-traced from the finished curves before it (`Tracer::with_seed`)
+    /// for much less work than afresh (measured: about half, k1 +1 % and
+    /// K 1.6 → 1.65), and reach the same values with sane points; another
+    /// preset is not near, so its curves are traced afresh.
+    #[test]
+    fn a_small_change_re_traces_the_curves_from_the_previous_ones() {
+        let p = base();
+        let ks = [1.6, 2.2, 3.2];
+        let mut set = CurveSet::new();
+        set.request(&p, 1.6, &ks, None);
+        steps_to_finish(&mut set);
+        let mut q = p.clone();
+        q.soil.k1 *= 1.01;
+        set.request(&q, 1.6, &ks, None);
+        let seeded = steps_to_finish(&mut set);
+        let mut fresh_set = CurveSet::new();
+        fresh_set.request(&q, 1.6, &ks, None);
+        let fresh = steps_to_finish(&mut fresh_set);
+        let work = |set: &CurveSet| -> u64 {
+            set.curves()
+                .iter()
+                .flat_map(|c| &c.points)
+                .map(|sp| sp.solution.report.evaluations)
+                .sum()
+        };
+        let (e_seeded, e_fresh) = (work(&set), work(&fresh_set));
+        println!(
+            "k1 +1 %: {seeded} steps, {e_seeded} evaluations re-traced; {fresh} steps, {e_fresh} afresh"
+        );
+        assert!(10 * e_seeded < 7 * e_fresh, "{e_seeded} vs {e_fresh}");
+        let sane_values = |set: &CurveSet| -> Vec<Vec<u64>> {
+            set.curves()
+                .iter()
+                .map(|c| {
+                    let mut v: Vec<u64> = c
+                        .points
+                        .iter()
+                        .filter(|sp| crate::continuation::is_sane(&sp.solution))
+                        .map(|sp| (sp.given * 1e6).round() as u64)
+                        .collect();
+                    v.sort();
+                    v.dedup();
+                    v
+                })
+                .collect()
+        };
+        assert_eq!(sane_values(&set), sane_values(&fresh_set));
+        // A dragged K: its curve is re-traced from the nearest K's.
+        let mut r = q.clone();
+        r.operation.steering_ratio = 1.65;
+        set.request(&r, 1.65, &ks, None);
+        steps_to_finish(&mut set);
+        let mut fresh_k = CurveSet::new();
+        fresh_k.request(&r, 1.65, &[], None);
+        steps_to_finish(&mut fresh_k);
+        let k_work = |set: &CurveSet| -> u64 {
+            set.curves()[0]
+                .points
+                .iter()
+                .map(|sp| sp.solution.report.evaluations)
+                .sum()
+        };
+        let (e_k, e_fresh_k) = (k_work(&set), k_work(&fresh_k));
+        println!("K 1.6 -> 1.65: {e_k} evaluations re-traced, {e_fresh_k} afresh");
+        assert!(10 * e_k < 7 * e_fresh_k, "{e_k} vs {e_fresh_k}");
+        // Another preset is no small change.
+        let other = load_builtin("m113_dry_sand").unwrap().params;
+        assert!(near(&q, &p) && near(&r, &q));
+        assert!(!near(&other, &q));
     }
 
     #[test]

@@ -22,6 +22,20 @@
 //! an end of the grid, the K homotopy of a cold solve. These retries run
 //! on workspaces of their own or restore the curve's first guesses, so the
 //! curve's other points are computed exactly as without them.
+//!
+//! A seeded curve ([`Tracer::with_seed`], the app's way after a small
+//! change of a number or of K) skips the start search and the trace: each
+//! point of the curve before the change is solved again by Newton from its
+//! unknowns (moved as its predecessor's moved), a value where that fails
+//! is reached by a continuation step from a neighbour solved, and then the
+//! last search runs as for a traced curve — from the sane neighbours the
+//! seed gave (with the curve's slope), a value inside a gap from the
+//! static guess on the coarse grid only, one at a grid end with a whole
+//! cold solve. On 100 curves (four presets and K = 1.3…5 after k1 +2 %
+//! and +5 %) it is 2.5–15× less work than tracing afresh and misses one
+//! sane point the fresh trace has, while the fresh trace misses 30 that
+//! it has. A grid value without a point at the end is reported failed
+//! (`report_unreached`).
 
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
 use super::{SweepPoint, SweepVariable};
@@ -119,7 +133,47 @@ enum Phase {
     /// The curve traced: each grid value still without a sane point is
     /// tried once more for one (see [`Fill`]).
     Fill(Box<Fill>),
+    /// A seeded curve ([`Tracer::with_seed`]): each point of the seed
+    /// solved again, one per run; then [`Phase::Fill`].
+    Seeded(Box<Seeded>),
     Done,
+}
+
+/// The points of a seed ([`Tracer::with_seed`]) still to solve again, in
+/// the seed's order, where the last one went, and the continuation steps
+/// toward the values where Newton from the seed failed.
+struct Seeded {
+    /// (value, unknowns, the seed's path), in the seed's traced order.
+    points: VecDeque<(f64, Vector, u32)>,
+    /// The last point solved; `None` after a value that failed.
+    last: Option<SeededLast>,
+    /// Values Newton from the seed failed at, not reached since.
+    failed: Vec<f64>,
+    /// Continuation steps still to make toward a failed value.
+    retries: Vec<Retry>,
+    /// The step in progress, with what it is for.
+    stepping: Option<(Retry, Box<Stepper>)>,
+}
+
+/// A seeded curve's continuation step toward a value Newton from the seed
+/// failed at.
+struct Retry {
+    target: f64,
+    /// The point stepped from, its tangent toward `target`.
+    from: Box<Frontier>,
+    path: u32,
+    /// For a step forward along the seed's order: the seed path and the
+    /// last shift, so the seed's next point goes on from the point reached.
+    resume: Option<(u32, Vector)>,
+}
+
+/// The last point a seeded curve solved: the seed's path and its own, the
+/// point on the curve, and how far its unknowns moved from the seed's.
+struct SeededLast {
+    seed_path: u32,
+    path: u32,
+    at: OnCurve,
+    shift: Vector,
 }
 
 /// The last search of a curve, for the values it has no sane point at
@@ -247,6 +301,10 @@ enum Attempt {
     Deeper,
     /// A cold solve ([`solver::ColdSolve`]), one Newton run per poll.
     Cold(Box<ColdRun>),
+    /// Newton from the static guess on the coarse grid alone (then, if
+    /// it converges, [`Attempt::Polish`]): a seeded curve's value inside a
+    /// gap, away from any sane point ([`Tracer::with_seed`]).
+    CoarseOnly,
 }
 
 /// A cold solve in progress, with its own workspace if it has one (its
@@ -350,6 +408,16 @@ pub struct Tracer {
     /// sane point (for [`Fill`]).
     static_tried: Vec<f64>,
     sane_given: Vec<f64>,
+    /// Grid values with a point emitted, and those a seeded curve's runs
+    /// failed at (value, runs, how the last ended): a value left without
+    /// a point when the curve is done is reported failed with it.
+    reached: Vec<f64>,
+    unreached: Vec<(f64, u32, Termination)>,
+    /// Started from a seed ([`Tracer::with_seed`]); then the sane points
+    /// emitted (value, unknowns), for the last search's neighbour tries.
+    seeded: bool,
+    /// (value, unknowns, their slope du/dλ where known, else zero).
+    sane_points: Vec<(f64, Vector, Vector)>,
     phase: Phase,
     /// Evaluations and node solves of the workspace when the last point
     /// was made (a point reports the work since).
@@ -391,6 +459,10 @@ impl Tracer {
             coarse,
             static_tried: vec![],
             sane_given: vec![],
+            reached: vec![],
+            unreached: vec![],
+            seeded: false,
+            sane_points: vec![],
             model,
             ws,
             opts: SolveOptions {
@@ -431,6 +503,40 @@ impl Tracer {
     /// it usually replaces the cold solves. The curve is the same.
     pub fn with_hint(mut self, pt: &crate::solution::OperatingPoint) -> Tracer {
         self.hint = Some(solver::unknowns_from(&self.model, pt));
+        self
+    }
+
+    /// Trace the curve again after a small change of the parameters, from
+    /// `seed`, the points of the same curve (same K, same grid) before the
+    /// change, as the app has them while a slider moves: each converged
+    /// point of the seed is solved again by Newton from its unknowns (in
+    /// the seed's order, on the seed's paths; a value that fails so is
+    /// tried from the point solved just before it, if that is its grid
+    /// neighbour), and then the last search ([`Fill`]) tries every value
+    /// still without a sane point, as for a curve traced from scratch, so
+    /// a seeded curve has no gap where a fresh start finds a sane point.
+    /// About three evaluations a point where tracing takes six to forty.
+    /// The start search and the trace are left out, so a seeded curve can
+    /// lack a non-physical branch that the traced curve has.
+    pub fn with_seed(mut self, seed: &[SweepPoint]) -> Tracer {
+        let points: VecDeque<(f64, Vector, u32)> = seed
+            .iter()
+            .filter(|p| self.frame.grid.contains(&p.given))
+            .filter_map(|p| {
+                let pt = p.solution.converged_point()?;
+                Some((p.given, solver::unknowns_from(&self.model, pt), p.path))
+            })
+            .collect();
+        if !points.is_empty() {
+            self.seeded = true;
+            self.phase = Phase::Seeded(Box::new(Seeded {
+                points,
+                last: None,
+                failed: vec![],
+                retries: vec![],
+                stepping: None,
+            }));
+        }
         self
     }
 
@@ -495,8 +601,188 @@ impl Tracer {
                 next,
             } => self.mend_step(held, mended, guess, *next),
             Phase::Fill(fl) => self.fill_step(fl),
+            Phase::Seeded(sd) => self.seeded_step(sd),
             Phase::Done => Phase::Done,
         };
+        if self.done() {
+            self.report_unreached();
+        }
+    }
+
+    /// Once the curve is done: a failed point for each grid value that has
+    /// none (only a seeded curve can leave one: a value where its seed had
+    /// no point, or that its runs and the last search did not solve).
+    fn report_unreached(&mut self) {
+        let values: Vec<f64> = self
+            .frame
+            .grid
+            .iter()
+            .copied()
+            .filter(|g| !self.reached.contains(g))
+            .collect();
+        for v in values {
+            let why = if self.ws.exhausted() {
+                Termination::WorkBudget {
+                    evaluations: self.ws.evaluations,
+                }
+            } else {
+                let (runs, last) = self
+                    .unreached
+                    .iter()
+                    .rev()
+                    .find(|(g, _, _)| *g == v)
+                    .map_or((0, Termination::StepTooSmall), |(_, r, t)| (*r, t.clone()));
+                Termination::NotReached {
+                    starts: runs,
+                    last: Box::new(last),
+                }
+            };
+            self.path += 1;
+            let p = self.failed(v, why);
+            self.emit(p);
+        }
+    }
+
+    /// One run of a seeded curve: a continuation step in progress, else
+    /// one toward a value that failed, else the next point of the seed
+    /// solved again.
+    fn seeded_step(&mut self, mut sd: Box<Seeded>) -> Phase {
+        if let Some((retry, stepper)) = sd.stepping.take() {
+            let r = self.step_run(*stepper);
+            return self.seeded_moved(sd, retry, r);
+        }
+        if let Some(retry) = sd.retries.pop() {
+            let r = self.begin_step((*retry.from).clone());
+            return self.seeded_moved(sd, retry, r);
+        }
+        let Some((v, u, seed_path)) = sd.points.pop_front() else {
+            return self.begin_fill();
+        };
+        // Newton from the seed's unknowns moved as the point before it on
+        // the same path moved (a change of parameters shifts neighbours
+        // alike).
+        let last = sd
+            .last
+            .take()
+            .filter(|l| l.seed_path == seed_path && self.frame.adjacent(v, l.at.lambda));
+        let guess = last.as_ref().map_or(u, |l| u + l.shift);
+        let out = self.natural(guess, v);
+        let Some(at) = OnCurve::of(&out, v) else {
+            self.unreached.push((v, 1, out.termination.clone()));
+            sd.failed.push(v);
+            // From the point before it, as the curve's continuation would.
+            if let Some(l) = last
+                && let Some(from) = self.frontier_toward(l.at, v)
+            {
+                sd.retries.push(Retry {
+                    target: v,
+                    from: Box::new(from),
+                    path: l.path,
+                    resume: Some((seed_path, l.shift)),
+                });
+            }
+            return Phase::Seeded(sd);
+        };
+        let path = match &last {
+            Some(l) => l.path,
+            None => {
+                self.path += 1;
+                self.path
+            }
+        };
+        let shift = out.u - u;
+        let mut p = self.solution_at(v, out);
+        p.path = path;
+        self.emit(p);
+        // The curve's slope there, for the last search's first guess at a
+        // neighbour.
+        let slope = at
+            .lin
+            .jac
+            .lu()
+            .solve(&(-at.lin.dlambda))
+            .filter(|d| d.iter().all(|x| x.is_finite()));
+        if let (Some(last), Some(d)) = (self.sane_points.last_mut().filter(|s| s.0 == v), slope) {
+            last.2 = d;
+        }
+        // A value that failed next to it is reached by continuation from it.
+        for g in [self.frame.next_grid(v, -1.0), self.frame.next_grid(v, 1.0)]
+            .into_iter()
+            .flatten()
+            .filter(|g| sd.failed.contains(g))
+        {
+            if let Some(from) = self.frontier_toward(at.clone(), g) {
+                sd.retries.push(Retry {
+                    target: g,
+                    from: Box::new(from),
+                    path,
+                    resume: None,
+                });
+            }
+        }
+        sd.last = Some(SeededLast {
+            seed_path,
+            path,
+            at,
+            shift,
+        });
+        Phase::Seeded(sd)
+    }
+
+    /// A point of the curve with its tangent oriented toward `target`.
+    fn frontier_toward(&self, at: OnCurve, target: f64) -> Option<Frontier> {
+        let t = self.frame.tangent(&at, None)?;
+        let t = if (target - at.lambda) * t[LAMBDA] < 0.0 {
+            -t
+        } else {
+            t
+        };
+        Some((at, t))
+    }
+
+    /// What a seeded curve's continuation step toward its target gave: its
+    /// points (on the retry's path); where it reached the target, the next
+    /// value beyond, if that failed too, is stepped to from there, and a
+    /// forward step lets the seed's next point go on from it.
+    fn seeded_moved(&mut self, mut sd: Box<Seeded>, retry: Retry, r: StepPoll) -> Phase {
+        match r {
+            StepPoll::Pending(s) => sd.stepping = Some((retry, s)),
+            StepPoll::Moved(points, next) => {
+                let target = retry.target;
+                let reached = points
+                    .iter()
+                    .any(|p| p.given == target && p.solution.converged());
+                for mut p in points {
+                    p.path = retry.path;
+                    self.emit(p);
+                }
+                if reached {
+                    sd.failed.retain(|g| *g != target);
+                    if let Some((seed_path, shift)) = retry.resume {
+                        sd.last = Some(SeededLast {
+                            seed_path,
+                            path: retry.path,
+                            at: next.0.clone(),
+                            shift,
+                        });
+                    }
+                    let beyond = self
+                        .frame
+                        .next_grid(target, next.1[LAMBDA].signum())
+                        .filter(|g| sd.failed.contains(g));
+                    if let Some(g) = beyond {
+                        sd.retries.push(Retry {
+                            target: g,
+                            from: next,
+                            path: retry.path,
+                            resume: None,
+                        });
+                    }
+                }
+            }
+            StepPoll::Exit | StepPoll::Lost => {}
+        }
+        Phase::Seeded(sd)
     }
 
     // --- points ---------------------------------------------------------
@@ -530,12 +816,19 @@ impl Tracer {
     /// Queue a point and remember the highest λ reached.
     fn emit(&mut self, point: SweepPoint) {
         self.highest = self.highest.max(point.given);
+        if !self.reached.contains(&point.given) {
+            self.reached.push(point.given);
+        }
         if let Some(pt) = point
             .solution
             .converged_point()
             .filter(|p| p.warnings.is_empty())
         {
-            self.last_sane = Some((point.given, solver::unknowns_from(&self.model, pt)));
+            let u = solver::unknowns_from(&self.model, pt);
+            self.last_sane = Some((point.given, u));
+            if self.seeded {
+                self.sane_points.push((point.given, u, Vector::zeros()));
+            }
             self.sane_given.push(point.given);
         }
         self.queue.push_back(point);
@@ -618,7 +911,10 @@ impl Tracer {
         let stage = std::mem::replace(&mut f.stage, Attempt::Static);
         match stage {
             Attempt::FromLast(guess) => {
-                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
+                // A seeded curve's last search goes on from its points as
+                // a natural step of the curve would (its options).
+                let opts = if self.seeded { self.opts } else { RESTART };
+                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &opts);
                 if out.converged() {
                     return Ok(out);
                 }
@@ -667,6 +963,30 @@ impl Tracer {
                 }
                 self.after_static(f, *fine)
             }
+            Attempt::CoarseOnly => {
+                let Some(coarse) = &self.coarse else {
+                    return Err(Box::new(f.then(Attempt::Static)));
+                };
+                let guess = solver::initial_guess(coarse, lambda);
+                let mut cws = solver::sub_workspace(coarse, &self.ws);
+                let out = solver::newton(coarse, guess, lambda, &mut cws, &RESTART);
+                solver::charge_since(&mut self.ws, &cws, &mut (0, 0, 0));
+                // What is reported if the curve's grid finds nothing: the
+                // coarse grid's unknowns are no point of this model.
+                let nothing = NewtonOutcome {
+                    termination: if out.converged() {
+                        Termination::StepTooSmall
+                    } else {
+                        out.termination.clone()
+                    },
+                    last: None,
+                    ..out.clone()
+                };
+                if out.converged() {
+                    return Err(Box::new(f.then(Attempt::Polish(out.u, Box::new(nothing)))));
+                }
+                self.after_static(f, nothing)
+            }
             Attempt::Polish(guess, fine) => {
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
                 if out.converged() && solver::plausible(&self.model, &out.u) {
@@ -679,13 +999,9 @@ impl Tracer {
                 let mut guess = solver::initial_guess(&self.model, lambda);
                 guess[0] *= 2.0;
                 guess[1] *= 2.0;
-                Ok(solver::newton(
-                    &self.model,
-                    guess,
-                    lambda,
-                    &mut self.ws,
-                    &RESTART,
-                ))
+                let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
+                f.deeper = false;
+                self.after_static(f, out)
             }
             Attempt::Cold(mut run) => {
                 // A cold solve of the start search or a restart runs on a
@@ -744,11 +1060,18 @@ impl Tracer {
         if !sane && f.edge {
             f.edge = false;
             let lambda = f.lambda;
-            return Err(Box::new(f.then(Attempt::Cold(Box::new(ColdRun {
-                cold: solver::ColdSolve::after(lambda, out),
-                cws: None,
-                charged: (0, 0, 0),
-            })))));
+            // A seeded curve has made no cold solve: a whole one, as the
+            // start search of a traced curve makes it.
+            let run = if self.seeded {
+                ColdRun::fresh(lambda, &self.ws, &self.model, self.homotopy_allowed())
+            } else {
+                ColdRun {
+                    cold: solver::ColdSolve::after(lambda, out),
+                    cws: None,
+                    charged: (0, 0, 0),
+                }
+            };
+            return Err(Box::new(f.then(Attempt::Cold(Box::new(run)))));
         }
         Ok(out)
     }
@@ -969,6 +1292,9 @@ impl Tracer {
                     for p in points.into_iter().rev() {
                         if super::is_sane(&p.solution) {
                             self.sane_given.push(p.given);
+                        }
+                        if !self.reached.contains(&p.given) {
+                            self.reached.push(p.given);
                         }
                         self.queue.push_back(p);
                     }
@@ -1275,18 +1601,37 @@ impl Tracer {
                         .iter()
                         .flatten()
                         .any(|g| self.sane_given.contains(g));
-                match last {
+                // A seeded curve also starts from a sane grid neighbour it
+                // solved before (a traced curve did so while tracing).
+                let near = [below, above]
+                    .into_iter()
+                    .flatten()
+                    .find_map(|g| self.sane_points.iter().find(|(h, _, _)| *h == g))
+                    .map(|(g, u, slope)| (*g, u + slope * (v - g), 0));
+                // At an end of the grid next to a sane point, a seeded
+                // curve's last try is a cold solve's fall-backs, as a
+                // traced curve's restart there ([`Fresh::edge`]).
+                let edge = self.seeded && near.is_some() && (below.is_none() || above.is_none());
+                match last.or(near) {
                     Some((_, u, _)) => {
                         break Fresh {
                             skip_static: tried,
                             deeper,
+                            edge,
                             ..Fresh::new(v, Attempt::FromLast(u))
                         };
                     }
                     None if !tried => {
+                        // A seeded curve tries a value inside a gap, away
+                        // from sane points, on the coarse grid only.
+                        let first = if self.seeded && !deeper {
+                            Attempt::CoarseOnly
+                        } else {
+                            Attempt::Static
+                        };
                         break Fresh {
                             deeper,
-                            ..Fresh::new(v, Attempt::Static)
+                            ..Fresh::new(v, first)
                         };
                     }
                     None if deeper => break Fresh::new(v, Attempt::Deeper),
@@ -1305,8 +1650,19 @@ impl Tracer {
                 let reported = self.reported;
                 let mut p = self.solution_at(v, out);
                 if !super::is_sane(&p.solution) {
-                    // Nothing found: its work goes with the next point.
-                    self.reported = reported;
+                    if p.solution.converged() && !self.reached.contains(&v) {
+                        // A seeded curve's value without a point: its
+                        // non-physical one is shown (flagged), as a traced
+                        // curve shows it.
+                        self.path += 1;
+                        p.path = self.path;
+                        self.emit(p);
+                    } else {
+                        // Nothing found: its work goes with the next point.
+                        let why = p.solution.report.termination.clone();
+                        self.unreached.push((v, self.fresh_runs, why));
+                        self.reported = reported;
+                    }
                     fl.last = None;
                     fl.missed.push(v);
                     return Phase::Fill(fl);
