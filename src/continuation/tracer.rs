@@ -144,7 +144,9 @@ enum Phase {
 /// toward the values where Newton from the seed failed.
 struct Seeded {
     /// (value, unknowns, the seed's path), in the seed's traced order.
-    points: VecDeque<(f64, Vector, u32)>,
+    /// (value, unknowns, the seed's path, whether the seed's point is
+    /// sane), in the seed's traced order.
+    points: VecDeque<(f64, Vector, u32, bool)>,
     /// The last point solved; `None` after a value that failed.
     last: Option<SeededLast>,
     /// Values Newton from the seed failed at, not reached since.
@@ -519,12 +521,18 @@ impl Tracer {
     /// The start search and the trace are left out, so a seeded curve can
     /// lack a non-physical branch that the traced curve has.
     pub fn with_seed(mut self, seed: &[SweepPoint]) -> Tracer {
-        let points: VecDeque<(f64, Vector, u32)> = seed
+        let points: VecDeque<(f64, Vector, u32, bool)> = seed
             .iter()
             .filter(|p| self.frame.grid.contains(&p.given))
             .filter_map(|p| {
                 let pt = p.solution.converged_point()?;
-                Some((p.given, solver::unknowns_from(&self.model, pt), p.path))
+                let sane = pt.warnings.is_empty();
+                Some((
+                    p.given,
+                    solver::unknowns_from(&self.model, pt),
+                    p.path,
+                    sane,
+                ))
             })
             .collect();
         if !points.is_empty() {
@@ -655,7 +663,7 @@ impl Tracer {
             let r = self.begin_step((*retry.from).clone());
             return self.seeded_moved(sd, retry, r);
         }
-        let Some((v, u, seed_path)) = sd.points.pop_front() else {
+        let Some((v, u, seed_path, seed_sane)) = sd.points.pop_front() else {
             return self.begin_fill();
         };
         // Newton from the seed's unknowns moved as the point before it on
@@ -666,7 +674,15 @@ impl Tracer {
             .take()
             .filter(|l| l.seed_path == seed_path && self.frame.adjacent(v, l.at.lambda));
         let guess = last.as_ref().map_or(u, |l| u + l.shift);
-        let out = self.natural(guess, v);
+        let mut out = self.natural(guess, v);
+        if guess != u && seed_sane && !self.sane_outcome(&out) {
+            // The shift led off the seed's sane branch (a neighbour moved
+            // along another): from the seed's own unknowns.
+            let plain = self.natural(u, v);
+            if self.sane_outcome(&plain) {
+                out = plain;
+            }
+        }
         let Some(at) = OnCurve::of(&out, v) else {
             self.unreached.push((v, 1, out.termination.clone()));
             sd.failed.push(v);
@@ -727,6 +743,12 @@ impl Tracer {
             shift,
         });
         Phase::Seeded(sd)
+    }
+
+    /// Whether a Newton outcome is a converged point that passes the quick
+    /// physical-sanity test of its unknowns ([`solver::plausible`]).
+    fn sane_outcome(&self, out: &NewtonOutcome) -> bool {
+        out.converged() && solver::plausible(&self.model, &out.u)
     }
 
     /// A point of the curve with its tangent oriented toward `target`.

@@ -6,6 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use trackturn::continuation::Tracer;
 use trackturn::model::{Model, Workspace};
 use trackturn::preset::load_builtin;
 use trackturn::solver::{self, Vector};
@@ -57,6 +58,25 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("figure set (K=1.6,2.2,3.2 × 45 points)", |b| {
         b.iter(|| trackturn::sweep(black_box(&p), &full))
+    });
+    // The app's re-trace after a soil number moved by 1 %: each curve of
+    // the set from its curve before the change (`Tracer::with_seed`).
+    let before = trackturn::sweep(&p, &full);
+    let mut q = p.clone();
+    q.soil.k1 *= 1.01;
+    g.bench_function("figure set re-traced after k1 +1 % (seeded)", |b| {
+        b.iter(|| {
+            for c in &before {
+                let mut t = Tracer::new(
+                    black_box(&q),
+                    c.steering_ratio,
+                    SweepVariable::OuterSlip,
+                    &full.values,
+                )
+                .with_seed(&c.points);
+                while t.next_point().is_some() {}
+            }
+        })
     });
     g.finish();
 }
