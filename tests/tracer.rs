@@ -396,3 +396,27 @@ fn a_partial_seed_gives_the_whole_curve() {
     let sum: u64 = seeded.iter().map(|sp| sp.solution.report.evaluations).sum();
     assert_eq!(sum + t.unreported().0, t.workspace().evaluations);
 }
+
+/// A branch that goes on without reaching the next grid value (here the
+/// M113 at K = 3.2 with k1 1 % up, whose downward trace took 1,666
+/// arclength steps without crossing a value and spent the whole curve's
+/// work at i_o = 0.08, leaving 13 sane points) is given up after a few
+/// dozen steps, and the curve goes on from a restart.
+#[test]
+fn a_trace_that_crosses_no_value_is_given_up() {
+    let mut p = load_builtin("m113_dry_sand").unwrap().params;
+    p.soil.k1 *= 1.01;
+    let (points, t) = traced(Tracer::new(&p, 3.2, SweepVariable::OuterSlip, &slip_grid()));
+    let sane = sane_radii(&points).len();
+    let evaluations = t.workspace().evaluations;
+    println!("{sane} sane points, {evaluations} evaluations");
+    assert!(sane >= 30, "{sane} sane points");
+    assert!(evaluations < 5_000, "{evaluations} evaluations");
+    assert!(
+        points.iter().all(|sp| !matches!(
+            sp.solution.report.termination,
+            trackturn::Termination::WorkBudget { .. }
+        )),
+        "no value runs out of the curve's work"
+    );
+}

@@ -48,6 +48,10 @@ use std::collections::VecDeque;
 /// Continuation steps allowed to one curve.
 const MAX_STEPS: usize = 2000;
 
+/// Accepted arclength steps in a row that cross no grid value, after which
+/// the branch is given up ([`StepPoll::Lost`]).
+const MAX_IDLE_STEPS: usize = 40;
+
 /// Solver options of a restart past a gap.
 const RESTART: SolveOptions = SolveOptions {
     profiles: false,
@@ -387,6 +391,8 @@ pub struct Tracer {
     h: f64,
     /// Consecutive arclength steps shorter than 0.02 (scaled).
     tiny_steps: usize,
+    /// Consecutive accepted arclength steps that crossed no grid value.
+    idle_steps: usize,
     steps: usize,
     /// Current traced path ([`SweepPoint::path`]).
     path: u32,
@@ -479,6 +485,7 @@ impl Tracer {
             highest: f64::NEG_INFINITY,
             h: 0.5,
             tiny_steps: 0,
+            idle_steps: 0,
             steps: 0,
             path: 0,
             hint: None,
@@ -1778,6 +1785,7 @@ impl Tracer {
             if let Some(next) = next {
                 let point = self.solution_at(target, out);
                 self.h = (self.h * 1.3).min(2.0);
+                self.idle_steps = 0;
                 return StepPoll::Moved(vec![point], Box::new(next));
             }
             return StepPoll::Pending(Box::new(s));
@@ -1814,8 +1822,18 @@ impl Tracer {
         }
         let values: VecDeque<f64> = self.frame.crossed(pt.lambda, next.0.lambda).into();
         if values.is_empty() {
+            // A curve that goes on and on without reaching the next value
+            // (it circles, or creeps along in the unknowns at nearly fixed
+            // λ) is given up too: the M113 at K = 3.2 after k1 +1 % took
+            // 1,666 steps without crossing one and spent the curve's work.
+            self.idle_steps += 1;
+            if self.idle_steps > MAX_IDLE_STEPS {
+                self.idle_steps = 0;
+                return StepPoll::Lost;
+            }
             return StepPoll::Moved(vec![], Box::new(next));
         }
+        self.idle_steps = 0;
         s.crossing = Some(Crossing {
             next,
             values,
