@@ -19,9 +19,9 @@
 //! value is solved afresh, when a crossed value fails, and once more from
 //! the neighbour solved after it (a chain of them after a restart) — and
 //! from the static guess on the curve's grid and on a coarse one (inside a
-//! gap, where no grid neighbour has a sane point, on the coarse one only:
-//! the last search tries the curve's grid there if a sane point turns up
-//! next to it; on 80 curves the same sane points for 30 % fewer node
+//! gap, where no grid neighbour has a sane point yet, on the coarse one
+//! only: the last search tries the curve's grid there if one of its
+//! neighbours has a sane point by then; on 80 curves the same sane points for 30 % fewer node
 //! solves), and, at an end of the grid, the K homotopy of a cold solve. These retries run
 //! on workspaces of their own or restore the curve's first guesses, so the
 //! curve's other points are computed exactly as without them.
@@ -991,9 +991,9 @@ impl Tracer {
             }
             Attempt::Static => {
                 if self.coarse.is_some() && !f.edge && !f.deeper && !self.next_to_sane(lambda) {
-                    // Inside a gap (no sane grid neighbour): the coarse
-                    // grid's try only; the last search tries the fine
-                    // grid here if a sane point turns up next to it.
+                    // Inside a gap (no sane grid neighbour emitted yet):
+                    // the coarse grid's try only; the last search tries
+                    // the fine grid here if a neighbour is sane by then.
                     self.coarse_tried.push(lambda);
                     return Err(Box::new(f.then(Attempt::CoarseOnly)));
                 }
