@@ -87,6 +87,10 @@ pub struct Linearised {
     /// `∂f/∂λ`.
     pub dlambda: Vector,
     pub pitch_residual_ncm: f64,
+    /// What the same evaluation gives beyond the residuals (no profiles),
+    /// so a converged point's outputs need no evaluation of their own
+    /// ([`finish`]).
+    pub detail: Box<Detail>,
 }
 
 /// Evaluate residuals and Jacobian in one dual-number pass.
@@ -97,7 +101,8 @@ pub fn linearise(
     ws: &mut Workspace,
 ) -> Result<Linearised, String> {
     let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
-    let ev = model.residuals(&uj, Dual::var(lambda, LAMBDA), ws, None)?;
+    let mut detail = Box::<Detail>::default();
+    let ev = model.residuals(&uj, Dual::var(lambda, LAMBDA), ws, Some(&mut detail))?;
     let mut f = Vector::zeros();
     let mut jac = Matrix::zeros();
     let mut dl = Vector::zeros();
@@ -113,6 +118,7 @@ pub fn linearise(
         jac,
         dlambda: dl,
         pitch_residual_ncm: ev.pitch_residual_ncm.re,
+        detail,
     })
 }
 
@@ -713,10 +719,13 @@ pub fn finish(
         .as_ref()
         .map_or([f64::NAN; N_UNKNOWNS], |l| std::array::from_fn(|k| l.f[k]));
     let pitch = out.last.as_ref().map_or(f64::NAN, |l| l.pitch_residual_ncm);
-    let point = if out.converged() {
-        operating_point(model, &out.u, lambda, ws, opts.profiles)
-    } else {
+    let point = if !out.converged() {
         None
+    } else if let Some(l) = out.last.as_ref().filter(|_| !opts.profiles) {
+        // The converged evaluation's own outputs (the same u and λ).
+        point_from_detail(model, &l.detail)
+    } else {
+        operating_point(model, &out.u, lambda, ws, opts.profiles)
     };
     let termination = if out.converged() && point.is_none() {
         Termination::NonFinite
@@ -777,12 +786,23 @@ pub fn operating_point(
     ws: &mut Workspace,
     profiles: bool,
 ) -> Option<OperatingPoint> {
+    let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
+    let mut det = Detail {
+        profiles_wanted: profiles,
+        ..Detail::default()
+    };
+    model.residuals(&ua, lambda, ws, Some(&mut det)).ok()?;
+    point_from_detail(model, &det)
+}
+
+/// The operating point of a converged evaluation's [`Detail`] (with the
+/// per-node profiles if it has them), with its sanity warnings; `None` if
+/// a reported number is not finite.
+pub fn point_from_detail(model: &Model, det: &Detail) -> Option<OperatingPoint> {
+    let profiles = det.profiles_wanted;
     let p = &model.params;
     let v = &p.vehicle;
     let d = v.contact_length_cm;
-    let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
-    let mut det = Detail::default();
-    model.residuals(&ua, lambda, ws, Some(&mut det)).ok()?;
     let dec = det.decoded;
     let track = |f: &crate::model::track::TrackForces<f64>,
                  slip: f64,

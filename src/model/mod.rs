@@ -85,6 +85,8 @@ pub struct Evaluation<T> {
 /// [`Model::residuals`] from a `Detail::default()`).
 #[derive(Debug, Clone, Default)]
 pub struct Detail {
+    /// Whether to fill the per-node profiles (set by the caller; kept).
+    pub profiles_wanted: bool,
     pub decoded: Decoded<f64>,
     pub pitch_rad: f64,
     pub outer: TrackForces<f64>,
@@ -246,7 +248,7 @@ impl Model {
         let (om_o, om_i) = kinematics::yaw_rates(k, c, dec.outer_slip, dec.inner_slip);
         let xp = dec.pole_x_cm;
 
-        let want_profiles = detail.is_some();
+        let want_profiles = detail.as_ref().is_some_and(|d| d.profiles_wanted);
         let mut prof_o = Profile::default();
         let mut prof_i = Profile::default();
         let outer = evaluate_track(
@@ -357,6 +359,7 @@ impl Model {
                 compaction_n: f.compaction_n.re(),
             };
             *det = Detail {
+                profiles_wanted: det.profiles_wanted,
                 decoded: Decoded {
                     front_inner_cm: re(dec.front_inner_cm),
                     rear_inner_cm: re(dec.rear_inner_cm),
