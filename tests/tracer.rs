@@ -420,3 +420,28 @@ fn a_trace_that_crosses_no_value_is_given_up() {
         "no value runs out of the curve's work"
     );
 }
+
+/// A seeded curve whose moved first guesses lead off the seed's sane
+/// branch (the M113 at K = 3.2 after k1 +5 %: the stretch 0.28–0.32 turns
+/// flagged from the shifted guesses, sane from the seed's own unknowns)
+/// tries those values again at the next run: still one run a poll, the
+/// points of `next_point`, and the sane stretch found.
+#[test]
+fn a_seeded_retry_from_the_seed_itself_is_a_poll_of_its_own() {
+    let p = load_builtin("m113_dry_sand").unwrap().params;
+    let mut q = p.clone();
+    q.soil.k1 *= 1.05;
+    let (before, _) = traced(Tracer::new(&p, 3.2, SweepVariable::OuterSlip, &slip_grid()));
+    let seeded = || Tracer::new(&q, 3.2, SweepVariable::OuterSlip, &slip_grid()).with_seed(&before);
+    let r = polled(seeded());
+    assert!(r.worst_solves <= 1, "a poll made {} runs", r.worst_solves);
+    let (blocking, _) = traced(seeded());
+    assert_eq!(blocking.len(), r.points.len());
+    let sane = sane_radii(&r.points);
+    for g in [0.28, 0.3, 0.32] {
+        assert!(
+            sane.iter().any(|(h, _)| (h - g).abs() < 1e-9),
+            "no sane point at {g}"
+        );
+    }
+}

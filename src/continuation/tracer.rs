@@ -34,10 +34,11 @@
 //! last search runs as for a traced curve — from the sane neighbours the
 //! seed gave (with the curve's slope), a value inside a gap from the
 //! static guess on the coarse grid only, one at a grid end with a whole
-//! cold solve. On 100 curves (four presets and K = 1.3…5 after k1 +2 %
-//! and +5 %) it is 2.5–15× less work than tracing afresh and misses one
-//! sane point the fresh trace has, while the fresh trace misses 30 that
-//! it has. A grid value without a point at the end is reported failed
+//! cold solve. On 40 curves (four presets and K = 1.3…5 after k1 +2 %
+//! and +5 %) it takes half the evaluations of tracing afresh (one curve
+//! took more), lacks 4 sane points the fresh traces have (an island of
+//! sane points between flagged stretches) and has 20 they lack. A grid
+//! value without a point at the end is reported failed
 //! (`report_unreached`).
 
 use super::step::{self, Frame, Frontier, OnCurve, Plan, Vec7};
@@ -153,7 +154,7 @@ struct Seeded {
     /// (value, unknowns, the seed's path), in the seed's traced order.
     /// (value, unknowns, the seed's path, whether the seed's point is
     /// sane), in the seed's traced order.
-    points: VecDeque<(f64, Vector, u32, bool)>,
+    points: VecDeque<SeedPoint>,
     /// The last point solved; `None` after a value that failed.
     last: Option<SeededLast>,
     /// Values Newton from the seed failed at, not reached since.
@@ -162,6 +163,18 @@ struct Seeded {
     retries: Vec<Retry>,
     /// The step in progress, with what it is for.
     stepping: Option<(Retry, Box<Stepper>)>,
+}
+
+/// A point of a seed still to solve again.
+struct SeedPoint {
+    given: f64,
+    u: Vector,
+    /// The seed's path.
+    path: u32,
+    /// Whether the seed's point is sane.
+    sane: bool,
+    /// Whether its first guess may be moved as its predecessor's moved.
+    shift: bool,
 }
 
 /// A seeded curve's continuation step toward a value Newton from the seed
@@ -534,18 +547,18 @@ impl Tracer {
     /// The start search and the trace are left out, so a seeded curve can
     /// lack a non-physical branch that the traced curve has.
     pub fn with_seed(mut self, seed: &[SweepPoint]) -> Tracer {
-        let points: VecDeque<(f64, Vector, u32, bool)> = seed
+        let points: VecDeque<SeedPoint> = seed
             .iter()
             .filter(|p| self.frame.grid.contains(&p.given))
             .filter_map(|p| {
                 let pt = p.solution.converged_point()?;
-                let sane = pt.warnings.is_empty();
-                Some((
-                    p.given,
-                    solver::unknowns_from(&self.model, pt),
-                    p.path,
-                    sane,
-                ))
+                Some(SeedPoint {
+                    given: p.given,
+                    u: solver::unknowns_from(&self.model, pt),
+                    path: p.path,
+                    sane: pt.warnings.is_empty(),
+                    shift: true,
+                })
             })
             .collect();
         if !points.is_empty() {
@@ -676,9 +689,10 @@ impl Tracer {
             let r = self.begin_step((*retry.from).clone());
             return self.seeded_moved(sd, retry, r);
         }
-        let Some((v, u, seed_path, seed_sane)) = sd.points.pop_front() else {
+        let Some(sp) = sd.points.pop_front() else {
             return self.begin_fill();
         };
+        let (v, u, seed_path) = (sp.given, sp.u, sp.path);
         // Newton from the seed's unknowns moved as the point before it on
         // the same path moved (a change of parameters shifts neighbours
         // alike).
@@ -686,15 +700,18 @@ impl Tracer {
             .last
             .take()
             .filter(|l| l.seed_path == seed_path && self.frame.adjacent(v, l.at.lambda));
-        let guess = last.as_ref().map_or(u, |l| u + l.shift);
-        let mut out = self.natural(guess, v);
-        if guess != u && seed_sane && !self.sane_outcome(&out) {
+        let guess = match &last {
+            Some(l) if sp.shift => u + l.shift,
+            _ => u,
+        };
+        let out = self.natural(guess, v);
+        if guess != u && sp.sane && !self.sane_outcome(&out) {
             // The shift led off the seed's sane branch (a neighbour moved
-            // along another): from the seed's own unknowns.
-            let plain = self.natural(u, v);
-            if self.sane_outcome(&plain) {
-                out = plain;
-            }
+            // along another): again, at the next run, from the seed's own
+            // unknowns (this run's work goes with the next point).
+            sd.points.push_front(SeedPoint { shift: false, ..sp });
+            sd.last = last;
+            return Phase::Seeded(sd);
         }
         let Some(at) = OnCurve::of(&out, v) else {
             self.unreached.push((v, 1, out.termination.clone()));
