@@ -794,14 +794,16 @@ mod tests {
         let mut fresh_set = CurveSet::new();
         fresh_set.request(&q, 1.6, &ks, None);
         let fresh = steps_to_finish(&mut fresh_set);
-        let work = |set: &CurveSet| -> u64 {
+        // Residual evaluations of the wanted curves (the first `n`).
+        let work = |set: &CurveSet, n: usize| -> u64 {
             set.curves()
                 .iter()
+                .take(n)
                 .flat_map(|c| &c.points)
                 .map(|sp| sp.solution.report.evaluations)
                 .sum()
         };
-        let (e_seeded, e_fresh) = (work(&set), work(&fresh_set));
+        let (e_seeded, e_fresh) = (work(&set, ks.len()), work(&fresh_set, ks.len()));
         println!(
             "k1 +1 %: {seeded} steps, {e_seeded} evaluations re-traced; {fresh} steps, {e_fresh} afresh"
         );
@@ -831,14 +833,7 @@ mod tests {
         let mut fresh_k = CurveSet::new();
         fresh_k.request(&r, 1.65, &[], None);
         steps_to_finish(&mut fresh_k);
-        let k_work = |set: &CurveSet| -> u64 {
-            set.curves()[0]
-                .points
-                .iter()
-                .map(|sp| sp.solution.report.evaluations)
-                .sum()
-        };
-        let (e_k, e_fresh_k) = (k_work(&set), k_work(&fresh_k));
+        let (e_k, e_fresh_k) = (work(&set, 1), work(&fresh_k, 1));
         println!("K 1.6 -> 1.65: {e_k} evaluations re-traced, {e_fresh_k} afresh");
         assert!(10 * e_k < 7 * e_fresh_k, "{e_k} vs {e_fresh_k}");
         // Another preset is no small change.

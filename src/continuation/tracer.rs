@@ -1676,11 +1676,7 @@ impl Tracer {
                     || (self.coarse_tried.contains(&v) && !self.next_to_sane(v));
                 let last = fl.last.filter(|(g, _, _)| Some(*g) == below);
                 // Next to a sane point (an edge of a gap): one more start.
-                let deeper = last.is_some()
-                    || [below, above]
-                        .iter()
-                        .flatten()
-                        .any(|g| self.sane_given.contains(g));
+                let deeper = last.is_some() || self.next_to_sane(v);
                 // A seeded curve also starts from a sane grid neighbour it
                 // solved before (a traced curve did so while tracing).
                 let near = [below, above]
@@ -1702,16 +1698,11 @@ impl Tracer {
                         };
                     }
                     None if !tried => {
-                        // A seeded curve tries a value inside a gap, away
-                        // from sane points, on the coarse grid only.
-                        let first = if self.seeded && !deeper {
-                            Attempt::CoarseOnly
-                        } else {
-                            Attempt::Static
-                        };
+                        // Inside a gap the static try is the coarse grid's
+                        // only (see `Attempt::Static`).
                         break Fresh {
                             deeper,
-                            ..Fresh::new(v, first)
+                            ..Fresh::new(v, Attempt::Static)
                         };
                     }
                     None if deeper => break Fresh::new(v, Attempt::Deeper),
