@@ -57,6 +57,9 @@ pub trait Scalar:
     /// Substitute `δ = d(θ)` in a value that carries `∂/∂δ` in the auxiliary
     /// direction: `∂/∂θ += ∂/∂δ · dδ/dθ`, auxiliary part 0.
     fn eliminate_aux(self, d: Self) -> Self;
+    /// The derivatives along the seeded directions but the auxiliary one,
+    /// into `out` (as many as fit; zeros for plain reals).
+    fn write_derivs(self, out: &mut [f64]);
     fn abs(self) -> Self {
         if self.re() < 0.0 { -self } else { self }
     }
@@ -115,6 +118,10 @@ impl Scalar for f64 {
     #[inline]
     fn implicit_aux(g: Self) -> Self {
         g
+    }
+    #[inline]
+    fn write_derivs(self, out: &mut [f64]) {
+        out.fill(0.0);
     }
     #[inline]
     fn eliminate_aux(self, _d: Self) -> Self {
@@ -330,6 +337,13 @@ impl<const N: usize> Scalar for Dual<N> {
             *e = ge * k;
         }
         Dual { re: g.re, eps }
+    }
+    #[inline]
+    fn write_derivs(self, out: &mut [f64]) {
+        out.fill(0.0);
+        for (o, e) in out.iter_mut().zip(self.eps).take(N - 1) {
+            *o = e;
+        }
     }
     #[inline]
     fn eliminate_aux(mut self, d: Self) -> Self {

@@ -42,6 +42,11 @@ pub struct SolveOptions {
     /// keep 1e-6: at a kink of the residual, e.g. K = 1.6, i_o = 0.6, a
     /// converging run crosses it with a step of 1e-5.)
     pub min_step: f64,
+    /// Find each evaluation's span roots (MODEL.md G4) by Newton from
+    /// those of the evaluation before, confirming a converged point on the
+    /// bracketed roots (see [`newton`]): the same points for fewer marches
+    /// of the span. Off: every evaluation brackets every root.
+    pub warm_spans: bool,
 }
 
 /// [`SolveOptions::min_step`] of a single solve.
@@ -71,6 +76,7 @@ impl Default for SolveOptions {
             continuation: true,
             stall_window: 0,
             min_step: MIN_STEP,
+            warm_spans: true,
         }
     }
 }
@@ -163,7 +169,44 @@ impl NewtonOutcome {
 }
 
 /// Damped Newton at fixed λ from `u0` (MODEL.md §10).
+///
+/// With [`SolveOptions::warm_spans`] its evaluations find the span roots
+/// (MODEL.md G4) from those of the evaluation before ([`Workspace::
+/// warm_spans`]); a point that converges so is confirmed by an evaluation
+/// on the bracketed roots, and the run converges only where that one is
+/// below the tolerance (else it goes on with bracketed roots).
 pub fn newton(
+    model: &Model,
+    u0: Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+) -> NewtonOutcome {
+    ws.warm_spans = opts.warm_spans;
+    let out = newton_run(model, u0, lambda, ws, opts);
+    ws.warm_spans = false;
+    out
+}
+
+/// Where an evaluation made with [`Workspace::warm_spans`] meets `done`,
+/// the same point evaluated on the bracketed span roots (warm roots off
+/// from here on): the evaluation a converged point stands on.
+pub fn confirm(
+    model: &Model,
+    u: &Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+    lin: Linearised,
+    done: impl Fn(&Linearised) -> bool,
+) -> Result<Linearised, String> {
+    if !ws.warm_spans || !done(&lin) {
+        return Ok(lin);
+    }
+    ws.warm_spans = false;
+    linearise(model, u, lambda, ws)
+}
+
+fn newton_run(
     model: &Model,
     u0: Vector,
     lambda: f64,
@@ -191,6 +234,22 @@ pub fn newton(
     // Residual 2-norms of the iterations, kept only for the stall test.
     let mut norms = Vec::new();
     for it in 0..=opts.max_iterations {
+        let converged =
+            |l: &Linearised| l.f.iter().all(|v| v.is_finite()) && l.f.amax() <= opts.tolerance;
+        if ws.warm_spans && converged(&lin) && ws.exhausted() {
+            return out_of_work(u, it, Some(lin), ws);
+        }
+        lin = match confirm(model, &u, lambda, ws, lin, converged) {
+            Ok(l) => l,
+            Err(why) => {
+                return NewtonOutcome {
+                    u,
+                    termination: Termination::OutsideDomain(why),
+                    iterations: it,
+                    last: None,
+                };
+            }
+        };
         if !lin.f.iter().all(|v| v.is_finite()) {
             return NewtonOutcome {
                 u,
@@ -924,4 +983,47 @@ pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
         ));
     }
     w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `confirm` re-evaluates on the bracketed span roots exactly when the
+    /// evaluation was made with warm roots and meets the test, and leaves
+    /// warm roots off after it.
+    #[test]
+    fn confirm_re_evaluates_a_warm_converged_point_on_bracketed_roots() {
+        let p = crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params;
+        let model = Model::new(&p);
+        let mut ws = model.workspace();
+        let out = solve_cold(&model, 0.2, &mut ws, &SolveOptions::default());
+        assert!(out.converged());
+        let u = out.u;
+        // A point next to the root, so that its warm roots start close.
+        let near = u * (1.0 + 1e-6);
+        ws.warm_spans = true;
+        let warm = linearise(&model, &near, 0.2, &mut ws).unwrap();
+        let before = ws.evaluations;
+        let kept = confirm(&model, &near, 0.2, &mut ws, warm.clone(), |_| false).unwrap();
+        assert_eq!(ws.evaluations, before, "not done: no evaluation");
+        assert!(ws.warm_spans);
+        assert_eq!(kept.f, warm.f);
+        let confirmed = confirm(&model, &near, 0.2, &mut ws, warm.clone(), |_| true).unwrap();
+        assert_eq!(
+            ws.evaluations,
+            before + 1,
+            "done on warm roots: one evaluation"
+        );
+        assert!(!ws.warm_spans, "bracketed from here on");
+        let exact = linearise(&model, &near, 0.2, &mut model.workspace()).unwrap();
+        // The same to the node solves' tolerance (their first guesses differ).
+        let d = (confirmed.f - exact.f).amax();
+        assert!(d < 1e-14, "the bracketed evaluation: {d:e}");
+        let again = confirm(&model, &near, 0.2, &mut ws, confirmed.clone(), |_| true).unwrap();
+        assert_eq!(ws.evaluations, before + 1, "already bracketed: none");
+        assert_eq!(again.f, confirmed.f);
+    }
 }

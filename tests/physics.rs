@@ -361,12 +361,17 @@ fn march_alone(
     ctx: &trackturn::model::track::TrackContext,
     st: &trackturn::model::track::TrackState<f64>,
 ) -> trackturn::model::track::TrackForces<f64> {
-    use trackturn::model::track::{SinkageGuesses, evaluate_track};
+    use trackturn::model::track::{SLOPES, SinkageGuesses, SpanRoots, evaluate_track};
     let mut defl = vec![0.0; ctx.grid.spans.len()];
+    let mut slopes = vec![[0.0; SLOPES]; ctx.grid.spans.len()];
     evaluate_track(
         ctx,
         st,
         &mut defl,
+        SpanRoots {
+            warm: None,
+            slopes: &mut slopes,
+        },
         &mut SinkageGuesses::new(ctx.grid.len()),
         &mut 0,
         None,

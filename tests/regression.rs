@@ -471,3 +471,65 @@ fn false_gap_survey() {
         .unwrap_or(12);
     assert!(false_gaps <= allowed, "{false_gaps} false gaps");
 }
+
+/// The span roots found by Newton from those of the evaluation before
+/// (`SolveOptions::warm_spans`, the default) give the points that
+/// bracketing every root gives, for fewer marches of the spans; a point
+/// converged on such roots stands on the bracketed ones (its residual
+/// re-evaluated so is within the tolerance). The crawler's K = 2.2 near
+/// i_o = 0.6 is where some Newton runs converge on warm roots that this
+/// check rejects (a span with two roots), so the runs go on.
+#[test]
+fn warm_span_roots_give_the_bracketed_points_for_less_work() {
+    use trackturn::model::Model;
+    use trackturn::solver::{self, SolveOptions};
+    let cases = [
+        (
+            "model_bulldozer",
+            1.6,
+            vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8],
+        ),
+        ("model_bulldozer", 3.2, vec![0.3, 0.5, 0.7]),
+        (
+            "crawler_dozer_sandy_loam",
+            2.2,
+            (56..=64).map(|k| k as f64 / 100.0).collect(),
+        ),
+    ];
+    let bracketed = SolveOptions {
+        warm_spans: false,
+        ..SolveOptions::default()
+    };
+    let (mut work_warm, mut work_bracketed, mut converged) = (0, 0, 0);
+    for (preset, k, values) in cases {
+        let mut p = load_builtin(preset).unwrap().params;
+        p.operation.steering_ratio = k;
+        for io in values {
+            p.operation.mode = Mode::OuterSlip(io);
+            let model = Model::new(&p);
+            let (mut ws_w, mut ws_b) = (model.workspace(), model.workspace());
+            let w = solver::solve_cold(&model, io, &mut ws_w, &SolveOptions::default());
+            let b = solver::solve_cold(&model, io, &mut ws_b, &bracketed);
+            work_warm += ws_w.work_nodes;
+            work_bracketed += ws_b.work_nodes;
+            let case = format!("{preset} K {k} i_o {io}");
+            assert_eq!(w.converged(), b.converged(), "{case}");
+            if !w.converged() {
+                continue;
+            }
+            converged += 1;
+            let (f, _) = solver::residuals(&model, &w.u, io, &mut model.workspace()).unwrap();
+            assert!(
+                f.amax() <= 1e-10,
+                "{case}: bracketed residual {:e}",
+                f.amax()
+            );
+            let du = (w.u - b.u).amax() / b.u.amax();
+            assert!(du < 1e-7, "{case}: unknowns differ by {du:e}");
+        }
+    }
+    assert!(converged >= 12, "{converged} converged");
+    let ratio = work_warm as f64 / work_bracketed as f64;
+    println!("node solves, warm / bracketed span roots: {ratio:.3}");
+    assert!(ratio < 0.9, "{ratio}");
+}

@@ -24,6 +24,7 @@ const FAST: SolveOptions = SolveOptions {
     continuation: false,
     stall_window: 0,
     min_step: crate::solver::MIN_STEP,
+    warm_spans: true,
 };
 
 /// The frame's one Newton run: a slider step converges in 3–5 iterations

@@ -288,6 +288,23 @@ pub fn corrector(
     h: f64,
 ) -> Option<OnCurve> {
     ws.solves += 1;
+    ws.warm_spans = opts.warm_spans;
+    let out = corrector_run(model, ws, opts, frame, y_pred, t, h);
+    ws.warm_spans = false;
+    out
+}
+
+/// [`corrector`]'s iterations; a converged point stands on an evaluation
+/// with the bracketed span roots ([`solver::confirm`]).
+fn corrector_run(
+    model: &Model,
+    ws: &mut Workspace,
+    opts: &SolveOptions,
+    frame: &Frame,
+    y_pred: Vec7,
+    t: &Vec7,
+    h: f64,
+) -> Option<OnCurve> {
     let mut y = y_pred;
     for _ in 0..12 {
         if ws.exhausted() {
@@ -296,7 +313,9 @@ pub fn corrector(
         let (u, lambda) = frame.unscale(&y);
         let lin = solver::linearise(model, &u, lambda, ws).ok()?;
         let g = t.dot(&(y - y_pred));
-        if lin.f.amax() <= opts.tolerance && g.abs() <= 1e-10 {
+        let done = |l: &solver::Linearised| l.f.amax() <= opts.tolerance && g.abs() <= 1e-10;
+        let lin = solver::confirm(model, &u, lambda, ws, lin, done).ok()?;
+        if done(&lin) {
             return Some(OnCurve { u, lambda, lin });
         }
         let mut a = Mat7::zeros();

@@ -64,6 +64,7 @@ const RESTART: SolveOptions = SolveOptions {
     continuation: false,
     stall_window: STALL_WINDOW,
     min_step: solver::TRY_MIN_STEP,
+    warm_spans: true,
 };
 
 /// A try of the curve (a step, a restart, a start) that has not cut its

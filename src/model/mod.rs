@@ -128,6 +128,61 @@ pub struct Workspace {
     /// Work allowed, in node solves, before the solver gives up
     /// ([`Workspace::exhausted`]); `u64::MAX` for no limit.
     pub budget: u64,
+    /// Whether the next evaluations find each span root (MODEL.md G4) by
+    /// Newton from the deflections of the last evaluation moved to first
+    /// order ([`SpanState::predict`]), the bracketed search only where that
+    /// fails (`track::SpanRoots`). Where a span has one root, the same root
+    /// with fewer marches; where it has several, perhaps another: so the
+    /// solver runs that set it (`solver::newton`, the arclength corrector)
+    /// confirm a converged point by an evaluation with it unset.
+    pub warm_spans: bool,
+    /// The span deflections of the last evaluation, with their slopes.
+    pub span_base: SpanState,
+}
+
+/// Span deflections at one point `(u, λ)` with their derivatives along the
+/// unknowns and λ (zero after a real evaluation), both tracks (MODEL.md
+/// G4): the base of the next evaluation's predicted deflections
+/// ([`Workspace::warm_spans`]).
+#[derive(Debug, Clone, Default)]
+pub struct SpanState {
+    pub valid: bool,
+    pub at: [f64; track::SLOPES],
+    pub delta_outer_cm: Vec<f64>,
+    pub delta_inner_cm: Vec<f64>,
+    pub slopes_outer: Vec<[f64; track::SLOPES]>,
+    pub slopes_inner: Vec<[f64; track::SLOPES]>,
+}
+
+impl SpanState {
+    fn new(spans: usize) -> SpanState {
+        SpanState {
+            valid: false,
+            at: [0.0; track::SLOPES],
+            delta_outer_cm: vec![0.0; spans],
+            delta_inner_cm: vec![0.0; spans],
+            slopes_outer: vec![[0.0; track::SLOPES]; spans],
+            slopes_inner: vec![[0.0; track::SLOPES]; spans],
+        }
+    }
+
+    /// The deflections predicted at `at` to first order, into `outer` and
+    /// `inner`.
+    fn predict(&self, at: &[f64; track::SLOPES], outer: &mut [f64], inner: &mut [f64]) {
+        let lin = |d: f64, sl: &[f64; track::SLOPES]| {
+            d + sl
+                .iter()
+                .zip(at.iter().zip(&self.at))
+                .map(|(k, (a, b))| k * (a - b))
+                .sum::<f64>()
+        };
+        for (j, o) in outer.iter_mut().enumerate() {
+            *o = lin(self.delta_outer_cm[j], &self.slopes_outer[j]);
+        }
+        for (j, o) in inner.iter_mut().enumerate() {
+            *o = lin(self.delta_inner_cm[j], &self.slopes_inner[j]);
+        }
+    }
 }
 
 /// Work allowed to one solve, in node solves of the pressure march (every
@@ -180,6 +235,8 @@ impl Model {
             solves: 0,
             work_nodes: 0,
             budget: u64::MAX,
+            warm_spans: false,
+            span_base: SpanState::new(n),
         }
     }
 
@@ -249,6 +306,20 @@ impl Model {
         let xp = dec.pole_x_cm;
 
         let want_profiles = detail.as_ref().is_some_and(|d| d.profiles_wanted);
+        let at: [f64; track::SLOPES] = std::array::from_fn(|k| {
+            if k < N_UNKNOWNS {
+                u[k].re()
+            } else {
+                lambda.re()
+            }
+        });
+        let warm = ws.warm_spans && ws.span_base.valid;
+        let spans = self.track.grid.spans.len();
+        let (mut pred_o, mut pred_i) = (vec![0.0; spans], vec![0.0; spans]);
+        if warm {
+            ws.span_base.predict(&at, &mut pred_o, &mut pred_i);
+        }
+        let mut last = std::mem::take(&mut ws.span_base);
         let mut prof_o = Profile::default();
         let mut prof_i = Profile::default();
         let outer = evaluate_track(
@@ -262,6 +333,10 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_outer_cm,
+            track::SpanRoots {
+                warm: warm.then_some(&pred_o[..]),
+                slopes: &mut last.slopes_outer,
+            },
             &mut ws.guesses_outer,
             &mut ws.work_nodes,
             want_profiles.then_some(&mut prof_o),
@@ -277,10 +352,20 @@ impl Model {
                 pole_x_cm: xp,
             },
             &mut ws.deflection_inner_cm,
+            track::SpanRoots {
+                warm: warm.then_some(&pred_i[..]),
+                slopes: &mut last.slopes_inner,
+            },
             &mut ws.guesses_inner,
             &mut ws.work_nodes,
             want_profiles.then_some(&mut prof_i),
         );
+
+        last.valid = true;
+        last.at = at;
+        last.delta_outer_cm.copy_from_slice(&ws.deflection_outer_cm);
+        last.delta_inner_cm.copy_from_slice(&ws.deflection_inner_cm);
+        ws.span_base = last;
 
         let t4 = dec.drawbar_pull_n;
         let p_sum = outer.normal_n + inner.normal_n;

@@ -504,14 +504,17 @@ impl SinkageGuesses {
 /// first guesses of the node solves, read and updated; `work_nodes` counts
 /// the node solves of every span march (the work a solve's budget bounds). `profile`, if given,
 /// is filled with the per-node values (real parts).
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate_track<T: Scalar>(
     ctx: &TrackContext,
     state: &TrackState<T>,
     deflections: &mut [f64],
+    spans: SpanRoots<'_>,
     guesses: &mut SinkageGuesses,
     work_nodes: &mut u64,
     profile: Option<&mut Profile>,
 ) -> TrackForces<T> {
+    let SpanRoots { warm, slopes } = spans;
     let g = &ctx.grid;
     let soil = &ctx.soil;
     let n = g.len();
@@ -613,9 +616,11 @@ pub fn evaluate_track<T: Scalar>(
                 last = Some((delta, st1.re()));
                 (delta - c * int.re, 1.0 - c * int.eps[0])
             };
-            deflection_root(&mut h_of, dmax)
+            warm.and_then(|pred| warm_root(&mut h_of, dmax, pred[j]))
+                .unwrap_or_else(|| deflection_root(&mut h_of, dmax))
         };
         deflections[j] = delta_val;
+        slopes[j] = [0.0; SLOPES];
         if T::REAL
             && let Some((_, st1)) = last.filter(|(d, _)| *d == delta_val)
         {
@@ -647,6 +652,7 @@ pub fn evaluate_track<T: Scalar>(
         };
         if delta_free {
             let dd = T::implicit_aux(int * c);
+            dd.write_derivs(&mut slopes[j]);
             for m in span.first + 1..=span.last {
                 p[m] = p[m].eliminate_aux(dd);
                 s[m] = s[m].eliminate_aux(dd);
@@ -735,6 +741,21 @@ pub fn evaluate_track<T: Scalar>(
     out
 }
 
+/// Derivatives kept per span deflection: along the six unknowns and λ.
+pub const SLOPES: usize = super::N_UNKNOWNS + 1;
+
+/// How an evaluation finds the span deflections of one track (MODEL.md G4).
+pub struct SpanRoots<'a> {
+    /// `None`: each root bracketed from the span's state alone (the
+    /// residual is a function of the unknowns). `Some(δ)`: each root by
+    /// Newton from the predicted deflection `δ[j]` ([`warm_root`]), the
+    /// bracketed search where that fails.
+    pub warm: Option<&'a [f64]>,
+    /// Receives each span's `dδ_j/d(u, λ)` (zeros where capped and in a
+    /// real evaluation).
+    pub slopes: &'a mut [[f64; SLOPES]],
+}
+
 /// MODEL.md G4: the span deflection `δ = min(δmax, c·∫p(δ))`, as a root of
 /// `h(δ) = δ − c·∫p(δ)` on `[0, δmax]`, or `δmax` when `h ≤ 0` up to it
 /// (capped). `h(δ, last_expected)` returns `(h, h')`; `last_expected` says
@@ -791,6 +812,55 @@ fn deflection_root(h: &mut impl FnMut(f64, bool) -> (f64, f64), dmax: f64) -> (f
         }
     }
     (x, true)
+}
+
+/// MODEL.md G4 by Newton from a predicted deflection `start` (the root of
+/// the last accepted Newton iterate moved to first order): the same
+/// convergence test as [`deflection_root`], `None` where a step leaves
+/// `(0, δmax)` without the cap applying, `h′ ≤ 0`, or 6 steps do not
+/// converge. Where the span has one root (the normal case, `p̄` falling as
+/// δ grows) this is the root [`deflection_root`] finds, in fewer marches;
+/// where it has several it may be another, so a point found with it is
+/// confirmed on the bracketed roots (`solver::newton`).
+fn warm_root(
+    h: &mut impl FnMut(f64, bool) -> (f64, f64),
+    dmax: f64,
+    start: f64,
+) -> Option<(f64, bool)> {
+    if start.is_nan() || start <= 0.0 {
+        return None;
+    }
+    let scale = 1.0 + dmax;
+    let tol = 1e-14 * scale;
+    let mut x = start.min(dmax);
+    let (mut fx, mut dx) = h(x, false);
+    for _ in 0..6 {
+        if dx.is_nan() || dx <= 0.0 {
+            return None;
+        }
+        let next = x - fx / dx;
+        if !next.is_finite() || next <= 0.0 {
+            return None;
+        }
+        if next >= dmax {
+            if x == dmax {
+                return (fx <= 0.0).then_some((dmax, false));
+            }
+            let (f_full, d_full) = h(dmax, false);
+            if f_full <= 0.0 {
+                return Some((dmax, false));
+            }
+            (x, fx, dx) = (dmax, f_full, d_full);
+            continue;
+        }
+        let last_expected = (next - x).abs() <= LAST_STEP * scale;
+        x = next;
+        (fx, dx) = h(x, last_expected);
+        if fx.abs() <= 0.1 * tol || (dx > 0.0 && fx.abs() <= tol * dx) {
+            return Some((x, true));
+        }
+    }
+    None
 }
 
 /// A Newton step of the span root below this (relative to `1 + δmax`) is
