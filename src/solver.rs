@@ -97,6 +97,10 @@ pub struct Linearised {
     /// so a converged point's outputs need no evaluation of their own
     /// ([`finish`]).
     pub detail: Box<Detail>,
+    /// Whether its span roots were found from the evaluation before
+    /// ([`Workspace::warm_spans`]) rather than bracketed: such an
+    /// evaluation is confirmed before a point stands on it ([`confirm`]).
+    pub warm_roots: bool,
 }
 
 /// Evaluate residuals and Jacobian in one dual-number pass.
@@ -108,6 +112,7 @@ pub fn linearise(
 ) -> Result<Linearised, String> {
     let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
     let mut detail = Box::<Detail>::default();
+    let warm_roots = ws.warm_spans && ws.span_base.valid;
     let ev = model.residuals(&uj, Dual::var(lambda, LAMBDA), ws, Some(&mut detail))?;
     let mut f = Vector::zeros();
     let mut jac = Matrix::zeros();
@@ -125,6 +130,7 @@ pub fn linearise(
         dlambda: dl,
         pitch_residual_ncm: ev.pitch_residual_ncm.re,
         detail,
+        warm_roots,
     })
 }
 
@@ -188,9 +194,10 @@ pub fn newton(
     out
 }
 
-/// Where an evaluation made with [`Workspace::warm_spans`] meets `done`,
-/// the same point evaluated on the bracketed span roots (warm roots off
-/// from here on): the evaluation a converged point stands on.
+/// Where an evaluation made with warm span roots
+/// ([`Linearised::warm_roots`]) meets `done`, the same point evaluated on
+/// the bracketed span roots (and warm roots off from here on in `ws`): the
+/// evaluation a converged point stands on.
 pub fn confirm(
     model: &Model,
     u: &Vector,
@@ -199,12 +206,18 @@ pub fn confirm(
     lin: Linearised,
     done: impl Fn(&Linearised) -> bool,
 ) -> Result<Linearised, String> {
-    if !ws.warm_spans || !done(&lin) {
+    if !lin.warm_roots || !done(&lin) {
         return Ok(lin);
     }
     ws.warm_spans = false;
     linearise(model, u, lambda, ws)
 }
+
+/// A Newton iterate whose scaled residual is below this takes its next
+/// evaluation on bracketed span roots: by quadratic convergence the step
+/// from it is expected to reach the tolerance, so that evaluation also
+/// confirms the point ([`confirm`]) and no extra one is needed.
+pub const CONFIRM_AHEAD: f64 = 1e-6;
 
 fn newton_run(
     model: &Model,
@@ -236,7 +249,7 @@ fn newton_run(
     for it in 0..=opts.max_iterations {
         let converged =
             |l: &Linearised| l.f.iter().all(|v| v.is_finite()) && l.f.amax() <= opts.tolerance;
-        if ws.warm_spans && converged(&lin) && ws.exhausted() {
+        if lin.warm_roots && converged(&lin) && ws.exhausted() {
             return out_of_work(u, it, Some(lin), ws);
         }
         lin = match confirm(model, &u, lambda, ws, lin, converged) {
@@ -312,7 +325,13 @@ fn newton_run(
                 return out_of_work(u, it + 1, Some(lin), ws);
             }
             let trial = u + du * t;
-            match linearise(model, &trial, lambda, ws) {
+            // A step from below CONFIRM_AHEAD is expected to converge: its
+            // evaluation on bracketed roots is then the confirmation too.
+            let warm = ws.warm_spans;
+            ws.warm_spans = warm && lin.f.amax() > CONFIRM_AHEAD;
+            let trial_lin = linearise(model, &trial, lambda, ws);
+            ws.warm_spans = warm;
+            match trial_lin {
                 Err(why) => {
                     hit_domain = Some(why);
                     t *= 0.25;
@@ -1025,5 +1044,36 @@ mod tests {
         let again = confirm(&model, &near, 0.2, &mut ws, confirmed.clone(), |_| true).unwrap();
         assert_eq!(ws.evaluations, before + 1, "already bracketed: none");
         assert_eq!(again.f, confirmed.f);
+    }
+
+    /// A Newton run whose iterate is within `CONFIRM_AHEAD` makes its next
+    /// evaluation on bracketed roots, and that one confirms the point: from
+    /// next to a root, two evaluations (the start on warm roots, the step's
+    /// on bracketed ones), not three.
+    #[test]
+    fn a_step_from_near_the_root_is_its_own_confirmation() {
+        let p = crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params;
+        let model = Model::new(&p);
+        let mut ws = model.workspace();
+        let out = solve_cold(&model, 0.2, &mut ws, &SolveOptions::default());
+        assert!(out.converged());
+        let near = out.u * (1.0 + 1e-8);
+        let before = ws.evaluations;
+        let run = newton(&model, near, 0.2, &mut ws, &SolveOptions::default());
+        assert!(run.converged());
+        assert_eq!(ws.evaluations - before, 2);
+        assert!(
+            !run.last.unwrap().warm_roots,
+            "the point stands on bracketed roots"
+        );
+        let (f, _) = residuals(&model, &near, 0.2, &mut model.workspace()).unwrap();
+        let start_norm = f.amax();
+        assert!(
+            start_norm > 1e-10 && start_norm < CONFIRM_AHEAD,
+            "{start_norm:e}"
+        );
+        assert!(!ws.warm_spans, "warm roots end with the run");
     }
 }

@@ -306,12 +306,20 @@ fn corrector_run(
     h: f64,
 ) -> Option<OnCurve> {
     let mut y = y_pred;
+    // The last evaluation's scaled residual: from below
+    // `solver::CONFIRM_AHEAD` the next one is made on bracketed roots.
+    let mut last_norm = f64::INFINITY;
     for _ in 0..12 {
         if ws.exhausted() {
             return None;
         }
         let (u, lambda) = frame.unscale(&y);
-        let lin = solver::linearise(model, &u, lambda, ws).ok()?;
+        let warm = ws.warm_spans;
+        ws.warm_spans = warm && last_norm > solver::CONFIRM_AHEAD;
+        let lin = solver::linearise(model, &u, lambda, ws);
+        ws.warm_spans = warm;
+        let lin = lin.ok()?;
+        last_norm = lin.f.amax();
         let g = t.dot(&(y - y_pred));
         let done = |l: &solver::Linearised| l.f.amax() <= opts.tolerance && g.abs() <= 1e-10;
         let lin = solver::confirm(model, &u, lambda, ws, lin, done).ok()?;
