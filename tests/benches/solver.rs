@@ -32,6 +32,19 @@ fn bench(c: &mut Criterion) {
     c.bench_function("residuals + Jacobian (dual, n=100)", |b| {
         b.iter(|| solver::linearise(&model, black_box(&u), 0.2, &mut ws))
     });
+    // A Newton iteration's evaluation: span roots from those of the
+    // evaluation before, a step of 1e-4 (relative) away.
+    let u_step = u * (1.0 + 1e-4);
+    let mut ws_warm = model.workspace();
+    ws_warm.warm_spans = true;
+    let mut flip = false;
+    c.bench_function("residuals + Jacobian, warm span roots (a 1e-4 step)", |b| {
+        b.iter(|| {
+            flip = !flip;
+            let at = if flip { &u } else { &u_step };
+            solver::linearise(&model, black_box(at), 0.2, &mut ws_warm)
+        })
+    });
     c.bench_function("cold solve (model bulldozer, K=1.6, i_o=0.2)", |b| {
         b.iter(|| trackturn::solve(black_box(&p)))
     });
