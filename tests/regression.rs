@@ -533,3 +533,47 @@ fn warm_span_roots_give_the_bracketed_points_for_less_work() {
     println!("node solves, warm / bracketed span roots: {ratio:.3}");
     assert!(ratio < 0.9, "{ratio}");
 }
+
+/// Issue 8, item 2: the M113 at K = 1.6 has a branch at i_o 0.66–0.90
+/// that its 0.01 grid reaches by a restart at 0.71 only; the values below
+/// it were tried again from 0.71 with the curve's slope there, but with the
+/// restarts' line-search floor (1e-3 of the step) Newton stopped at the
+/// steep stretch below 0.704 (the sinkages fall 0.13–0.2 cm per 0.01 of
+/// slip). A cold `trackturn solve` finds them; the sweep must too, at the
+/// same points.
+#[test]
+fn a_branch_reached_by_a_restart_is_mended_below_it() {
+    let p = load_builtin("m113_dry_sand").unwrap().params;
+    let grid: Vec<f64> = (2..=90).map(|k| k as f64 / 100.0).collect();
+    let mut tracer = trackturn::continuation::Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &grid);
+    let mut points = vec![];
+    while let Some(sp) = tracer.next_point() {
+        points.push(sp);
+    }
+    for io in [0.66, 0.67, 0.68, 0.69, 0.70] {
+        let swept = points
+            .iter()
+            .filter(|sp| (sp.given - io).abs() < 1e-12)
+            .filter_map(|sp| sp.solution.converged_point())
+            .find(|pt| pt.warnings.is_empty());
+        let mut q = p.clone();
+        q.operation.steering_ratio = 1.6;
+        q.operation.mode = Mode::OuterSlip(io);
+        let cold = trackturn::solve(&q);
+        let cold = cold.converged_point().filter(|pt| pt.warnings.is_empty());
+        let (Some(s), Some(c)) = (swept, cold) else {
+            panic!(
+                "i_o {io}: swept {}, cold {}",
+                swept.is_some(),
+                cold.is_some()
+            );
+        };
+        let rel = (s.turning_radius_cm - c.turning_radius_cm).abs() / c.turning_radius_cm;
+        assert!(
+            rel < 1e-6,
+            "i_o {io}: R {} swept, {} cold",
+            s.turning_radius_cm,
+            c.turning_radius_cm
+        );
+    }
+}

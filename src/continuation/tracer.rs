@@ -131,12 +131,12 @@ enum Phase {
     },
     /// The failed restart values before `next` (a sane point, with its
     /// frontier) tried again, nearest first, each from the sane point
-    /// found above it (`guess`), until one fails; `mended` holds those
+    /// found above it (`from`, with the curve's slope), until one fails; `mended` holds those
     /// tried (descending). Then all are emitted in grid order.
     Mend {
         held: Vec<SweepPoint>,
         mended: Vec<SweepPoint>,
-        guess: Vector,
+        from: Anchor,
         next: Box<(SweepPoint, Frontier)>,
     },
     /// The curve traced: each grid value still without a sane point is
@@ -217,7 +217,48 @@ struct Fill {
     /// A sane point found after missed values, held while they are tried
     /// from it, nearest first, each from the one found above it; the
     /// points found (descending) and the unknowns of the last.
-    mending: Option<(SweepPoint, Vec<SweepPoint>, Vector)>,
+    mending: Option<(SweepPoint, Vec<SweepPoint>, Anchor)>,
+}
+
+/// A sane point a missed neighbour is tried again from: its value, its
+/// unknowns and the curve's slope `du/dλ` there (zero where singular), so
+/// the first guess is first order in the step.
+#[derive(Debug, Clone)]
+struct Anchor {
+    lambda: f64,
+    u: Vector,
+    slope: Vector,
+}
+
+impl Anchor {
+    fn of(lambda: f64, out: &NewtonOutcome) -> Anchor {
+        Anchor {
+            lambda,
+            u: out.u,
+            slope: out.last.as_ref().map_or_else(Vector::zeros, curve_slope),
+        }
+    }
+    /// A point without a slope: the guess is its unknowns wherever.
+    fn flat(u: Vector) -> Anchor {
+        Anchor {
+            lambda: 0.0,
+            u,
+            slope: Vector::zeros(),
+        }
+    }
+    fn guess(&self, at: f64) -> Vector {
+        self.u + self.slope * (at - self.lambda)
+    }
+}
+
+/// The curve's slope `du/dλ = −F_u⁻¹ F_λ` at a linearisation (zero where
+/// the Jacobian is singular).
+fn curve_slope(lin: &solver::Linearised) -> Vector {
+    lin.jac
+        .lu()
+        .solve(&(-lin.dlambda))
+        .filter(|d| d.iter().all(|x| x.is_finite()))
+        .unwrap_or_else(Vector::zeros)
 }
 
 /// The search for a physically plausible starting point: grid values
@@ -257,8 +298,9 @@ struct Below {
     guess: Vector,
     current: Option<Fresh>,
     /// A failed value above the last one solved (nearer the trace), to be
-    /// tried again from it: its index in the trace's points and the guess.
-    mend: Option<(usize, Vector)>,
+    /// tried again from it: its index in the trace's points and the point
+    /// it is tried from.
+    mend: Option<(usize, Anchor)>,
 }
 
 /// One grid value solved afresh, one solver run per poll.
@@ -632,9 +674,9 @@ impl Tracer {
             Phase::Mend {
                 held,
                 mended,
-                guess,
+                from,
                 next,
-            } => self.mend_step(held, mended, guess, *next),
+            } => self.mend_step(held, mended, from, *next),
             Phase::Fill(fl) => self.fill_step(fl),
             Phase::Seeded(sd) => self.seeded_step(sd),
             Phase::Done => Phase::Done,
@@ -1167,7 +1209,16 @@ impl Tracer {
     /// the curve's: the curve's first guesses stay as they were.
     fn neighbour_newton(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
         let mut ws = solver::sub_workspace(&self.model, &self.ws);
-        let out = solver::newton(&self.model, guess, lambda, &mut ws, &RESTART);
+        // A try from a sane neighbour with the curve's slope is a natural
+        // step's: the line search goes down to 1e-6 of the step (with the
+        // restarts' 1e-3 the M113's K = 1.6 stretch 0.66–0.70 on the 0.01
+        // grid was lost at its steep end, test
+        // `a_branch_reached_by_a_restart_is_mended_below_it`).
+        let opts = SolveOptions {
+            min_step: solver::MIN_STEP,
+            ..RESTART
+        };
+        let out = solver::newton(&self.model, guess, lambda, &mut ws, &opts);
         solver::charge_since(&mut self.ws, &ws, &mut (0, 0, 0));
         out
     }
@@ -1341,12 +1392,12 @@ impl Tracer {
     }
 
     fn below_step(&mut self, mut d: Box<DownTrace>, mut below: Below) -> Phase {
-        if let Some((i, guess)) = below.mend.take() {
+        if let Some((i, from)) = below.mend.take() {
             // A value that failed from the guess above it, tried again from
             // the converged value below it (issue 8: a warm solve from a
             // converged neighbour must not be reachable where a sweep fails).
-            if let Some(u) = self.retry_failed(&mut d.points[i], guess) {
-                below.mend = self.failed_above(&d, i).map(|j| (j, u));
+            if let Some(a) = self.retry_failed(&mut d.points[i], &from) {
+                below.mend = self.failed_above(&d, i).map(|j| (j, a));
             }
             d.below = Some(below);
             return Phase::Down(d);
@@ -1389,6 +1440,7 @@ impl Tracer {
             Err(f) => below.current = Some(*f),
             Ok(out) => {
                 let u = out.u;
+                let anchor = Anchor::of(lambda, &out);
                 let converged = out.converged();
                 if converged {
                     below.guess = u;
@@ -1398,7 +1450,9 @@ impl Tracer {
                 let sane = super::is_sane(&p.solution);
                 d.points.push(p);
                 if converged && sane {
-                    below.mend = self.failed_above(&d, d.points.len() - 1).map(|j| (j, u));
+                    below.mend = self
+                        .failed_above(&d, d.points.len() - 1)
+                        .map(|j| (j, anchor));
                 }
             }
         }
@@ -1560,6 +1614,7 @@ impl Tracer {
             }
         };
         let on = OnCurve::of(&out, lambda);
+        let anchor = Anchor::of(lambda, &out);
         let mut point = self.solution_at(lambda, out);
         self.mark_not_reached(&mut point, self.fresh_runs);
         let next = on.and_then(|pt| self.frame.tangent(&pt, None).map(|t| (pt, t)));
@@ -1567,7 +1622,7 @@ impl Tracer {
             Some(next) if !held.is_empty() && super::is_sane(&point.solution) => Phase::Mend {
                 held,
                 mended: vec![],
-                guess: next.0.u,
+                from: anchor,
                 next: Box::new((point, next)),
             },
             Some(next) => {
@@ -1606,19 +1661,19 @@ impl Tracer {
         &mut self,
         mut held: Vec<SweepPoint>,
         mut mended: Vec<SweepPoint>,
-        guess: Vector,
+        from: Anchor,
         next: (SweepPoint, Frontier),
     ) -> Phase {
         let (point, frontier) = next;
         if let Some(mut p) = held.pop() {
-            let found = self.retry_failed(&mut p, guess);
+            let found = self.retry_failed(&mut p, &from);
             p.path = point.path;
             mended.push(p);
-            if let Some(u) = found.filter(|_| !held.is_empty()) {
+            if let Some(a) = found.filter(|_| !held.is_empty()) {
                 return Phase::Mend {
                     held,
                     mended,
-                    guess: u,
+                    from: a,
                     next: Box::new((point, frontier)),
                 };
             }
@@ -1662,8 +1717,8 @@ impl Tracer {
     /// One run of the search for sane points ([`Fill`]). Values it has
     /// nothing to try at are passed without a run.
     fn fill_step(&mut self, mut fl: Box<Fill>) -> Phase {
-        if let Some((found, mended, guess)) = fl.mending.take() {
-            return self.fill_mend(fl, found, mended, guess);
+        if let Some((found, mended, from)) = fl.mending.take() {
+            return self.fill_mend(fl, found, mended, from);
         }
         let current = match fl.current.take() {
             Some(f) => f,
@@ -1719,6 +1774,7 @@ impl Tracer {
             Err(f) => fl.current = Some(*f),
             Ok(out) => {
                 let u = out.u;
+                let anchor = Anchor::of(v, &out);
                 let reported = self.reported;
                 let mut p = self.solution_at(v, out);
                 if !super::is_sane(&p.solution) {
@@ -1749,7 +1805,7 @@ impl Tracer {
                 };
                 fl.last = Some((v, u, p.path));
                 if fl.missed.last().copied() == below && below.is_some() {
-                    fl.mending = Some((p, vec![], u));
+                    fl.mending = Some((p, vec![], anchor));
                 } else {
                     fl.missed.clear();
                     self.emit(p);
@@ -1767,7 +1823,7 @@ impl Tracer {
         mut fl: Box<Fill>,
         found: SweepPoint,
         mut mended: Vec<SweepPoint>,
-        guess: Vector,
+        from: Anchor,
     ) -> Phase {
         let lowest = mended.last().map_or(found.given, |m| m.given);
         let next = fl
@@ -1775,15 +1831,15 @@ impl Tracer {
             .pop()
             .filter(|&w| self.frame.next_grid(lowest, -1.0) == Some(w));
         if let Some(w) = next {
-            let out = self.neighbour_newton(guess, w);
+            let out = self.neighbour_newton(from.guess(w), w);
             if out.converged() {
-                let u = out.u;
+                let anchor = Anchor::of(w, &out);
                 let reported = self.reported;
                 let mut p = self.solution_at(w, out);
                 if super::is_sane(&p.solution) {
                     p.path = found.path;
                     mended.push(p);
-                    fl.mending = Some((found, mended, u));
+                    fl.mending = Some((found, mended, anchor));
                     return Phase::Fill(fl);
                 }
                 self.reported = reported;
@@ -1951,7 +2007,7 @@ impl Tracer {
     /// a sane point found replaces it (and ends the retries).
     fn retry_crossed(&mut self, c: &mut Crossing, guess: Vector) {
         if let Some(last) = c.points.last_mut()
-            && self.retry_failed(last, guess).is_some()
+            && self.retry_failed(last, &Anchor::flat(guess)).is_some()
         {
             c.retry.clear();
         }
@@ -1963,13 +2019,13 @@ impl Tracer {
     /// kept); either way the retry's work is added to the slot's, so the
     /// curve's points still add up to its work. The sane point's unknowns,
     /// if one was found.
-    fn retry_failed(&mut self, slot: &mut SweepPoint, guess: Vector) -> Option<Vector> {
+    fn retry_failed(&mut self, slot: &mut SweepPoint, from: &Anchor) -> Option<Anchor> {
         let lambda = slot.given;
-        let out = self.neighbour_newton(guess, lambda);
+        let out = self.neighbour_newton(from.guess(lambda), lambda);
         if !out.converged() {
             return None;
         }
-        let u = out.u;
+        let anchor = Anchor::of(lambda, &out);
         let mended = self.aside(|t| t.solution_at(lambda, out));
         let sane = super::is_sane(&mended.solution);
         let work = |p: &SweepPoint| (p.solution.report.evaluations, p.solution.report.work_nodes);
@@ -1982,6 +2038,6 @@ impl Tracer {
         };
         slot.solution.report.evaluations += e;
         slot.solution.report.work_nodes += n;
-        sane.then_some(u)
+        sane.then_some(anchor)
     }
 }
