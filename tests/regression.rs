@@ -406,13 +406,13 @@ fn sweep_points_add_up_to_the_curve_work() {
 /// for every value of a curve without a sane point, a cold `solve` of it.
 /// Prints each value where the cold solve finds a sane point (a false gap)
 /// and the totals; fails if there are more than `TRACKTURN_FALSE_GAPS`
-/// (default 12, the count of 2026-12-15, 09:35: all the M113's — K = 1.6
-/// at 0.70–0.85 on the 0.05 grid and 0.66–0.70 on the 0.01 grid, K = 3.2
-/// at 0.08, 0.10 on the 0.02 grid and 0.40 on the 0.05 grid. It was 5 at
-/// 56c40e5 with the same sweep points: the single solve's continuation
-/// fall-back, a tracer too, now reaches the K = 1.6 values within its
-/// budget, since a trace that crosses no grid value is given up and a
-/// gap's inside is tried on the coarse grid). Slow (a cold solve of a value without a solution runs to its
+/// (default 8, the count of 2026-12-15, 11:45: the M113 at K = 1.6 at
+/// 0.70–0.85 on the 0.05 grid, at K = 3.2 at 0.08, 0.10 on the 0.02 grid
+/// and 0.40 on the 0.05 grid; the crawler at K = 3.2, 0.15 on the 0.05
+/// grid, which the single solve's fall-back reaches within its budget since
+/// its span roots are found from the evaluation before. It was 12 at
+/// 2a0d061, with the M113's K = 1.6 at 0.66–0.70 on the 0.01 grid, mended
+/// since from the sane point above with the curve's slope). Slow (a cold solve of a value without a solution runs to its
 /// work budget): `cargo test --release --test regression -- --ignored
 /// --nocapture false_gap_survey`.
 #[test]
@@ -468,7 +468,7 @@ fn false_gap_survey() {
     let allowed: usize = std::env::var("TRACKTURN_FALSE_GAPS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(12);
+        .unwrap_or(8);
     assert!(false_gaps <= allowed, "{false_gaps} false gaps");
 }
 
