@@ -249,6 +249,15 @@ impl Anchor {
     fn guess(&self, at: f64) -> Vector {
         self.u + self.slope * (at - self.lambda)
     }
+    /// The line search's floor of a try from here: a natural step's with a
+    /// slope, a restart's without.
+    fn min_step(&self) -> f64 {
+        if self.slope.iter().any(|&x| x != 0.0) {
+            solver::MIN_STEP
+        } else {
+            RESTART.min_step
+        }
+    }
 }
 
 /// The curve's slope `du/dλ = −F_u⁻¹ F_λ` at a linearisation (zero where
@@ -1208,14 +1217,18 @@ impl Tracer {
     /// own (as a warm solve of that value would be), its work charged to
     /// the curve's: the curve's first guesses stay as they were.
     fn neighbour_newton(&mut self, guess: Vector, lambda: f64) -> NewtonOutcome {
+        self.neighbour_newton_to(guess, lambda, RESTART.min_step)
+    }
+
+    /// [`Tracer::neighbour_newton`] with the line search's floor: a try
+    /// from a sane neighbour with the curve's slope is a natural step's,
+    /// down to 1e-6 of the step (with the restarts' 1e-3 the M113's K = 1.6
+    /// stretch 0.66–0.70 on the 0.01 grid was lost at its steep end, test
+    /// `a_branch_reached_by_a_restart_is_mended_below_it`).
+    fn neighbour_newton_to(&mut self, guess: Vector, lambda: f64, min_step: f64) -> NewtonOutcome {
         let mut ws = solver::sub_workspace(&self.model, &self.ws);
-        // A try from a sane neighbour with the curve's slope is a natural
-        // step's: the line search goes down to 1e-6 of the step (with the
-        // restarts' 1e-3 the M113's K = 1.6 stretch 0.66–0.70 on the 0.01
-        // grid was lost at its steep end, test
-        // `a_branch_reached_by_a_restart_is_mended_below_it`).
         let opts = SolveOptions {
-            min_step: solver::MIN_STEP,
+            min_step,
             ..RESTART
         };
         let out = solver::newton(&self.model, guess, lambda, &mut ws, &opts);
@@ -1831,7 +1844,7 @@ impl Tracer {
             .pop()
             .filter(|&w| self.frame.next_grid(lowest, -1.0) == Some(w));
         if let Some(w) = next {
-            let out = self.neighbour_newton(from.guess(w), w);
+            let out = self.neighbour_newton_to(from.guess(w), w, from.min_step());
             if out.converged() {
                 let anchor = Anchor::of(w, &out);
                 let reported = self.reported;
@@ -2021,7 +2034,7 @@ impl Tracer {
     /// if one was found.
     fn retry_failed(&mut self, slot: &mut SweepPoint, from: &Anchor) -> Option<Anchor> {
         let lambda = slot.given;
-        let out = self.neighbour_newton(from.guess(lambda), lambda);
+        let out = self.neighbour_newton_to(from.guess(lambda), lambda, from.min_step());
         if !out.converged() {
             return None;
         }
