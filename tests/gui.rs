@@ -65,6 +65,47 @@ fn steering_ratio_slider_changes_the_turning_radius_shown() {
     assert_eq!(n, 3, "K = 2.2 is in the set already: 1.6, 2.2, 3.2");
 }
 
+/// Every soil constant is a slider (issue 9, item 1): moving the k1
+/// slider re-solves, as the steering ratio's does, and its number box
+/// shows the new value with its unit.
+#[test]
+fn the_k1_slider_re_solves_the_operating_point() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    h.get_by_label("Soil").click();
+    h.run_steps(2);
+    let before = shown_radius(&h);
+    let k1_before = h.state().inputs.raw.soil.k1;
+    h.get_by_role_and_label(Role::Slider, "k1")
+        .set_value_accesskit(2.0 * k1_before);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.soil.k1, 2.0 * k1_before);
+    let after = shown_radius(&h);
+    assert!((after - before).abs() > 0.05, "R {before} -> {after}");
+    let pt = converged_point(h.state());
+    assert!((pt.turning_radius_cm - after).abs() < 0.005);
+    // A firmer soil sinks less: the outer track's sinkage at the idler falls.
+    let mut p = trackturn::preset::load_builtin("model_bulldozer")
+        .unwrap()
+        .params;
+    let base = trackturn::solve(&p).point.unwrap();
+    p.soil.k1 *= 2.0;
+    let firm = trackturn::solve(&p).point.unwrap();
+    assert!(firm.outer.sinkage_front_cm < base.outer.sinkage_front_cm);
+    assert!((firm.turning_radius_cm - pt.turning_radius_cm).abs() < 1e-6);
+    // Every soil constant has its slider, labelled as in the table.
+    for table in [
+        trackturn::app::fields::SOIL_SINKAGE,
+        trackturn::app::fields::SOIL_SHEAR,
+        trackturn::app::fields::SOIL_SLIP_SINKAGE,
+        trackturn::app::fields::SOIL_BULLDOZING,
+    ] {
+        for f in table {
+            h.get_by_role_and_label(Role::Slider, f.label);
+        }
+    }
+}
+
 #[test]
 fn drawbar_pull_mode_solves_for_the_outer_slip() {
     let mut h = harness(TrackturnApp::default());

@@ -28,11 +28,59 @@ pub struct Field {
     pub tag: &'static str,
     /// Values the control accepts.
     pub range: RangeInclusive<f64>,
+    /// The control: a slider (linear or logarithmic) with its number box
+    /// beside it, or the number box alone.
+    pub scale: Scale,
     /// Accessor into the raw preset.
     pub get: fn(&mut RawPreset) -> &mut f64,
 }
 
+/// How a field's slider maps its range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// Even steps: ranges of one or two decades (exponents, friction).
+    Linear,
+    /// Even steps in the logarithm: ranges that span decades (k1, k2, the
+    /// shear moduli, weights and lengths). A range from zero is mapped
+    /// from [`LOG_FLOOR`] of its upper end.
+    Log,
+    /// No slider, the number box only: a signed range much wider than any
+    /// vehicle's (the CG offset, ±1000 cm, where the preset check allows
+    /// ±D/2).
+    NumberOnly,
+}
+
+/// The smallest positive value of a logarithmic slider whose range starts
+/// at zero, relative to its upper end (three decades of slider; 0 itself
+/// is at the left end).
+pub const LOG_FLOOR: f64 = 1e-3;
+
 impl Field {
+    /// The travel of the field's slider for a loaded value `reference`:
+    /// on a logarithmic scale two decades around it (÷10 … ×10, inside the
+    /// field's range), so that a drag explores the neighbourhood of the
+    /// loaded soil or vehicle (the whole range, up to eight decades on a
+    /// slider of 150 px, made a drag of 18 px multiply k1 by 36); from
+    /// zero, the lowest three decades below a hundredth of the range's end.
+    /// On a linear scale the field's range. The number box beside it
+    /// takes any value of the field's range.
+    pub fn slider_range(&self, reference: f64) -> RangeInclusive<f64> {
+        let (lo, hi) = (*self.range.start(), *self.range.end());
+        match self.scale {
+            Scale::Log if reference > 0.0 => {
+                (reference / 10.0).max(lo)..=(reference * 10.0).min(hi)
+            }
+            Scale::Log => lo..=hi * 1e-2,
+            _ => lo..=hi,
+        }
+    }
+
+    /// The smallest positive value of the logarithmic slider over `range`.
+    pub fn log_floor(range: &RangeInclusive<f64>) -> f64 {
+        let (lo, hi) = (*range.start(), *range.end());
+        if lo > 0.0 { lo } else { hi * LOG_FLOOR }
+    }
+
     /// The tooltip: symbol, meaning, unit and tag.
     pub fn tooltip(&self) -> String {
         let unit = if self.unit.is_empty() {
@@ -52,7 +100,7 @@ impl Field {
 }
 
 macro_rules! field {
-    ($label:expr, $sym:expr, $unit:expr, $meaning:expr, $tag:expr, $limit:expr, |$p:ident| $path:expr) => {
+    ($label:expr, $sym:expr, $unit:expr, $meaning:expr, $tag:expr, $limit:expr, $scale:ident, |$p:ident| $path:expr) => {
         Field {
             label: $label,
             symbol: $sym,
@@ -60,6 +108,7 @@ macro_rules! field {
             meaning: $meaning,
             tag: $tag,
             range: $limit.lo..=$limit.hi,
+            scale: Scale::$scale,
             get: |$p: &mut RawPreset| &mut $path,
         }
     };
@@ -74,6 +123,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "loading pressure–sinkage modulus, p = k1·s^n1",
         "§2, P1",
         limits::K1,
+        Log,
         |p| p.soil.k1
     ),
     field!(
@@ -83,6 +133,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "loading sinkage exponent",
         "§2, P1",
         limits::N1,
+        Linear,
         |p| p.soil.n1
     ),
     field!(
@@ -92,6 +143,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "unloading–reloading modulus",
         "§2, P1",
         limits::K2,
+        Log,
         |p| p.soil.k2
     ),
     field!(
@@ -101,6 +153,7 @@ pub static SOIL_SINKAGE: &[Field] = &[
         "unloading–reloading exponent",
         "§2, P1",
         limits::N2,
+        Linear,
         |p| p.soil.n2
     ),
 ];
@@ -114,6 +167,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal cohesive shear term",
         "§2, T1",
         limits::SHEAR_COHESION,
+        Log,
         |p| p.soil.shear_long.cohesion_n_per_cm2
     ),
     field!(
@@ -123,6 +177,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal friction (shear per unit pressure)",
         "§2, T1",
         limits::SHEAR_FRICTION,
+        Linear,
         |p| p.soil.shear_long.friction
     ),
     field!(
@@ -132,6 +187,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "longitudinal shear deformation modulus",
         "§2, T1",
         limits::SHEAR_MODULUS,
+        Log,
         |p| p.soil.shear_long.modulus_per_cm
     ),
     field!(
@@ -141,6 +197,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral cohesive shear term",
         "§2, T1",
         limits::SHEAR_COHESION,
+        Log,
         |p| p.soil.shear_lat.cohesion_n_per_cm2
     ),
     field!(
@@ -150,6 +207,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral friction (shear per unit pressure)",
         "§2, T1",
         limits::SHEAR_FRICTION,
+        Linear,
         |p| p.soil.shear_lat.friction
     ),
     field!(
@@ -159,6 +217,7 @@ pub static SOIL_SHEAR: &[Field] = &[
         "lateral shear deformation modulus",
         "§2, T1",
         limits::SHEAR_MODULUS,
+        Log,
         |p| p.soil.shear_lat.modulus_per_cm
     ),
 ];
@@ -172,6 +231,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage coefficient (cm per (N/cm²)^c1·cm^c2)",
         "§2, P2",
         limits::SLIP_C0,
+        Log,
         |p| p.soil.slip_sinkage_long.c0
     ),
     field!(
@@ -181,6 +241,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage pressure exponent",
         "§2, P2",
         limits::SLIP_C1,
+        Linear,
         |p| p.soil.slip_sinkage_long.c1
     ),
     field!(
@@ -190,6 +251,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "longitudinal slip-sinkage path exponent (0, 1]",
         "§2, P2",
         limits::SLIP_C2,
+        Linear,
         |p| p.soil.slip_sinkage_long.c2
     ),
     field!(
@@ -199,6 +261,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage coefficient",
         "§2, P2",
         limits::SLIP_C0,
+        Log,
         |p| p.soil.slip_sinkage_lat.c0
     ),
     field!(
@@ -208,6 +271,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage pressure exponent",
         "§2, P2",
         limits::SLIP_C1,
+        Linear,
         |p| p.soil.slip_sinkage_lat.c1
     ),
     field!(
@@ -217,6 +281,7 @@ pub static SOIL_SLIP_SINKAGE: &[Field] = &[
         "lateral slip-sinkage path exponent (0, 1]",
         "§2, P2",
         limits::SLIP_C2,
+        Linear,
         |p| p.soil.slip_sinkage_lat.c2
     ),
 ];
@@ -230,6 +295,7 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "soil unit weight for bulldozing",
         "§2, T2",
         limits::UNIT_WEIGHT,
+        Linear,
         |p| p.soil.unit_weight_n_per_cm3
     ),
     field!(
@@ -239,6 +305,7 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "soil cohesion for bulldozing",
         "§2, T2",
         limits::COHESION,
+        Log,
         |p| p.soil.cohesion_n_per_cm2
     ),
     field!(
@@ -248,6 +315,7 @@ pub static SOIL_BULLDOZING: &[Field] = &[
         "internal friction angle for bulldozing",
         "§2, T2",
         limits::FRICTION_ANGLE_DEG,
+        Linear,
         |p| p.soil.friction_angle_deg
     ),
 ];
@@ -261,6 +329,7 @@ pub static VEHICLE: &[Field] = &[
         "vehicle weight",
         "§2",
         limits::WEIGHT,
+        Log,
         |p| p.vehicle.weight_n
     ),
     field!(
@@ -270,6 +339,7 @@ pub static VEHICLE: &[Field] = &[
         "contact length, idler bottom to sprocket bottom",
         "§2, §6",
         limits::CONTACT_LENGTH,
+        Log,
         |p| p.vehicle.contact_length_cm
     ),
     field!(
@@ -279,6 +349,7 @@ pub static VEHICLE: &[Field] = &[
         "width of one track",
         "§2",
         limits::TRACK_WIDTH,
+        Log,
         |p| p.vehicle.track_width_cm
     ),
     field!(
@@ -288,6 +359,7 @@ pub static VEHICLE: &[Field] = &[
         "track gauge, centre to centre",
         "§2, K1",
         limits::TRACK_GAUGE,
+        Log,
         |p| p.vehicle.track_gauge_cm
     ),
     field!(
@@ -297,6 +369,7 @@ pub static VEHICLE: &[Field] = &[
         "height of the centre of gravity above track bottom",
         "§2, §8",
         limits::CG_HEIGHT,
+        Log,
         |p| p.vehicle.cg_height_cm
     ),
     field!(
@@ -306,6 +379,7 @@ pub static VEHICLE: &[Field] = &[
         "longitudinal CG offset from mid-contact, forward positive",
         "§2, §8",
         limits::CG_OFFSET,
+        NumberOnly,
         |p| p.vehicle.cg_offset_cm
     ),
     field!(
@@ -315,6 +389,7 @@ pub static VEHICLE: &[Field] = &[
         "drawbar hitch height above track bottom",
         "§2, §8",
         limits::HITCH_HEIGHT,
+        Log,
         |p| p.vehicle.hitch_height_cm
     ),
     field!(
@@ -324,6 +399,7 @@ pub static VEHICLE: &[Field] = &[
         "hitch distance behind the centre of gravity",
         "§2, §8",
         limits::HITCH_DISTANCE,
+        Log,
         |p| p.vehicle.hitch_distance_cm
     ),
     field!(
@@ -333,6 +409,7 @@ pub static VEHICLE: &[Field] = &[
         "maximum track deflection between supports (0 = inextensible)",
         "§2, G4",
         limits::MAX_DEFLECTION,
+        Log,
         |p| p.vehicle.max_track_deflection_cm
     ),
     field!(
@@ -342,6 +419,7 @@ pub static VEHICLE: &[Field] = &[
         "initial track tension",
         "§2, G4",
         limits::TRACK_TENSION,
+        Log,
         |p| p.vehicle.track_tension_n
     ),
     field!(
@@ -351,6 +429,7 @@ pub static VEHICLE: &[Field] = &[
         "front idler radius (drawing only)",
         "§2",
         limits::IDLER_RADIUS,
+        Log,
         |p| p.vehicle.idler_radius_cm
     ),
     field!(
@@ -360,6 +439,7 @@ pub static VEHICLE: &[Field] = &[
         "rear sprocket radius (drawing only)",
         "§2",
         limits::SPROCKET_RADIUS,
+        Log,
         |p| p.vehicle.sprocket_radius_cm
     ),
     field!(
@@ -369,6 +449,7 @@ pub static VEHICLE: &[Field] = &[
         "road roller radius (drawing only)",
         "§2",
         limits::ROLLER_RADIUS,
+        Log,
         |p| p.vehicle.road_roller_radius_cm
     ),
 ];
@@ -408,6 +489,80 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Where a value sits along a slider over `range`, 0 (left) … 1
+    /// (right), as egui maps it: linear, or logarithmic from the range's
+    /// start (from `Field::log_floor` where it starts at zero).
+    fn travel(f: &Field, range: &RangeInclusive<f64>, v: f64) -> f64 {
+        let (lo, hi) = (*range.start(), *range.end());
+        match f.scale {
+            Scale::Log => {
+                let floor = Field::log_floor(range);
+                (v.max(floor) / floor).ln() / (hi / floor).ln()
+            }
+            _ => (v - lo) / (hi - lo),
+        }
+    }
+
+    /// Each slider's scale suits its range: every built-in preset's value
+    /// sits inside the travel of a linear slider over the field's range,
+    /// not squashed against an end (a value at the range's start, such as
+    /// zero cohesion, excepted); on a logarithmic slider it sits in the
+    /// middle (its travel is two decades around the loaded value). On a
+    /// linear slider over 1e-4 … 1e4, k1 = 0.278 would sit at 3e-5 of the
+    /// way. And another preset's value, out of this one's slider travel, is
+    /// kept by the number box (the slider's ends only stop a drag).
+    #[test]
+    fn every_builtin_value_sits_inside_its_slider() {
+        for b in builtin() {
+            let mut raw = b.load().unwrap().to_raw();
+            for table in all_tables() {
+                for f in table.iter().filter(|f| f.scale != Scale::NumberOnly) {
+                    let v = *(f.get)(&mut raw);
+                    let range = f.slider_range(v);
+                    assert!(
+                        f.range.contains(range.start()) && f.range.contains(range.end()),
+                        "{}: {} slider {range:?} outside {:?}",
+                        b.id,
+                        f.label,
+                        f.range
+                    );
+                    if v == *f.range.start() {
+                        continue;
+                    }
+                    let t = travel(f, &range, v);
+                    let (lo_t, hi_t) = match f.scale {
+                        Scale::Log => (0.2, 0.8),
+                        _ => (0.02, 0.98),
+                    };
+                    assert!(
+                        (lo_t..=hi_t).contains(&t),
+                        "{}: {} = {v} at {t:.4} of its {:?} slider {range:?}",
+                        b.id,
+                        f.label,
+                        f.scale
+                    );
+                }
+            }
+        }
+    }
+
+    /// Only the CG offset has no slider (its range, ±1000 cm, is far wider
+    /// than the ±D/2 the preset check allows); every soil constant has one.
+    #[test]
+    fn every_soil_constant_has_a_slider() {
+        for table in [SOIL_SINKAGE, SOIL_SHEAR, SOIL_SLIP_SINKAGE, SOIL_BULLDOZING] {
+            for f in table {
+                assert_ne!(f.scale, Scale::NumberOnly, "{}", f.label);
+            }
+        }
+        let number_only: Vec<&str> = VEHICLE
+            .iter()
+            .filter(|f| f.scale == Scale::NumberOnly)
+            .map(|f| f.label)
+            .collect();
+        assert_eq!(number_only.len(), 1, "{number_only:?}");
     }
 
     /// Each accessor reaches a distinct field: writing a marker through one

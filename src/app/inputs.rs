@@ -5,11 +5,11 @@
 //! It edits an [`Inputs`] (the raw preset, in file units) and reports what
 //! the user asked for; validation and solving happen in the app.
 
-use super::fields::{self, Field};
+use super::fields::{self, Field, Scale};
 use super::plots::fmt_k;
 use crate::params::{Closure, Mode};
 use crate::preset::{MAX_SECTIONS, MIN_SECTIONS, RawPreset};
-use egui::{RichText, Slider};
+use egui::{RichText, Slider, SliderClamping};
 use serde::{Deserialize, Serialize};
 
 /// What the user is editing, in the units of a preset file.
@@ -66,29 +66,50 @@ fn fmt_ks(ks: &[f64]) -> String {
     ks.iter().map(|&k| fmt_k(k)).collect::<Vec<_>>().join(", ")
 }
 
-fn number_row(ui: &mut egui::Ui, raw: &mut RawPreset, f: &Field) {
+/// One editable number: its label, then a slider (on the field's scale,
+/// over [`Field::slider_range`] around the loaded value `reference`) with
+/// the number box beside it (any value of the field's range), or the number
+/// box alone ([`Scale::NumberOnly`]). Dragging either re-solves live, as
+/// the steering ratio does.
+fn number_row(ui: &mut egui::Ui, raw: &mut RawPreset, reference: f64, f: &Field) {
     let value = (f.get)(raw);
     let label = ui.label(f.label).on_hover_text(f.tooltip());
-    let speed = (value.abs() * 0.005).max(1e-4);
-    ui.add(
-        egui::DragValue::new(value)
-            .range(f.range.clone())
-            .speed(speed)
-            .max_decimals(4)
-            .suffix(f.unit),
-    )
-    .labelled_by(label.id)
-    .on_hover_text(f.tooltip());
+    ui.horizontal(|ui| {
+        if f.scale != Scale::NumberOnly {
+            let range = f.slider_range(reference);
+            ui.add(
+                Slider::new(value, range.clone())
+                    .logarithmic(f.scale == Scale::Log)
+                    .smallest_positive(Field::log_floor(&range))
+                    .clamping(SliderClamping::Edits)
+                    .smart_aim(false)
+                    .show_value(false),
+            )
+            .labelled_by(label.id)
+            .on_hover_text(f.tooltip());
+        }
+        let speed = (value.abs() * 0.005).max(1e-4);
+        ui.add(
+            egui::DragValue::new(value)
+                .range(f.range.clone())
+                .speed(speed)
+                .max_decimals(4)
+                .suffix(f.unit),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(f.tooltip());
+    });
     ui.end_row();
 }
 
-fn table(ui: &mut egui::Ui, id: &str, raw: &mut RawPreset, table: &[Field]) {
+fn table(ui: &mut egui::Ui, id: &str, inputs: &mut Inputs, table: &[Field]) {
     egui::Grid::new(id)
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
             for f in table {
-                number_row(ui, raw, f);
+                let reference = *(f.get)(&mut inputs.reference);
+                number_row(ui, &mut inputs.raw, reference, f);
             }
         });
 }
@@ -238,16 +259,16 @@ pub fn inputs_ui(
     egui::ScrollArea::vertical().show(ui, |ui| {
         egui::CollapsingHeader::new("Soil").default_open(false).show(ui, |ui| {
             ui.label(RichText::new("Pressure–sinkage").italics());
-            table(ui, "soil_sinkage", &mut inputs.raw, fields::SOIL_SINKAGE);
+            table(ui, "soil_sinkage", inputs, fields::SOIL_SINKAGE);
             ui.label(RichText::new("Shear (longitudinal L, lateral T)").italics());
-            table(ui, "soil_shear", &mut inputs.raw, fields::SOIL_SHEAR);
+            table(ui, "soil_shear", inputs, fields::SOIL_SHEAR);
             ui.label(RichText::new("Slip sinkage").italics());
-            table(ui, "soil_slip", &mut inputs.raw, fields::SOIL_SLIP_SINKAGE);
+            table(ui, "soil_slip", inputs, fields::SOIL_SLIP_SINKAGE);
             ui.label(RichText::new("Bulldozing").italics());
-            table(ui, "soil_bull", &mut inputs.raw, fields::SOIL_BULLDOZING);
+            table(ui, "soil_bull", inputs, fields::SOIL_BULLDOZING);
         });
         egui::CollapsingHeader::new("Vehicle").default_open(false).show(ui, |ui| {
-            table(ui, "vehicle", &mut inputs.raw, fields::VEHICLE);
+            table(ui, "vehicle", inputs, fields::VEHICLE);
             rollers_ui(ui, &mut inputs.raw);
         });
         egui::CollapsingHeader::new("Numerics").default_open(false).show(ui, |ui| {
