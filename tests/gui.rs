@@ -420,3 +420,106 @@ fn with_worker_threads_the_frame_only_solves_warm_and_the_slow_path_answers() {
             .is_none()
     );
 }
+
+/// Issue 9, item 5: Ctrl/Cmd+Z undoes the last input change and
+/// Ctrl/Cmd+Shift+Z redoes it; the operating point follows.
+#[test]
+fn undo_and_redo_step_through_input_changes() {
+    use egui::{Key, Modifiers};
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let r0 = shown_radius(&h);
+    h.get_by_role_and_label(Role::Slider, "Steering ratio K")
+        .set_value_accesskit(2.2);
+    h.run_steps(3);
+    let r1 = shown_radius(&h);
+    let k1 = h.state().inputs.raw.soil.k1;
+    h.state_mut().inputs.raw.soil.k1 = 2.0 * k1;
+    h.run_steps(3);
+    let r2 = shown_radius(&h);
+    assert!(
+        (r2 - r1).abs() > 0.05 && (r1 - r0).abs() > 1.0,
+        "{r0} {r1} {r2}"
+    );
+    assert!(h.state().can_undo() && !h.state().can_redo());
+
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.soil.k1, k1, "the k1 change undone");
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 2.2);
+    assert!((shown_radius(&h) - r1).abs() < 0.005);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 1.6);
+    assert!((shown_radius(&h) - r0).abs() < 0.005);
+    assert!(!h.state().can_undo(), "back at the start");
+
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 2.2);
+    assert_eq!(h.state().inputs.raw.soil.k1, k1);
+    // The Edit menu does the same.
+    h.get_by_label("Edit").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Redo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.soil.k1, 2.0 * k1);
+    assert!((shown_radius(&h) - r2).abs() < 0.005);
+    // A new change after an undo drops the redo.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(3);
+    h.state_mut().inputs.raw.soil.n1 += 0.1;
+    h.run_steps(3);
+    assert!(!h.state().can_redo());
+}
+
+/// A whole slider drag is one undo step: dragging the K slider's handle
+/// across several frames, then one Ctrl/Cmd+Z, gives back the K from
+/// before the drag, not a value from the middle of it. And *Reset all*
+/// is one step too.
+#[test]
+fn a_slider_drag_is_one_undo_step() {
+    use egui::{Key, Modifiers, Pos2};
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let rect = h
+        .get_by_role_and_label(Role::Slider, "Steering ratio K")
+        .rect();
+    // K = 1.6 of 1 … 5: the handle sits 15 % along the rail.
+    let y = rect.center().y;
+    let x0 = rect.left() + 0.15 * rect.width();
+    h.drag_at(Pos2::new(x0, y));
+    h.run_steps(1);
+    let mut seen = vec![];
+    for k in 1..=6 {
+        h.hover_at(Pos2::new(x0 + 0.05 * rect.width() * k as f64 as f32, y));
+        h.run_steps(2);
+        seen.push(h.state().inputs.raw.operation.steering_ratio);
+    }
+    h.drop_at(Pos2::new(x0 + 0.3 * rect.width(), y));
+    h.run_steps(3);
+    let after = h.state().inputs.raw.operation.steering_ratio;
+    assert!(after > 2.2, "dragged to {after} ({seen:?})");
+    assert!(
+        seen.windows(2).any(|w| w[0] != w[1]),
+        "it moved during the drag: {seen:?}"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw.operation.steering_ratio, 1.6);
+    assert!(!h.state().can_undo());
+    // Reset all, undone in one step.
+    h.state_mut().inputs.raw.soil.k1 *= 3.0;
+    h.state_mut().inputs.curve_ks = vec![1.3];
+    h.run_steps(3);
+    h.get_by_label("Edit").click();
+    h.run_steps(2);
+    h.get_by_label("Reset all").click();
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.raw, h.state().inputs.reference);
+    assert_eq!(h.state().inputs.curve_ks, vec![1.6, 2.2, 3.2]);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_steps(3);
+    assert_eq!(h.state().inputs.curve_ks, vec![1.3]);
+    assert_ne!(h.state().inputs.raw, h.state().inputs.reference);
+}

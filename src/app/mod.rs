@@ -33,7 +33,8 @@ use crate::params::{Mode, Params};
 use crate::preset::{self, Preset, RawPreset};
 use crate::solution::OperatingPoint;
 use compute::{CurveSet, OperatingState, Pin, Rescue};
-use egui::{Color32, RichText, Vec2};
+use egui::util::undoer::{Settings as UndoSettings, Undoer};
+use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Vec2};
 use files::{FileEvent, Files};
 use inputs::{Inputs, PanelState, Request};
 use serde::{Deserialize, Serialize};
@@ -156,6 +157,11 @@ fn mean_max(q: &VecDeque<f64>) -> (f64, f64) {
 pub struct TrackturnApp {
     pub inputs: Inputs,
     panel: PanelState,
+    /// Undo and redo of the inputs (Edit menu, Ctrl/Cmd+Z,
+    /// Ctrl/Cmd+Shift+Z): a step is recorded once the inputs have settled
+    /// (no pointer button down, no text being typed), so a whole slider
+    /// drag is one step.
+    history: Undoer<Inputs>,
     /// The raw preset last validated, and the outcome.
     validated: Option<(RawPreset, Result<Params, String>)>,
     /// The result for the current inputs (or, if they are invalid, for the
@@ -354,6 +360,13 @@ impl TrackturnApp {
         let mut app = TrackturnApp {
             inputs,
             panel: PanelState::default(),
+            history: Undoer::with_settings(UndoSettings {
+                max_undos: 200,
+                // A change is a step as soon as the inputs settle
+                // ([`TrackturnApp::record_history`] feeds only then).
+                stable_time: 0.0,
+                auto_save_interval: f32::INFINITY,
+            }),
             validated: None,
             op: None,
             warm: None,
@@ -563,6 +576,71 @@ impl TrackturnApp {
         self.pins.clear();
     }
 
+    /// Back to the inputs before the last change (its whole drag).
+    pub fn undo(&mut self) {
+        if let Some(prev) = self.history.undo(&self.inputs).cloned() {
+            self.apply_history(prev);
+        }
+    }
+
+    /// Forward again to the inputs an undo left.
+    pub fn redo(&mut self) {
+        if let Some(next) = self.history.redo(&self.inputs).cloned() {
+            self.apply_history(next);
+        }
+    }
+
+    pub fn can_undo(&self) -> bool {
+        self.history.has_undo(&self.inputs)
+    }
+
+    pub fn can_redo(&self) -> bool {
+        self.history.has_redo(&self.inputs)
+    }
+
+    fn apply_history(&mut self, inputs: Inputs) {
+        if inputs.curve_ks != self.inputs.curve_ks {
+            self.panel.ks_text = None;
+        }
+        self.inputs = inputs;
+        self.restored = false;
+    }
+
+    /// Every input back to the loaded preset's, the steering ratios of the
+    /// curves to the paper's three: one step to undo.
+    pub fn reset_all(&mut self) {
+        self.inputs.raw = self.inputs.reference.clone();
+        self.inputs.curve_ks = inputs::DEFAULT_CURVE_KS.to_vec();
+        self.panel.ks_text = None;
+    }
+
+    /// Record the inputs as an undo step once they have settled: no
+    /// pointer button held (a slider drag in progress) and no text field
+    /// being typed in. Two settled frames with the same inputs make the step.
+    fn record_history(&mut self, ctx: &egui::Context) {
+        let settled = !ctx.input(|i| i.pointer.any_down()) && !ctx.egui_wants_keyboard_input();
+        if settled {
+            let now = ctx.input(|i| i.time);
+            self.history.feed_state(now, &self.inputs);
+        }
+    }
+
+    /// Ctrl/Cmd+Shift+Z (or Ctrl+Y) redoes, Ctrl/Cmd+Z undoes, unless a
+    /// text field has the keyboard (its own undo then).
+    fn undo_shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
+            self.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.undo();
+        }
+    }
+
     fn handle(&mut self, request: Request) {
         match request {
             Request::LoadBuiltin(id) => self.load_builtin(id),
@@ -654,6 +732,35 @@ impl TrackturnApp {
                         let _ = tx.send(image);
                         ctx.request_repaint();
                     });
+                    ui.close();
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                let (undo, redo) = (self.can_undo(), self.can_redo());
+                let keys = |m: Modifiers| ui.ctx().format_shortcut(&KeyboardShortcut::new(m, Key::Z));
+                let (undo_keys, redo_keys) = (keys(Modifiers::COMMAND), keys(Modifiers::COMMAND | Modifiers::SHIFT));
+                if ui
+                    .add_enabled(undo, egui::Button::new("Undo").shortcut_text(undo_keys))
+                    .on_hover_text("Back to the inputs before the last change (a whole slider drag is one change)")
+                    .clicked()
+                {
+                    self.undo();
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(redo, egui::Button::new("Redo").shortcut_text(redo_keys))
+                    .clicked()
+                {
+                    self.redo();
+                    ui.close();
+                }
+                ui.separator();
+                if ui
+                    .button("Reset all")
+                    .on_hover_text("Every input back to the loaded preset's values, the curves to K = 1.6, 2.2, 3.2 (undo brings your case back)")
+                    .clicked()
+                {
+                    self.reset_all();
                     ui.close();
                 }
             });
@@ -897,6 +1004,7 @@ impl TrackturnApp {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
         self.poll_io(&ctx);
+        self.undo_shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::left("inputs")
             .resizable(true)
@@ -917,6 +1025,7 @@ impl TrackturnApp {
                     self.handle(r);
                 }
             });
+        self.record_history(&ctx);
         // Same frame: solve what the panel changed, then advance the curves.
         let t_solver = Instant::now();
         self.refresh();
