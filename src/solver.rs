@@ -969,37 +969,115 @@ pub fn point_from_detail(model: &Model, det: &Detail) -> Option<OperatingPoint> 
 /// 5–9° with the inner track 2–4 cm deeper than the outer; pitch on the
 /// physical branch reaches 8° at 90 % slip (rear sinkage from slip).
 pub fn sanity_warnings(model: &Model, pt: &OperatingPoint) -> Vec<String> {
-    let d = model.params.vehicle.contact_length_cm;
-    let mut w = vec![];
-    if pt.pole_x_cm.abs() > 0.5 * d {
-        w.push(format!(
-            "pole x_p = {:.2} cm lies outside the contact (|x_p| ≤ D/2 = {:.2} cm)",
-            pt.pole_x_cm,
-            0.5 * d
-        ));
+    unphysical(model.params.vehicle.contact_length_cm, pt)
+        .iter()
+        .map(Unphysical::message)
+        .collect()
+}
+
+/// What makes a converged point fail the physical-sanity check (MODEL.md
+/// §10), one finding each: the words a legend, a hover and the numbers
+/// panel show a student.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Unphysical {
+    /// The turning pole `x_p` lies beyond the ends of the track contact.
+    PoleOutside { pole_x_cm: f64, half_length_cm: f64 },
+    /// One end of a track is above the soil surface (negative sinkage).
+    AboveSoil {
+        inner: bool,
+        front: bool,
+        height_cm: f64,
+    },
+    /// A track carries no load.
+    NoLoad { inner: bool },
+    /// Rolled beyond [`ROLL_LIMIT_DEG`].
+    Rolled { roll_deg: f64 },
+    /// Pitched beyond [`PITCH_LIMIT_DEG`].
+    Pitched { pitch_deg: f64 },
+}
+
+fn track_name(inner: bool) -> &'static str {
+    if inner { "inner" } else { "outer" }
+}
+
+impl Unphysical {
+    /// A few words for a legend entry: what is wrong, without numbers.
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Unphysical::PoleOutside { .. } => "turning centre off the track",
+            Unphysical::AboveSoil { .. } => "a track above the soil",
+            Unphysical::NoLoad { .. } => "a track without load",
+            Unphysical::Rolled { .. } => "rolled over",
+            Unphysical::Pitched { .. } => "pitched over",
+        }
     }
-    for (name, t) in [("outer", &pt.outer), ("inner", &pt.inner)] {
-        if t.sinkage_front_cm < 0.0 || t.sinkage_rear_cm < 0.0 {
-            w.push(format!(
-                "{name} track above the soil surface (sinkage front {:.3} cm, rear {:.3} cm)",
-                t.sinkage_front_cm, t.sinkage_rear_cm
-            ));
+
+    /// The finding in plain words, with its numbers and units.
+    pub fn message(&self) -> String {
+        match *self {
+            Unphysical::PoleOutside {
+                pole_x_cm,
+                half_length_cm,
+            } => format!(
+                "turning centre outside the track: the pole x_p = {pole_x_cm:.2} cm lies beyond the ends of the contact (±{half_length_cm:.2} cm)"
+            ),
+            Unphysical::AboveSoil {
+                inner,
+                front,
+                height_cm,
+            } => format!(
+                "{} of the {} track {height_cm:.3} cm above the soil",
+                if front { "front" } else { "rear" },
+                track_name(inner)
+            ),
+            Unphysical::NoLoad { inner } => {
+                format!("the {} track carries no load", track_name(inner))
+            }
+            Unphysical::Rolled { roll_deg } => format!(
+                "rolled {roll_deg:.1}°, more than a steady turn allows (±{ROLL_LIMIT_DEG}°)"
+            ),
+            Unphysical::Pitched { pitch_deg } => format!(
+                "pitched {pitch_deg:.1}°, more than a steady turn allows (±{PITCH_LIMIT_DEG}°)"
+            ),
+        }
+    }
+}
+
+/// The sanity check's findings at `pt` for a contact length `D` (MODEL.md
+/// §10: pole within the contact, sinkage ≥ 0, both tracks loaded, |roll|
+/// and pitch of a few degrees); empty where the point is physical.
+pub fn unphysical(contact_length_cm: f64, pt: &OperatingPoint) -> Vec<Unphysical> {
+    let half = 0.5 * contact_length_cm;
+    let mut w = vec![];
+    if pt.pole_x_cm.abs() > half {
+        w.push(Unphysical::PoleOutside {
+            pole_x_cm: pt.pole_x_cm,
+            half_length_cm: half,
+        });
+    }
+    for (inner, t) in [(false, &pt.outer), (true, &pt.inner)] {
+        for (front, s) in [(true, t.sinkage_front_cm), (false, t.sinkage_rear_cm)] {
+            if s < 0.0 {
+                w.push(Unphysical::AboveSoil {
+                    inner,
+                    front,
+                    height_cm: -s,
+                });
+            }
         }
         if t.normal_force_n <= 0.0 {
-            w.push(format!("{name} track carries no load"));
+            w.push(Unphysical::NoLoad { inner });
         }
     }
     if pt.roll_rad.abs() > ROLL_LIMIT_DEG.to_radians() {
-        w.push(format!(
-            "roll {:.2}° exceeds ±{ROLL_LIMIT_DEG}°",
-            pt.roll_rad.to_degrees()
-        ));
+        w.push(Unphysical::Rolled {
+            roll_deg: pt.roll_rad.to_degrees(),
+        });
     }
     if pt.pitch_rad.abs() > PITCH_LIMIT_DEG.to_radians() {
-        w.push(format!(
-            "pitch {:.2}° exceeds ±{PITCH_LIMIT_DEG}°",
-            pt.pitch_rad.to_degrees()
-        ));
+        w.push(Unphysical::Pitched {
+            pitch_deg: pt.pitch_rad.to_degrees(),
+        });
     }
     w
 }
@@ -1075,5 +1153,37 @@ mod tests {
             "{start_norm:e}"
         );
         assert!(!ws.warm_spans, "warm roots end with the run");
+    }
+
+    /// The sanity check's findings are in plain words with units: a point
+    /// of the model bulldozer moved off the physical branch by hand.
+    #[test]
+    fn unphysical_points_say_what_is_wrong() {
+        let p = crate::preset::load_builtin("model_bulldozer")
+            .unwrap()
+            .params;
+        let model = Model::new(&p);
+        let sol = crate::solve(&p);
+        let mut pt = sol.point.unwrap();
+        assert!(unphysical(p.vehicle.contact_length_cm, &pt).is_empty());
+        pt.pole_x_cm = -31.0;
+        pt.outer.sinkage_front_cm = -0.31;
+        pt.inner.normal_force_n = 0.0;
+        pt.pitch_rad = 12f64.to_radians();
+        let w = sanity_warnings(&model, &pt);
+        assert_eq!(
+            w,
+            [
+                "turning centre outside the track: the pole x_p = -31.00 cm lies beyond the ends of the contact (±16.50 cm)",
+                "front of the outer track 0.310 cm above the soil",
+                "the inner track carries no load",
+                "pitched 12.0°, more than a steady turn allows (±10°)",
+            ]
+        );
+        let reasons: Vec<&str> = unphysical(p.vehicle.contact_length_cm, &pt)
+            .iter()
+            .map(Unphysical::reason)
+            .collect();
+        assert_eq!(reasons[1], "a track above the soil");
     }
 }

@@ -13,7 +13,7 @@ use crate::continuation::{
 };
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
-use crate::solver::SolveOptions;
+use crate::solver::{SolveOptions, Unphysical, unphysical};
 
 /// Solver options of the operating point: profiles for the views; the
 /// continuation fall-back only when the fast paths fail.
@@ -211,14 +211,20 @@ pub struct Curve {
 
 impl Curve {
     /// Converged points as polylines: one per stretch of the traced path
-    /// without a gap (a failed value or a restart), each with whether its
-    /// points are physically sane (MODEL.md §10 check; a stretch of flagged
-    /// points, e.g. a rolled-over branch beyond a fold, is its own polyline
-    /// and shares its end point with its neighbour so the path stays joined).
-    pub fn segments(&self, f: impl Fn(&OperatingPoint) -> f64) -> Vec<(bool, Vec<[f64; 2]>)> {
-        let mut out: Vec<(bool, Vec<[f64; 2]>)> = vec![];
+    /// without a gap (a failed value or a restart), each with what makes
+    /// its points non-physical, if anything (MODEL.md §10 check: the first
+    /// finding's [`Unphysical::reason`], for a contact length `D`). A
+    /// stretch of such points, e.g. a rolled-over branch beyond a fold, is
+    /// its own polyline, split where the reason changes, and shares its end
+    /// point with its neighbour so the path stays joined.
+    pub fn segments(
+        &self,
+        contact_length_cm: f64,
+        f: impl Fn(&OperatingPoint) -> f64,
+    ) -> Vec<(Option<&'static str>, Vec<[f64; 2]>)> {
+        let mut out: Vec<(Option<&'static str>, Vec<[f64; 2]>)> = vec![];
         let mut current: Vec<[f64; 2]> = vec![];
-        let mut current_sane = true;
+        let mut current_sane: Option<&'static str> = None;
         let mut last_path = None;
         for p in &self.points {
             let point = p.solution.converged_point();
@@ -227,7 +233,11 @@ impl Curve {
                 Some(pt) => {
                     let y = f(pt);
                     let xy = [pt.outer_slip, y];
-                    let sane = pt.warnings.is_empty();
+                    let sane = (!pt.warnings.is_empty()).then(|| {
+                        unphysical(contact_length_cm, pt)
+                            .first()
+                            .map_or("not physical", Unphysical::reason)
+                    });
                     if !joined && !current.is_empty() {
                         out.push((current_sane, std::mem::take(&mut current)));
                     } else if joined && sane != current_sane && !current.is_empty() {
@@ -974,23 +984,30 @@ mod tests {
             points: vec![ok(0.1, 0), ok(0.2, 0), failed, ok(0.4, 0), ok(0.5, 1)],
             done: true,
         };
-        let segs = curve.segments(|pt| pt.drawbar_pull_n);
+        let d = p.vehicle.contact_length_cm;
+        let segs = curve.segments(d, |pt| pt.drawbar_pull_n);
         let lens: Vec<usize> = segs.iter().map(|(_, s)| s.len()).collect();
         assert_eq!(lens, vec![2, 1, 1]);
-        assert!(segs.iter().all(|(sane, _)| *sane));
-        // A flagged point splits the path but keeps it joined.
+        assert!(segs.iter().all(|(flag, _)| flag.is_none()));
+        // A rolled point splits the path but keeps it joined, and says why.
         let mut flagged = ok(0.3, 0);
         if let Some(pt) = flagged.solution.point.as_mut() {
-            pt.warnings.push("roll 6° exceeds 3°".into());
+            pt.roll_rad = 6f64.to_radians();
+            pt.warnings = crate::solver::sanity_warnings(&crate::model::Model::new(&p), pt);
+            assert_eq!(
+                pt.warnings,
+                ["rolled 6.0°, more than a steady turn allows (±3°)"]
+            );
         }
         let curve = Curve {
             steering_ratio: 1.6,
             points: vec![ok(0.1, 0), ok(0.2, 0), flagged, ok(0.4, 0)],
             done: true,
         };
-        let segs = curve.segments(|pt| pt.drawbar_pull_n);
-        let shape: Vec<(bool, usize)> = segs.iter().map(|(s, v)| (*s, v.len())).collect();
-        assert_eq!(shape, vec![(true, 2), (false, 2), (true, 2)]);
+        let segs = curve.segments(d, |pt| pt.drawbar_pull_n);
+        let shape: Vec<(Option<&str>, usize)> = segs.iter().map(|(s, v)| (*s, v.len())).collect();
+        let rolled = Some("rolled over");
+        assert_eq!(shape, vec![(None, 2), (rolled, 2), (None, 2)]);
     }
 
     #[test]

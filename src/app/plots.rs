@@ -220,6 +220,7 @@ pub fn curve_plot(
     data: &PlotData,
     size: Vec2,
 ) {
+    let d = data.params.vehicle.contact_length_cm;
     ui.vertical(|ui| {
         title(ui, q.title);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
@@ -232,7 +233,7 @@ pub fn curve_plot(
                     let color = pin_color(pi);
                     for c in &pin.curves {
                         let name = format!("{} · K = {}", pin.label, fmt_k(c.steering_ratio));
-                        for (_, seg) in c.segments(q.get) {
+                        for (_, seg) in c.segments(d, q.get) {
                             plot.line(
                                 Line::new(name.clone(), seg)
                                     .color(color)
@@ -241,7 +242,7 @@ pub fn curve_plot(
                             );
                         }
                         if let Some(s) = second {
-                            for (_, seg) in c.segments(s.get) {
+                            for (_, seg) in c.segments(d, s.get) {
                                 plot.line(
                                     Line::new(name.clone(), seg)
                                         .color(color)
@@ -268,7 +269,7 @@ pub fn curve_plot(
                     } else {
                         curve_color(data, g.steering_ratio)
                     };
-                    for (_, seg) in g.segments(q.get) {
+                    for (_, seg) in g.segments(d, q.get) {
                         plot.line(
                             Line::new(name.clone(), seg)
                                 .color(color.gamma_multiply(0.3))
@@ -280,21 +281,25 @@ pub fn curve_plot(
                     let color = curve_color(data, c.steering_ratio);
                     let name = curve_name(data, c);
                     let width = if color == CURRENT { 2.5 } else { 1.8 };
-                    let flagged_name =
-                        format!("K = {} flagged (§10 check)", fmt_k(c.steering_ratio));
-                    for (sane, seg) in c.segments(q.get) {
-                        if sane {
-                            plot.line(Line::new(name.clone(), seg).color(color).width(width));
-                        } else {
-                            plot.line(
-                                Line::new(flagged_name.clone(), seg)
-                                    .color(color.gamma_multiply(0.35))
-                                    .width(1.0),
-                            );
+                    for (flag, seg) in c.segments(d, q.get) {
+                        match flag {
+                            None => {
+                                plot.line(Line::new(name.clone(), seg).color(color).width(width));
+                            }
+                            Some(why) => {
+                                // Not a physical steady turn: faded, and the
+                                // legend and hover say what is wrong.
+                                let flagged = format!("K = {}: {why}", fmt_k(c.steering_ratio));
+                                plot.line(
+                                    Line::new(flagged, seg)
+                                        .color(color.gamma_multiply(0.35))
+                                        .width(1.0),
+                                );
+                            }
                         }
                     }
                     if let Some(s) = second {
-                        for (_, seg) in c.segments(s.get) {
+                        for (_, seg) in c.segments(d, s.get) {
                             plot.points(
                                 Points::new(name.clone(), seg.clone())
                                     .shape(MarkerShape::Circle)
