@@ -523,3 +523,34 @@ fn a_slider_drag_is_one_undo_step() {
     assert_eq!(h.state().inputs.curve_ks, vec![1.3]);
     assert_ne!(h.state().inputs.raw, h.state().inputs.reference);
 }
+
+/// Issue 9, item 3: every plot of the overview has a "?" beside its title;
+/// a click shows what the plot shows, the equation behind it and what to
+/// try (a click again hides it), without MODEL.md section numbers on
+/// screen (those are in the hover text).
+#[test]
+fn each_plot_explains_itself_on_a_click() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    let helps = h.query_all_by_label("?").count();
+    assert!(
+        helps >= 6,
+        "{helps} help buttons (T4, R, M, i_i, two side views, top view)"
+    );
+    assert!(
+        h.query_by_label_contains("What it shows: the pull at the hitch")
+            .is_none()
+    );
+    h.query_all_by_label("?").next().unwrap().click();
+    h.run_steps(2);
+    let text = text_of(&h.get_by_label_contains("What it shows: the pull at the hitch"));
+    assert!(text.contains("T4·cos α = ΣT3·cos θt"), "{text}");
+    assert!(text.contains("Try:"), "{text}");
+    assert!(!text.contains("MODEL.md"), "{text}");
+    h.query_all_by_label("?").next().unwrap().click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("What it shows: the pull at the hitch")
+            .is_none()
+    );
+}

@@ -127,7 +127,7 @@ pub fn inputs_ui(
     ui.heading("Inputs");
     // Preset picker.
     ui.horizontal(|ui| {
-        ui.label("Preset").on_hover_text(
+        let label = ui.label("Preset").on_hover_text(
             "Load a built-in preset (replaces every input). Files: File ▸ Open preset…",
         );
         egui::ComboBox::from_id_salt("preset")
@@ -139,7 +139,9 @@ pub fn inputs_ui(
                         request = Some(Request::LoadBuiltin(id));
                     }
                 }
-            });
+            })
+            .response
+            .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         let edited = inputs.raw != inputs.reference;

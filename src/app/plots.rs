@@ -48,7 +48,20 @@ pub struct Quantity {
     pub get: fn(&OperatingPoint) -> f64,
     /// Where the legend covers the least of the curves.
     pub legend: Corner,
+    /// The plot's help: what it shows, the equation behind it in plain
+    /// notation, what to try (the "?" beside its title).
+    pub help: &'static str,
 }
+
+const HELP_T4: &str = "What it shows: the pull at the hitch that the vehicle holds in a steady turn, for each outer-track slip i_o; one curve per steering ratio K.\n\nBehind it, the forces along the vehicle: T4·cos α = ΣT3·cos θt − ΣT2 − ΣP·sin θt — the thrust T3 of the soil's shear under both tracks, less the compaction resistance T2 and the share of the load P along the pitched track.\n\nTry: raise i_o and watch T4 rise toward a maximum; at the same i_o a smaller K pulls more.\n\nMODEL.md: §8 eq. 1, R1";
+const HELP_II: &str = "What it shows: the slip the inner track settles at, for each outer-track slip i_o. Negative i_i means the inner track is braked and skids.\n\nBehind it: the inner track is driven K times slower (K = V_to/V_ti), and the slips of both tracks adjust until the soil's shear balances the forces and the turning moment.\n\nTry: i_i rises almost linearly with i_o; compare the curves of different K.\n\nMODEL.md: §8 eqs. 1–5, K1, K2";
+const HELP_R: &str = "What it shows: the radius of the path of the vehicle's centre.\n\nBehind it: R = (C/2)·[K(1−i_o) + (1−i_i)] / [K(1−i_o) − (1−i_i)], from the actual speeds of the two tracks (C: track gauge); without slip it would be (C/2)(K+1)/(K−1).\n\nTry: a smaller K turns wider; more slip widens the turn. The paper also reports a smallest R at some slip; this model's R grows with slip from the low end instead.\n\nMODEL.md: K3";
+const HELP_M: &str = "What it shows: the moment of turning resistance, the soil's lateral shear and bulldozing under both tracks resisting the turn.\n\nBehind it: M = −Σ[B∫τy·(x − x_p) dx + ∫q_b·(x − x_p) dx], the lateral shear stress τy and the bulldozing push q_b about the pole x_p, along each track.\n\nTry: M falls as i_o rises — the more a track slips, the more of its shear turns toward the direction of travel and the less is left to resist the turn.\n\nMODEL.md: R2, T1, T2";
+const HELP_SINK: &str = "What it shows: how deep this track sits in the soil at its front idler (line) and rear sprocket (dots), for each outer-track slip i_o.\n\nBehind it: static sinkage from the pressure, p = k1·s^n1, plus slip sinkage that the slipping track digs along its length, growing toward the rear.\n\nTry: more slip sinks the rear deeper; a softer soil (smaller k1) sinks everything. The paper finds the inner track sinks less than the outer; in this model that holds at K = 1.6 only.\n\nMODEL.md: P1, P2";
+const HELP_SIDE: &str = "What it shows: the track from the side, to scale (or stretched vertically, View menu): the soil surface and rut (brown), the bottom of the track, and the slip sinkage (red band).\n\nBehind it: idler, road rollers and sprocket sit on one straight line; between them the soil pushes the tensioned track up into a shallow arc, at most δmax.\n\nTry: raise i_o to see the rear sink; set δmax (Vehicle) to 0 for a straight track.\n\nMODEL.md: G3, G4";
+const HELP_PRESSURE: &str = "What it shows: the pressure of the soil on each track along its length (paper Fig. 11), road rollers marked.\n\nBehind it: at each point the track's sinkage decides the pressure, p = k1·s^n1 on fresh soil and a stiffer unloading–reloading curve (k2, n2) where the soil was pressed harder before.\n\nTry: the pressure peaks under the rollers, where the track is held down, and falls between them; compare the outer and inner track.\n\nMODEL.md: P1–P3";
+const HELP_SHEAR: &str = "What it shows: the shear stress of the soil on the track along its length, τx along and τy across the track.\n\nBehind it: τ = (mc + mr·p)·(1 − e^(−a·j)), growing with the slip displacement j, which builds up from the front of the track as it slips and turns.\n\nTry: more slip mobilises more shear toward the rear; compare both tracks.\n\nMODEL.md: T1, J1";
+const HELP_TOP: &str = "What it shows: the vehicle from above in its left turn: both tracks and the hull, the turning centre O at (x_p, R), the path of the vehicle's centre, the pole line x = x_p (dashed), and the soil's shear on each track as arrows (opposing the sliding).\n\nBehind it: each track slides about the pole; its speed and slip set where O lies.\n\nTry: raise K to tighten the turn; change the drawbar pull T4 and watch the pole move along the tracks.\n\nMODEL.md: K3–K6";
 
 pub const DRAWBAR_PULL: Quantity = Quantity {
     id: "t4",
@@ -56,6 +69,7 @@ pub const DRAWBAR_PULL: Quantity = Quantity {
     axis: "T4 (N)",
     get: |p| p.drawbar_pull_n,
     legend: Corner::RightBottom,
+    help: HELP_T4,
 };
 pub const INNER_SLIP: Quantity = Quantity {
     id: "ii",
@@ -63,6 +77,7 @@ pub const INNER_SLIP: Quantity = Quantity {
     axis: "i_i (–)",
     get: |p| p.inner_slip,
     legend: Corner::LeftTop,
+    help: HELP_II,
 };
 pub const RADIUS: Quantity = Quantity {
     id: "r",
@@ -70,6 +85,7 @@ pub const RADIUS: Quantity = Quantity {
     axis: "R (cm)",
     get: |p| p.turning_radius_cm,
     legend: Corner::LeftTop,
+    help: HELP_R,
 };
 pub const MOMENT: Quantity = Quantity {
     id: "m",
@@ -77,6 +93,7 @@ pub const MOMENT: Quantity = Quantity {
     axis: "M (N·cm)",
     get: |p| p.turning_moment_ncm,
     legend: Corner::RightTop,
+    help: HELP_M,
 };
 pub const SINK_OUTER_FRONT: Quantity = Quantity {
     id: "sof",
@@ -84,6 +101,7 @@ pub const SINK_OUTER_FRONT: Quantity = Quantity {
     axis: "sinkage (cm)",
     get: |p| p.outer.sinkage_front_cm,
     legend: Corner::LeftTop,
+    help: HELP_SINK,
 };
 pub const SINK_OUTER_REAR: Quantity = Quantity {
     id: "sor",
@@ -91,6 +109,7 @@ pub const SINK_OUTER_REAR: Quantity = Quantity {
     axis: "sinkage (cm)",
     get: |p| p.outer.sinkage_rear_cm,
     legend: Corner::LeftTop,
+    help: HELP_SINK,
 };
 pub const SINK_INNER_FRONT: Quantity = Quantity {
     id: "sif",
@@ -98,6 +117,7 @@ pub const SINK_INNER_FRONT: Quantity = Quantity {
     axis: "sinkage (cm)",
     get: |p| p.inner.sinkage_front_cm,
     legend: Corner::LeftTop,
+    help: HELP_SINK,
 };
 pub const SINK_INNER_REAR: Quantity = Quantity {
     id: "sir",
@@ -105,6 +125,7 @@ pub const SINK_INNER_REAR: Quantity = Quantity {
     axis: "sinkage (cm)",
     get: |p| p.inner.sinkage_rear_cm,
     legend: Corner::LeftTop,
+    help: HELP_SINK,
 };
 
 /// What every plot needs to know about the current state.
@@ -155,8 +176,33 @@ pub fn fmt_k(k: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-fn title(ui: &mut egui::Ui, text: &str) {
-    ui.label(RichText::new(text).strong());
+/// A plot's title with a "?" that shows its help below it, as wide as the
+/// plot (a click toggles it, so it works by touch; a hover shows it too,
+/// with the MODEL.md sections it draws on). `help` is the text, its last
+/// line the sections ("MODEL.md: …"), shown only on hover.
+fn title(ui: &mut egui::Ui, text: &str, help: &str, width: f32) {
+    let id = egui::Id::unique(("plot help", text));
+    let mut open = ui.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
+    let (body, sections) = help.rsplit_once("\n").unwrap_or((help, ""));
+    let body = body.trim_end();
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(text).strong());
+        let button = ui
+            .small_button("?")
+            .on_hover_text(format!("{body}\n\n{sections}"));
+        if button.clicked() {
+            open = !open;
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, open));
+    if open {
+        ui.scope(|ui| {
+            ui.set_max_width(width);
+            egui::Frame::group(ui.style()).show(ui, |ui| {
+                ui.add(egui::Label::new(RichText::new(body).small()).wrap());
+            });
+        });
+    }
 }
 
 fn hover(
@@ -222,7 +268,7 @@ pub fn curve_plot(
 ) {
     let d = data.params.vehicle.contact_length_cm;
     ui.vertical(|ui| {
-        title(ui, q.title);
+        title(ui, q.title, q.help, size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
         base_plot(q.id, size, "i_o (outer slip)", q.axis)
             .legend(legend(q.legend))
@@ -401,7 +447,7 @@ pub fn side_view(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2) {
     };
     let ink = ui.visuals().text_color();
     ui.vertical(|ui| {
-        title(ui, &label);
+        title(ui, &label, HELP_SIDE, size.x);
         ui.small("track bottom S · red: slip sinkage S_sl · brown: soil");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         let id = format!("side_{name}");
@@ -543,6 +589,12 @@ impl ProfileKind {
             ProfileKind::ShearY => "Lateral shear stress τy (on the track)",
         }
     }
+    fn help(self) -> &'static str {
+        match self {
+            ProfileKind::Pressure => HELP_PRESSURE,
+            ProfileKind::ShearX | ProfileKind::ShearY => HELP_SHEAR,
+        }
+    }
     fn axis(self) -> &'static str {
         match self {
             ProfileKind::Pressure => "p (N/cm²)",
@@ -578,7 +630,7 @@ fn profile_line(p: &Profile, kind: ProfileKind) -> Vec<[f64; 2]> {
 /// A profile of both tracks along x; road roller positions marked.
 pub fn profile_plot(ui: &mut egui::Ui, kind: ProfileKind, data: &PlotData, size: Vec2) {
     ui.vertical(|ui| {
-        title(ui, kind.title());
+        title(ui, kind.title(), kind.help(), size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
         let half_d = data.params.vehicle.contact_length_cm / 2.0;
         base_plot(kind.id(), size, "x (cm, forward +)", kind.axis())
@@ -646,7 +698,7 @@ pub fn top_view(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
         v.track_width_cm / 2.0,
     );
     ui.vertical(|ui| {
-        title(ui, "Top view (forward up, left turn)");
+        title(ui, "Top view (forward up, left turn)", HELP_TOP, size.x);
         ui.small("arrows: shear on track · red: R to O · dashed: pole");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         // Plot axes: X = −y (right positive), Y = x (forward).
