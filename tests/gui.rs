@@ -531,7 +531,14 @@ fn a_slider_drag_is_one_undo_step() {
 #[test]
 fn each_plot_explains_itself_on_a_click() {
     let mut h = harness(TrackturnApp::default());
-    h.run_steps(2);
+    // Once the curves are done the layout holds still (the legend strip
+    // above the plots grows while they are traced), so a click lands.
+    let mut steps = 0;
+    while h.state().curve_progress().1 > 0 || steps < 2 {
+        h.step();
+        steps += 1;
+        assert!(steps < 400, "curves never finished");
+    }
     let helps = h.query_all_by_label("?").count();
     assert!(
         helps >= 6,
@@ -553,4 +560,36 @@ fn each_plot_explains_itself_on_a_click() {
         h.query_by_label_contains("What it shows: the pull at the hitch")
             .is_none()
     );
+}
+
+/// Issue 9, item 6: one legend strip above the curve plots (no legend
+/// inside a plot covers a curve), naming each K, each reason a stretch is
+/// not physical and the operating point.
+#[test]
+fn one_legend_strip_names_the_curves_and_what_is_wrong() {
+    let mut h = harness(TrackturnApp::default());
+    let mut steps = 0;
+    while h.state().curve_progress().1 > 0 || steps < 2 {
+        h.step();
+        steps += 1;
+        assert!(steps < 400, "curves never finished");
+    }
+    h.run_steps(2);
+    h.get_by_label("K = 1.6 (current)");
+    h.get_by_label("K = 2.2");
+    h.get_by_label("operating point");
+    // The K = 3.2 curve has stretches past its fold that are not a
+    // physical steady turn; the strip says why, once each.
+    let reasons: Vec<String> = h
+        .query_all_by_label_contains("K = 3.2: ")
+        .map(|n| text_of(&n))
+        .collect();
+    assert!(
+        reasons.iter().any(|r| r == "K = 3.2: rolled over"),
+        "{reasons:?}"
+    );
+    let mut unique = reasons.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), reasons.len(), "{reasons:?}");
 }

@@ -902,6 +902,9 @@ impl TrackturnApp {
             pins: &self.pins,
             exaggeration: self.view.exaggeration,
         };
+        if matches!(self.view.tab, Tab::Overview | Tab::Curves | Tab::TopView) {
+            plots::legend_strip(ui, &data);
+        }
         let avail = ui.available_size();
         let gap = ui.spacing().item_spacing;
         let cell = |cols: f32, rows: f32| {

@@ -46,8 +46,6 @@ pub struct Quantity {
     pub title: &'static str,
     pub axis: &'static str,
     pub get: fn(&OperatingPoint) -> f64,
-    /// Where the legend covers the least of the curves.
-    pub legend: Corner,
     /// The plot's help: what it shows, the equation behind it in plain
     /// notation, what to try (the "?" beside its title).
     pub help: &'static str,
@@ -68,7 +66,6 @@ pub const DRAWBAR_PULL: Quantity = Quantity {
     title: "Drawbar pull T4",
     axis: "T4 (N)",
     get: |p| p.drawbar_pull_n,
-    legend: Corner::RightBottom,
     help: HELP_T4,
 };
 pub const INNER_SLIP: Quantity = Quantity {
@@ -76,7 +73,6 @@ pub const INNER_SLIP: Quantity = Quantity {
     title: "Inner-track slip i_i",
     axis: "i_i (–)",
     get: |p| p.inner_slip,
-    legend: Corner::LeftTop,
     help: HELP_II,
 };
 pub const RADIUS: Quantity = Quantity {
@@ -84,7 +80,6 @@ pub const RADIUS: Quantity = Quantity {
     title: "Turning radius R",
     axis: "R (cm)",
     get: |p| p.turning_radius_cm,
-    legend: Corner::LeftTop,
     help: HELP_R,
 };
 pub const MOMENT: Quantity = Quantity {
@@ -92,7 +87,6 @@ pub const MOMENT: Quantity = Quantity {
     title: "Moment of turning resistance M",
     axis: "M (N·cm)",
     get: |p| p.turning_moment_ncm,
-    legend: Corner::RightTop,
     help: HELP_M,
 };
 pub const SINK_OUTER_FRONT: Quantity = Quantity {
@@ -100,7 +94,6 @@ pub const SINK_OUTER_FRONT: Quantity = Quantity {
     title: "Sinkage, outer track",
     axis: "sinkage (cm)",
     get: |p| p.outer.sinkage_front_cm,
-    legend: Corner::LeftTop,
     help: HELP_SINK,
 };
 pub const SINK_OUTER_REAR: Quantity = Quantity {
@@ -108,7 +101,6 @@ pub const SINK_OUTER_REAR: Quantity = Quantity {
     title: "Sinkage, outer track",
     axis: "sinkage (cm)",
     get: |p| p.outer.sinkage_rear_cm,
-    legend: Corner::LeftTop,
     help: HELP_SINK,
 };
 pub const SINK_INNER_FRONT: Quantity = Quantity {
@@ -116,7 +108,6 @@ pub const SINK_INNER_FRONT: Quantity = Quantity {
     title: "Sinkage, inner track",
     axis: "sinkage (cm)",
     get: |p| p.inner.sinkage_front_cm,
-    legend: Corner::LeftTop,
     help: HELP_SINK,
 };
 pub const SINK_INNER_REAR: Quantity = Quantity {
@@ -124,7 +115,6 @@ pub const SINK_INNER_REAR: Quantity = Quantity {
     title: "Sinkage, inner track",
     axis: "sinkage (cm)",
     get: |p| p.inner.sinkage_rear_cm,
-    legend: Corner::LeftTop,
     help: HELP_SINK,
 };
 
@@ -168,6 +158,80 @@ fn curve_name(data: &PlotData, c: &Curve) -> String {
         name.push_str(" … computing");
     }
     name
+}
+
+/// One legend for all curve plots, above them, so no legend covers a
+/// curve: each pin, each previous curve still shown, each K's curve (its
+/// colour, "(current)", "… computing"), each reason a stretch of a K's
+/// curve is not physical (faded, as drawn) and the operating point. The
+/// plots' hover read-out names the same entries.
+pub fn legend_strip(ui: &mut egui::Ui, data: &PlotData) {
+    let d = data.params.vehicle.contact_length_cm;
+    // One allocation an entry (its mark and name), so the strip wraps
+    // between entries and never widens the panel.
+    let small = egui::TextStyle::Small.resolve(ui.style());
+    let ink = ui.visuals().text_color();
+    let entry = |ui: &mut egui::Ui, color: Color32, diamond: bool, text: &str| {
+        let galley = ui
+            .painter()
+            .layout_no_wrap(text.to_string(), small.clone(), ink);
+        let mark = 18.0;
+        let size = Vec2::new(mark + galley.size().x, galley.size().y.max(10.0));
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, text));
+        let c = egui::pos2(rect.left() + 7.0, rect.center().y);
+        if diamond {
+            let r = 4.5;
+            let pts = vec![
+                c + Vec2::new(0.0, -r),
+                c + Vec2::new(r, 0.0),
+                c + Vec2::new(0.0, r),
+                c + Vec2::new(-r, 0.0),
+            ];
+            ui.painter()
+                .add(egui::Shape::convex_polygon(pts, color, egui::Stroke::NONE));
+        } else {
+            ui.painter().line_segment(
+                [c - Vec2::new(7.0, 0.0), c + Vec2::new(7.0, 0.0)],
+                egui::Stroke::new(2.5, color),
+            );
+        }
+        ui.painter()
+            .galley(egui::pos2(rect.left() + mark, rect.top()), galley, ink);
+    };
+    ui.horizontal_wrapped(|ui| {
+        for (i, pin) in data.pins.iter().enumerate() {
+            entry(ui, pin_color(i), false, &pin.label);
+        }
+        for (i, g) in data.ghosts.iter().enumerate() {
+            let color = if i == 0 && data.current_ghost {
+                CURRENT
+            } else {
+                curve_color(data, g.steering_ratio)
+            };
+            let name = format!("K = {} (previous)", fmt_k(g.steering_ratio));
+            entry(ui, color.gamma_multiply(0.3), false, &name);
+        }
+        for c in data.curves.iter() {
+            let color = curve_color(data, c.steering_ratio);
+            entry(ui, color, false, &curve_name(data, c));
+            let mut reasons: Vec<&str> = vec![];
+            for (flag, _) in c.segments(d, |pt| pt.drawbar_pull_n) {
+                if let Some(why) = flag.filter(|w| !reasons.contains(w)) {
+                    reasons.push(why);
+                }
+            }
+            for why in reasons {
+                let name = format!("K = {}: {why}", fmt_k(c.steering_ratio));
+                entry(ui, color.gamma_multiply(0.35), false, &name);
+            }
+        }
+        if data.point.is_some() {
+            entry(ui, CURRENT, true, "operating point");
+        }
+    })
+    .response
+    .on_hover_text("Faded stretches are not a physical steady turn; the entry says what is wrong. Hover a curve for its values.");
 }
 
 /// K with up to 3 decimals, no trailing zeros.
@@ -271,7 +335,8 @@ pub fn curve_plot(
         title(ui, q.title, q.help, size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
         base_plot(q.id, size, "i_o (outer slip)", q.axis)
-            .legend(legend(q.legend))
+            .link_axis(egui::Id::unique("trackturn curve plots"), [true, false])
+            .link_cursor(egui::Id::unique("trackturn curve cursor"), [true, false])
             .include_x(0.0)
             .include_x(0.9)
             .show(ui, |plot| {
