@@ -593,3 +593,31 @@ fn one_legend_strip_names_the_curves_and_what_is_wrong() {
     unique.dedup();
     assert_eq!(unique.len(), reasons.len(), "{reasons:?}");
 }
+
+/// Issue 9, item 6: *View → Presentation* makes text, lines and markers
+/// larger for a projector (1.4 times as many pixels a point), hides the
+/// numbers panel to leave the plots room, and goes back.
+#[test]
+fn presentation_mode_enlarges_everything_and_back() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    assert_eq!(h.ctx.zoom_factor(), 1.0);
+    let before = h.ctx.pixels_per_point();
+    h.get_by_label("View").click();
+    h.run_steps(2);
+    h.get_by_label("Presentation (projector)").click();
+    h.run_steps(3);
+    assert!(h.state().view.presentation);
+    assert!(!h.state().view.show_numbers, "room for the plots");
+    assert!((h.ctx.zoom_factor() - trackturn::app::PRESENTATION_ZOOM).abs() < 1e-6);
+    let larger = h.ctx.pixels_per_point();
+    assert!((larger / before - 1.4).abs() < 1e-4, "{before} -> {larger}");
+    if h.query_by_label("Presentation (projector)").is_none() {
+        h.get_by_label("View").click();
+        h.run_steps(2);
+    }
+    h.get_by_label("Presentation (projector)").click();
+    h.run_steps(3);
+    assert!(!h.state().view.presentation);
+    assert_eq!(h.ctx.zoom_factor(), 1.0);
+}

@@ -80,6 +80,10 @@ pub struct View {
     /// Vertical exaggeration of the side views (1 = to scale).
     pub exaggeration: f64,
     pub show_numbers: bool,
+    /// *View → Presentation*: everything larger for a projector, text and
+    /// lines alike ([`PRESENTATION_ZOOM`]).
+    #[serde(default)]
+    pub presentation: bool,
 }
 
 impl Default for View {
@@ -88,9 +92,15 @@ impl Default for View {
             tab: Tab::Overview,
             exaggeration: 1.0,
             show_numbers: true,
+            presentation: false,
         }
     }
 }
+
+/// The zoom of *View → Presentation*: text, lines and markers 1.4 times
+/// their size. Switching it on hides the numbers panel, so that a
+/// 1280×720 projector still shows the overview's six plots.
+pub const PRESENTATION_ZOOM: f32 = 1.4;
 
 /// What is saved between sessions (eframe persistence).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -190,6 +200,9 @@ pub struct TrackturnApp {
     pub perf: Perf,
     /// The inputs came from the last session.
     restored: bool,
+    /// The presentation setting the zoom was last set for (the user's own
+    /// zoom, Ctrl +/−, is left alone otherwise).
+    zoom_for: Option<bool>,
     /// Why the page's share link could not be opened (web).
     pub share_error: Option<String>,
     /// What was last mirrored to the web page (URL fragment, data- attributes).
@@ -383,6 +396,7 @@ impl TrackturnApp {
             view,
             perf: Perf::default(),
             restored: false,
+            zoom_for: None,
             share_error: None,
             #[cfg(target_arch = "wasm32")]
             page: Default::default(),
@@ -614,6 +628,22 @@ impl TrackturnApp {
         self.panel.ks_text = None;
     }
 
+    /// Set the zoom when *Presentation* is switched (or restored on).
+    fn apply_presentation(&mut self, ctx: &egui::Context) {
+        let on = self.view.presentation;
+        if self.zoom_for != Some(on) {
+            if self.zoom_for.is_some() || on {
+                ctx.set_zoom_factor(if on { PRESENTATION_ZOOM } else { 1.0 });
+            }
+            if on {
+                // Room for the plots: the numbers panel off (View menu
+                // brings it back).
+                self.view.show_numbers = false;
+            }
+            self.zoom_for = Some(on);
+        }
+    }
+
     /// Record the inputs as an undo step once they have settled: no
     /// pointer button held (a slider drag in progress) and no text field
     /// being typed in. Two settled frames with the same inputs make the step.
@@ -774,12 +804,28 @@ impl TrackturnApp {
             });
             ui.menu_button("View", |ui| {
                 ui.checkbox(&mut self.view.show_numbers, "Numbers panel");
+                ui.checkbox(&mut self.view.presentation, "Presentation (projector)")
+                    .on_hover_text("Larger text, thicker lines and markers, for a class on a projector");
                 ui.horizontal(|ui| {
                     ui.label("Side view vertical scale ×");
                     ui.add(egui::DragValue::new(&mut self.view.exaggeration).range(1.0..=20.0).speed(0.1));
                 });
                 ui.separator();
-                egui::widgets::global_theme_preference_buttons(ui);
+                // Light or dark, in words (egui's own buttons are emoji a
+                // font may lack).
+                ui.horizontal(|ui| {
+                    ui.label("Theme:");
+                    let now = ui.ctx().options(|o| o.theme_preference);
+                    for (pref, name) in [
+                        (egui::ThemePreference::Dark, "dark"),
+                        (egui::ThemePreference::Light, "light"),
+                        (egui::ThemePreference::System, "as the system"),
+                    ] {
+                        if ui.radio(now == pref, name).clicked() {
+                            ui.ctx().set_theme(pref);
+                        }
+                    }
+                });
             });
             ui.separator();
             ui.label(RichText::new("trackturn").strong())
@@ -1007,6 +1053,7 @@ impl TrackturnApp {
         let t0 = Instant::now();
         let ctx = ui.ctx().clone();
         self.poll_io(&ctx);
+        self.apply_presentation(&ctx);
         self.undo_shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::left("inputs")
