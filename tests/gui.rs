@@ -621,3 +621,38 @@ fn presentation_mode_enlarges_everything_and_back() {
     assert!(!h.state().view.presentation);
     assert_eq!(h.ctx.zoom_factor(), 1.0);
 }
+
+/// Issue 9, item 6: at a phone's size (390 × 844) the app is one column:
+/// the inputs collapsed above the plots (a tap opens them), each plot as
+/// wide as the screen and none cut off at its right edge, no numbers
+/// panel beside them; the K slider still re-solves.
+#[test]
+fn at_phone_size_the_app_is_one_column() {
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(390.0, 844.0))
+        .build_ui_state(
+            |ui, app: &mut TrackturnApp| app.ui_root(ui),
+            TrackturnApp::default(),
+        );
+    h.run_steps(3);
+    assert!(
+        h.query_by_role_and_label(Role::Slider, "Steering ratio K")
+            .is_none(),
+        "the inputs start collapsed"
+    );
+    for title in ["Drawbar pull T4", "Turning radius R"] {
+        let r = h.get_by_label(title).rect();
+        assert!(r.left() < 20.0 && r.right() <= 390.0, "{title}: {r:?}");
+    }
+    // No numbers panel beside the plots.
+    assert!(h.query_by_label("Operating point").is_none());
+    let before = shown_radius(&h);
+    h.get_by_label("Inputs").click();
+    h.run_steps(2);
+    let k = h.get_by_role_and_label(Role::Slider, "Steering ratio K");
+    assert!(k.rect().right() <= 390.0, "{:?}", k.rect());
+    k.set_value_accesskit(2.2);
+    h.run_steps(3);
+    let after = shown_radius(&h);
+    assert!((after - 38.32).abs() < 0.01, "{before} -> {after}");
+}

@@ -97,6 +97,10 @@ impl Default for View {
     }
 }
 
+/// Below this width (points) the app is one column: a phone or a small
+/// tablet in the browser.
+pub const NARROW_WIDTH: f32 = 800.0;
+
 /// The zoom of *View → Presentation*: text, lines and markers 1.4 times
 /// their size. Switching it on hides the numbers panel, so that a
 /// 1280×720 projector still shows the overview's six plots.
@@ -888,7 +892,7 @@ impl TrackturnApp {
     }
 
     fn toolbar_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             for (tab, name) in [
                 (Tab::Overview, "Overview"),
                 (Tab::Curves, "Curves vs slip"),
@@ -932,22 +936,99 @@ impl TrackturnApp {
         });
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui) {
+    /// The inputs panel (left, or collapsible on top when narrow).
+    fn inputs_panel_ui(&mut self, ui: &mut egui::Ui) {
+        if self.restored {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(RichText::new("Restored from your last session.").italics());
+                if ui.small_button("Load the default preset").clicked() {
+                    self.load_builtin(preset::DEFAULT_PRESET);
+                }
+            });
+        }
+        let error = self.input_error().map(str::to_string);
+        let request = inputs::inputs_ui(ui, &mut self.inputs, &mut self.panel, error.as_deref());
+        if let Some(r) = request {
+            self.handle(r);
+        }
+    }
+
+    /// The tab's plots one under the other, each as wide as the screen (the
+    /// narrow layout), then the numbers.
+    fn plots_column_ui(&self, ui: &mut egui::Ui) {
         let Some(op) = &self.op else { return };
-        let curves = self.curves.curves();
-        let ghosts = self.curves.ghosts();
-        let point = op.solution.converged_point();
-        let data = PlotData {
-            curves: &curves,
-            ghosts: &ghosts,
+        let (curves, ghosts) = (self.curves.curves(), self.curves.ghosts());
+        let data = self.plot_data(op, &curves, &ghosts);
+        use plots::*;
+        if matches!(self.view.tab, Tab::Overview | Tab::Curves | Tab::TopView) {
+            legend_strip(ui, &data);
+        }
+        let w = ui.available_width();
+        let c = Vec2::new(w, (0.75 * w).clamp(160.0, 420.0));
+        let half = Vec2::new(w, 0.5 * c.y);
+        match self.view.tab {
+            Tab::Overview => {
+                for q in [&DRAWBAR_PULL, &RADIUS, &MOMENT, &INNER_SLIP] {
+                    curve_plot(ui, q, None, &data, c);
+                }
+                side_view(ui, true, &data, half);
+                side_view(ui, false, &data, half);
+                top_view(ui, &data, c);
+            }
+            Tab::Curves => {
+                for q in [&DRAWBAR_PULL, &INNER_SLIP, &RADIUS, &MOMENT] {
+                    curve_plot(ui, q, None, &data, c);
+                }
+                curve_plot(ui, &SINK_OUTER_FRONT, Some(&SINK_OUTER_REAR), &data, c);
+                curve_plot(ui, &SINK_INNER_FRONT, Some(&SINK_INNER_REAR), &data, c);
+            }
+            Tab::Tracks => {
+                side_view(ui, true, &data, c);
+                side_view(ui, false, &data, c);
+                for kind in [
+                    ProfileKind::Pressure,
+                    ProfileKind::ShearX,
+                    ProfileKind::ShearY,
+                ] {
+                    profile_plot(ui, kind, &data, c);
+                }
+            }
+            Tab::TopView => {
+                top_view(ui, &data, c);
+                curve_plot(ui, &RADIUS, None, &data, c);
+                curve_plot(ui, &MOMENT, None, &data, c);
+            }
+        }
+        if self.view.show_numbers {
+            egui::CollapsingHeader::new("Numbers")
+                .default_open(false)
+                .show(ui, |ui| numbers::numbers_ui(ui, self.op.as_ref()));
+        }
+    }
+
+    fn plot_data<'a>(
+        &'a self,
+        op: &'a OperatingState,
+        curves: &'a [&'a compute::Curve],
+        ghosts: &'a [&'a compute::Curve],
+    ) -> plots::PlotData<'a> {
+        plots::PlotData {
+            curves,
+            ghosts,
             current_ghost: self.curves.ghost().is_some(),
             set_ks: &self.inputs.curve_ks,
             current_k: op.params.operation.steering_ratio,
-            point,
+            point: op.solution.converged_point(),
             params: &op.params,
             pins: &self.pins,
             exaggeration: self.view.exaggeration,
-        };
+        }
+    }
+
+    fn plots_ui(&self, ui: &mut egui::Ui) {
+        let Some(op) = &self.op else { return };
+        let (curves, ghosts) = (self.curves.curves(), self.curves.ghosts());
+        let data = self.plot_data(op, &curves, &ghosts);
         if matches!(self.view.tab, Tab::Overview | Tab::Curves | Tab::TopView) {
             plots::legend_strip(ui, &data);
         }
@@ -1056,25 +1137,26 @@ impl TrackturnApp {
         self.apply_presentation(&ctx);
         self.undo_shortcuts(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
-        egui::Panel::left("inputs")
-            .resizable(true)
-            .default_size(300.0)
-            .show(ui, |ui| {
-                if self.restored {
-                    ui.horizontal_wrapped(|ui| {
-                        ui.label(RichText::new("Restored from your last session.").italics());
-                        if ui.small_button("Load the default preset").clicked() {
-                            self.load_builtin(preset::DEFAULT_PRESET);
-                        }
+        // Below NARROW_WIDTH (a phone, a small tablet): one column, the
+        // inputs collapsible above the plots, no numbers panel beside them.
+        let narrow = ui.available_width() < NARROW_WIDTH;
+        if narrow {
+            let height = 0.6 * ui.available_height();
+            egui::Panel::top("inputs_narrow").show(ui, |ui| {
+                egui::CollapsingHeader::new("Inputs")
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        egui::ScrollArea::vertical()
+                            .max_height(height)
+                            .show(ui, |ui| self.inputs_panel_ui(ui));
                     });
-                }
-                let error = self.input_error().map(str::to_string);
-                let request =
-                    inputs::inputs_ui(ui, &mut self.inputs, &mut self.panel, error.as_deref());
-                if let Some(r) = request {
-                    self.handle(r);
-                }
             });
+        } else {
+            egui::Panel::left("inputs")
+                .resizable(true)
+                .default_size(300.0)
+                .show(ui, |ui| self.inputs_panel_ui(ui));
+        }
         self.record_history(&ctx);
         // Same frame: solve what the panel changed, then advance the curves.
         let t_solver = Instant::now();
@@ -1082,7 +1164,7 @@ impl TrackturnApp {
         let dt_ms = f64::from(ctx.input(|i| i.stable_dt)) * 1e3;
         self.work_curves(dt_ms);
         let solver_ms = t_solver.elapsed().as_secs_f64() * 1e3;
-        if self.view.show_numbers {
+        if self.view.show_numbers && !narrow {
             egui::Panel::right("numbers")
                 .resizable(true)
                 .default_size(270.0)
@@ -1097,7 +1179,11 @@ impl TrackturnApp {
             self.status_ui(ui);
             self.toolbar_ui(ui);
             ui.separator();
-            self.plots_ui(ui);
+            if narrow {
+                egui::ScrollArea::vertical().show(ui, |ui| self.plots_column_ui(ui));
+            } else {
+                self.plots_ui(ui);
+            }
         });
         if self.curves.pending() > 0 || self.searching() {
             ctx.request_repaint();
