@@ -219,6 +219,24 @@ pub fn confirm(
 /// confirms the point ([`confirm`]) and no extra one is needed.
 pub const CONFIRM_AHEAD: f64 = 1e-6;
 
+/// [`linearise`] at the next iterate of a run whose last evaluation had
+/// the scaled residual `last_norm`: on bracketed span roots from below
+/// [`CONFIRM_AHEAD`], else as the run's [`Workspace::warm_spans`] says
+/// (which it leaves as it was).
+pub fn linearise_next(
+    model: &Model,
+    u: &Vector,
+    lambda: f64,
+    ws: &mut Workspace,
+    last_norm: f64,
+) -> Result<Linearised, String> {
+    let warm = ws.warm_spans;
+    ws.warm_spans = warm && last_norm > CONFIRM_AHEAD;
+    let lin = linearise(model, u, lambda, ws);
+    ws.warm_spans = warm;
+    lin
+}
+
 fn newton_run(
     model: &Model,
     u0: Vector,
@@ -325,13 +343,7 @@ fn newton_run(
                 return out_of_work(u, it + 1, Some(lin), ws);
             }
             let trial = u + du * t;
-            // A step from below CONFIRM_AHEAD is expected to converge: its
-            // evaluation on bracketed roots is then the confirmation too.
-            let warm = ws.warm_spans;
-            ws.warm_spans = warm && lin.f.amax() > CONFIRM_AHEAD;
-            let trial_lin = linearise(model, &trial, lambda, ws);
-            ws.warm_spans = warm;
-            match trial_lin {
+            match linearise_next(model, &trial, lambda, ws, lin.f.amax()) {
                 Err(why) => {
                     hit_domain = Some(why);
                     t *= 0.25;
@@ -1086,11 +1098,9 @@ pub fn unphysical(contact_length_cm: f64, pt: &OperatingPoint) -> Vec<Unphysical
 mod tests {
     use super::*;
 
-    /// `confirm` re-evaluates on the bracketed span roots exactly when the
-    /// evaluation was made with warm roots and meets the test, and leaves
-    /// warm roots off after it.
-    #[test]
-    fn confirm_re_evaluates_a_warm_converged_point_on_bracketed_roots() {
+    /// The model bulldozer at K = 1.6, i_o = 0.2: its model, a workspace
+    /// that has solved it, and the root.
+    fn bulldozer_root() -> (Model, Workspace, Vector) {
         let p = crate::preset::load_builtin("model_bulldozer")
             .unwrap()
             .params;
@@ -1098,7 +1108,15 @@ mod tests {
         let mut ws = model.workspace();
         let out = solve_cold(&model, 0.2, &mut ws, &SolveOptions::default());
         assert!(out.converged());
-        let u = out.u;
+        (model, ws, out.u)
+    }
+
+    /// `confirm` re-evaluates on the bracketed span roots exactly when the
+    /// evaluation was made with warm roots and meets the test, and leaves
+    /// warm roots off after it.
+    #[test]
+    fn confirm_re_evaluates_a_warm_converged_point_on_bracketed_roots() {
+        let (model, mut ws, u) = bulldozer_root();
         // A point next to the root, so that its warm roots start close.
         let near = u * (1.0 + 1e-6);
         ws.warm_spans = true;
@@ -1130,14 +1148,8 @@ mod tests {
     /// on bracketed ones), not three.
     #[test]
     fn a_step_from_near_the_root_is_its_own_confirmation() {
-        let p = crate::preset::load_builtin("model_bulldozer")
-            .unwrap()
-            .params;
-        let model = Model::new(&p);
-        let mut ws = model.workspace();
-        let out = solve_cold(&model, 0.2, &mut ws, &SolveOptions::default());
-        assert!(out.converged());
-        let near = out.u * (1.0 + 1e-8);
+        let (model, mut ws, u) = bulldozer_root();
+        let near = u * (1.0 + 1e-8);
         let before = ws.evaluations;
         let run = newton(&model, near, 0.2, &mut ws, &SolveOptions::default());
         assert!(run.converged());

@@ -37,6 +37,16 @@ fn text_of(node: &egui_kittest::Node<'_>) -> String {
         .unwrap_or_default()
 }
 
+/// Step until every curve is traced (at least two frames).
+fn finish_curves(h: &mut Harness<'_, TrackturnApp>) {
+    let mut steps = 0;
+    while h.state().curve_progress().1 > 0 || steps < 2 {
+        h.step();
+        steps += 1;
+        assert!(steps < 400, "curves never finished");
+    }
+}
+
 fn converged_point(app: &TrackturnApp) -> &trackturn::OperatingPoint {
     let op = app.operating_state().expect("solved");
     assert!(op.solution.converged(), "{:?}", op.solution.report);
@@ -533,12 +543,7 @@ fn each_plot_explains_itself_on_a_click() {
     let mut h = harness(TrackturnApp::default());
     // Once the curves are done the layout holds still (the legend strip
     // above the plots grows while they are traced), so a click lands.
-    let mut steps = 0;
-    while h.state().curve_progress().1 > 0 || steps < 2 {
-        h.step();
-        steps += 1;
-        assert!(steps < 400, "curves never finished");
-    }
+    finish_curves(&mut h);
     let helps = h.query_all_by_label("?").count();
     assert!(
         helps >= 6,
@@ -568,12 +573,7 @@ fn each_plot_explains_itself_on_a_click() {
 #[test]
 fn one_legend_strip_names_the_curves_and_what_is_wrong() {
     let mut h = harness(TrackturnApp::default());
-    let mut steps = 0;
-    while h.state().curve_progress().1 > 0 || steps < 2 {
-        h.step();
-        steps += 1;
-        assert!(steps < 400, "curves never finished");
-    }
+    finish_curves(&mut h);
     h.run_steps(2);
     h.get_by_label("K = 1.6 (current)");
     h.get_by_label("K = 2.2");

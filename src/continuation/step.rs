@@ -314,11 +314,7 @@ fn corrector_run(
             return None;
         }
         let (u, lambda) = frame.unscale(&y);
-        let warm = ws.warm_spans;
-        ws.warm_spans = warm && last_norm > solver::CONFIRM_AHEAD;
-        let lin = solver::linearise(model, &u, lambda, ws);
-        ws.warm_spans = warm;
-        let lin = lin.ok()?;
+        let lin = solver::linearise_next(model, &u, lambda, ws, last_norm).ok()?;
         last_norm = lin.f.amax();
         let g = t.dot(&(y - y_pred));
         let done = |l: &solver::Linearised| l.f.amax() <= opts.tolerance && g.abs() <= 1e-10;

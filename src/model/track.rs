@@ -815,7 +815,7 @@ fn deflection_root(h: &mut impl FnMut(f64, bool) -> (f64, f64), dmax: f64) -> (f
 }
 
 /// MODEL.md G4 by Newton from a predicted deflection `start` (the root of
-/// the last accepted Newton iterate moved to first order): the same
+/// the evaluation before moved to first order): the same
 /// convergence test as [`deflection_root`], `None` where a step leaves
 /// `(0, δmax)` without the cap applying, `h′ ≤ 0`, or 6 steps do not
 /// converge. Where the span has one root (the normal case, `p̄` falling as
