@@ -50,6 +50,28 @@ pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOption
     solve_with(params, opts)
 }
 
+/// Newton from `previous` only, with no cold fall-back: the point on the
+/// same branch as `previous` for parameters near its own, or `None` if
+/// Newton does not converge there. No sanity test: a branch that leaves
+/// the sane region (a pitch past 10°, say) is still that branch. For callers that
+/// must not jump to another root (a fit's trial values: a row solved cold
+/// may land on another of the model's roots, which makes the sum of
+/// squares jump; a step too long is better shortened).
+pub fn solve_near(
+    params: &Params,
+    previous: &OperatingPoint,
+    opts: &SolveOptions,
+) -> Option<Solution> {
+    let model = Model::new(params);
+    let (_, lambda) = Given::of(params.operation.mode);
+    let mut ws = model.workspace();
+    ws.budget = model.solve_budget();
+    let guess = solver::unknowns_from(&model, previous);
+    let out = solver::newton(&model, guess, lambda, &mut ws, opts);
+    out.converged()
+        .then(|| solver::finish(&model, lambda, out, &mut ws, opts))
+}
+
 /// Finish a cold outcome, or replace it by the point that continuation
 /// along the curve reaches when the cold outcome failed or is not sane.
 fn settle(

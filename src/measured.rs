@@ -45,7 +45,7 @@ pub enum DataError {
 }
 
 /// Which quantity the rows give (the operating mode of their solves).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum GivenKind {
     OuterSlip,
     DrawbarPull,
@@ -70,7 +70,7 @@ impl GivenKind {
 }
 
 /// One measured value and its standard uncertainty.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Measured {
     pub value: f64,
     /// σ, in the quantity's unit; `None`: not given (weight 1).
@@ -78,7 +78,7 @@ pub struct Measured {
 }
 
 /// One row of measurements: the conditions and what was measured.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Row {
     /// The row's line in the file (1-based; the header is line 1).
     pub line: usize,
@@ -92,7 +92,7 @@ pub struct Row {
 }
 
 /// A measurement file, read.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Measurements {
     pub given: GivenKind,
     /// The measured outputs, in the file's column order.
@@ -417,7 +417,7 @@ pub fn parse_csv(text: &str) -> Result<Measurements, DataError> {
 }
 
 /// The agreement of the model with one measured quantity.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Agreement {
     /// Entries compared (measured, and the model converged there).
     pub n: usize,

@@ -66,6 +66,27 @@ pub fn bench_curve_ms() -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
+/// The fit, run in the page's Web Worker (`fit_worker.js`; the page's half
+/// is [`crate::app::fit_job`]): `request` is a [`FitRequest`] in RON, the
+/// answer a `Result<Fit, String>` in RON; `progress(evaluations,
+/// best_ssr)` is called after each evaluation of the model.
+///
+/// [`FitRequest`]: crate::app::fit_job::FitRequest
+#[wasm_bindgen]
+pub fn fit_in_worker(request: &str, progress: &js_sys::Function) -> String {
+    use crate::app::fit_job::{FitRequest, encode_answer};
+    let answer = FitRequest::decode(request).and_then(|r| {
+        r.run(&mut |p| {
+            let _ = progress.call2(
+                &JsValue::NULL,
+                &JsValue::from_f64(p.evaluations as f64),
+                &JsValue::from_f64(p.best_ssr),
+            );
+        })
+    });
+    encode_answer(&answer)
+}
+
 fn location_hash() -> Option<String> {
     let hash = web_sys::window()?.location().hash().ok()?;
     (!hash.is_empty()).then_some(hash)

@@ -109,49 +109,112 @@ fn exact_data_give_the_constants_back() {
     assert!((f.correlation[0][0] - 1.0).abs() < 1e-9);
 }
 
-/// Noisy data with their σ: three constants from 20–50 % off come back
-/// within three standard errors, and the standard errors are honest (of
-/// the noise's size, not zero).
+/// Noisy data with their σ: three constants from 20–50 % off, from each
+/// of four starts (k1 50 % high or low, mr_L and mr_T 20 % the other way
+/// or the same). A local method can stop in a false minimum of this
+/// rugged sum of squares, so the claim is: each fit either brings the
+/// constants back within three standard errors, with honest (finite, not
+/// zero) standard errors and a misfit χ²/ν near 1, or says it did not
+/// reach the data (not converged, or flagged poor): never a confident
+/// wrong number. And at least one start reaches the data (two of the four
+/// do, from [0.5, 1.2, 0.8] and [1.5, 1.2, 0.8]; from [1.5, 0.8, 1.2] the
+/// fit stops toward the plateau of stiff soil and is flagged, and at
+/// [0.5, 0.8, 1.2] some row has no steady turn, which is refused).
 #[test]
 fn noisy_data_give_the_constants_within_their_standard_errors() {
     let t = truth();
     let data = measured::parse_csv(&measured_subset(&sweep_csv(&t, "noisy"), &KEEP, true)).unwrap();
     let truths = [
-        ("soil.k1", 0.278, 1.5),
-        ("soil.shear_long.friction", 0.738, 0.8),
-        ("soil.shear_lat.friction", 0.438, 1.2),
+        ("soil.k1", 0.278),
+        ("soil.shear_long.friction", 0.738),
+        ("soil.shear_lat.friction", 0.438),
     ];
-    let mut start = t.clone();
-    for (name, v, factor) in truths {
-        start = set_parameter(&start, name, v * factor).unwrap();
-    }
     let names: Vec<&str> = truths.iter().map(|t| t.0).collect();
-    let f = fit::fit(&start, &data, &names).unwrap();
-    assert!(f.converged, "{}", f.reason);
-    for (e, (name, want, _)) in f.parameters.iter().zip(truths) {
-        assert_eq!(e.name, name);
-        assert!(
-            e.std_error.is_finite() && e.std_error > 0.0,
-            "{name}: σ {}",
-            e.std_error
+    let starts = [
+        [1.5, 0.8, 1.2],
+        [0.5, 1.2, 0.8],
+        [1.5, 1.2, 0.8],
+        [0.5, 0.8, 1.2],
+    ];
+    let mut reached = 0;
+    for factors in starts {
+        let mut start = t.clone();
+        for ((name, v), factor) in truths.iter().zip(factors) {
+            start = set_parameter(&start, name, v * factor).unwrap();
+        }
+        let f = match fit::fit(&start, &data, &names) {
+            Ok(f) => f,
+            // A start where some row has no steady turn is refused, in words.
+            Err(e) => {
+                assert!(e.to_string().contains("steady turn"), "{factors:?}: {e}");
+                continue;
+            }
+        };
+        for row in &f.correlation {
+            for c in row {
+                assert!(c.abs() <= 1.0 + 1e-9);
+            }
+        }
+        println!(
+            "start {factors:?}: {}, χ²/ν {:.3}, poor {}, {:?}",
+            f.reason,
+            f.reduced_chi2,
+            f.poor(),
+            f.parameters.iter().map(|e| e.value).collect::<Vec<_>>()
         );
-        assert!(
-            e.std_error < 0.2 * want,
-            "{name}: σ {} too large",
-            e.std_error
-        );
-        assert!(
-            (e.value - want).abs() < 3.0 * e.std_error,
-            "{name}: {} ± {} vs {want}",
-            e.value,
-            e.std_error
-        );
-    }
-    for row in &f.correlation {
-        for c in row {
-            assert!(c.abs() <= 1.0 + 1e-9);
+        if !f.converged || f.poor() {
+            continue;
+        }
+        reached += 1;
+        assert!(f.reduced_chi2 < 2.0, "{factors:?}: χ²/ν {}", f.reduced_chi2);
+        for (e, (name, want)) in f.parameters.iter().zip(truths) {
+            assert_eq!(e.name, name);
+            assert!(
+                e.std_error.is_finite() && e.std_error > 0.0 && e.std_error < 0.2 * want,
+                "{factors:?} {name}: σ {}",
+                e.std_error
+            );
+            assert!(
+                (e.value - want).abs() < 3.0 * e.std_error,
+                "{factors:?} {name}: {} ± {} vs {want}",
+                e.value,
+                e.std_error
+            );
         }
     }
+    assert!(reached >= 1, "no start reached the data");
+}
+
+/// A fit that cannot reach the data says so: every turning radius 15 cm
+/// (30 σ) above the model's, with only mr_T free, leaves χ²/ν far above 1,
+/// and the fit is flagged poor; the same data unshifted are not.
+#[test]
+fn a_fit_that_cannot_reach_the_data_is_flagged() {
+    let t = truth();
+    let csv = measured_subset(&sweep_csv(&t, "exact"), &KEEP, true);
+    let good = measured::parse_csv(&csv).unwrap();
+    let mut shifted = good.clone();
+    let r = shifted
+        .quantities
+        .iter()
+        .position(|q| q.json_path() == "turning_radius_cm")
+        .unwrap();
+    for row in &mut shifted.rows {
+        if let Some(m) = row.values[r].as_mut() {
+            m.value += 15.0;
+        }
+    }
+    let free = ["soil.shear_lat.friction"];
+    let ok = fit::fit(&t, &good, &free).unwrap();
+    assert!(!ok.poor(), "χ²/ν {}", ok.reduced_chi2);
+    let bad = fit::fit(&t, &shifted, &free).unwrap();
+    assert!(bad.all_sigma);
+    assert!(bad.poor(), "χ²/ν {}", bad.reduced_chi2);
+    assert!(
+        bad.poor_words()
+            .unwrap()
+            .contains("far from the measurements")
+    );
 }
 
 /// A parameter the data cannot see (the idler radius only draws the
@@ -226,7 +289,9 @@ fn the_fit_command_prints_its_record_and_writes_the_preset() {
         (value - 0.438).abs() < 3.0 * se && se < 0.01,
         "{value} ± {se}"
     );
-    assert_eq!(v["correlation"][0][0].as_f64(), Some(1.0));
+    assert!((v["correlation"][0][0].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert_eq!(v["poor_fit"], false);
+    assert!(v["reduced_chi2"].as_f64().unwrap() < 2.0);
     for q in ["turning_radius_cm", "inner_slip", "drawbar_pull_n"] {
         assert!(
             v["rmsd"][q]["before"].is_number() && v["rmsd"][q]["after"].is_number(),

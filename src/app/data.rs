@@ -2,7 +2,7 @@
 //! imported measurements ([`Data`]), the model's agreement with them
 //! computed over frames ([`measured::Comparing`], a row per solve, within a frame
 //! budget), the fit of chosen inputs ([`FitJob`]: natively on a thread of
-//! its own; in the browser in one go, see [`FitJob::poll`]) and the
+//! its own, in the browser in a Web Worker; the UI never waits) and the
 //! *Data and fit* window that shows all of it.
 //!
 //! The measurements are not inputs: they are not undone, not saved with the
@@ -10,6 +10,7 @@
 //! puts its estimates into the inputs, one undo step like any other change.
 
 use super::fields::{self, Field};
+use super::fit_job::{FitDone, FitJob};
 use super::{Message, TrackturnApp};
 use crate::fit::{self, Fit};
 use crate::measured::{
@@ -17,7 +18,6 @@ use crate::measured::{
 };
 use crate::output::{self, Output, Unit};
 use crate::params::Params;
-use crate::preset::RawPreset;
 use egui::RichText;
 use std::sync::Arc;
 use web_time::Instant;
@@ -173,113 +173,6 @@ pub fn field_of(path: &str) -> Option<&'static Field> {
         .into_iter()
         .flatten()
         .find(|f| f.path == path)
-}
-
-/// A fit in progress or done.
-#[derive(Default)]
-pub enum FitJob {
-    #[default]
-    Idle,
-    Running(Box<Running>),
-    Done(Box<FitDone>),
-}
-
-/// A fit running.
-pub struct Running {
-    started: Instant,
-    /// The inputs it started from.
-    base: RawPreset,
-    #[cfg(not(target_arch = "wasm32"))]
-    rx: std::sync::mpsc::Receiver<Result<Fit, String>>,
-    /// The browser: the fit's arguments, run on the frame after the one
-    /// that showed "fitting…".
-    #[cfg(target_arch = "wasm32")]
-    pending: Option<(Arc<Measurements>, Vec<&'static str>)>,
-    #[cfg(target_arch = "wasm32")]
-    frames: u32,
-}
-
-/// A fit's outcome.
-pub struct FitDone {
-    pub base: RawPreset,
-    pub result: Result<Fit, String>,
-    pub seconds: f64,
-}
-
-impl FitJob {
-    /// Start fitting `free` of `base` to `data`.
-    pub fn start(base: RawPreset, data: Arc<Measurements>, free: Vec<&'static str>) -> FitJob {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let (tx, rx) = std::sync::mpsc::channel();
-            let b = base.clone();
-            std::thread::spawn(move || {
-                let result = fit::fit(&b, &data, &free).map_err(|e| e.to_string());
-                let _ = tx.send(result);
-            });
-            FitJob::Running(Box::new(Running {
-                started: Instant::now(),
-                base,
-                rx,
-            }))
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            FitJob::Running(Box::new(Running {
-                started: Instant::now(),
-                base,
-                pending: Some((data, free)),
-                frames: 0,
-            }))
-        }
-    }
-
-    pub fn running(&self) -> bool {
-        matches!(self, FitJob::Running(_))
-    }
-
-    /// Seconds since the running fit started.
-    pub fn elapsed(&self) -> Option<f64> {
-        match self {
-            FitJob::Running(r) => Some(r.started.elapsed().as_secs_f64()),
-            _ => None,
-        }
-    }
-
-    /// Take the fit's result if it came. Natively the thread sends it. In
-    /// the browser there are no threads and the fit cannot be stepped
-    /// (`fit::fit` is one call of the levenberg-marquardt crate's
-    /// `minimize`, which runs to the end and takes no callback), so the
-    /// frame after the one that showed "fitting…" runs it in one go: the
-    /// page stands still for its 0.5–3 s.
-    pub fn poll(&mut self) {
-        let FitJob::Running(r) = self else { return };
-        #[cfg(not(target_arch = "wasm32"))]
-        let result = match r.rx.try_recv() {
-            Ok(result) => result,
-            Err(std::sync::mpsc::TryRecvError::Empty) => return,
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                Err("the fit stopped unexpectedly".to_string())
-            }
-        };
-        #[cfg(target_arch = "wasm32")]
-        let result = {
-            r.frames += 1;
-            if r.frames < 3 {
-                return;
-            }
-            match r.pending.take() {
-                Some((data, free)) => fit::fit(&r.base, &data, &free).map_err(|e| e.to_string()),
-                None => Err("the fit stopped unexpectedly".to_string()),
-            }
-        };
-        let done = FitDone {
-            base: r.base.clone(),
-            result,
-            seconds: r.started.elapsed().as_secs_f64(),
-        };
-        *self = FitJob::Done(Box::new(done));
-    }
 }
 
 /// The fit panel's state: the free parameters chosen and the job.
@@ -514,15 +407,19 @@ impl TrackturnApp {
             }
             ui.label(format!("{} free", self.fit.free.len()));
         });
-        if let Some(s) = self.fit.job.elapsed() {
-            ui.horizontal(|ui| {
+        if let Some((seconds, progress)) = self.fit.job.status() {
+            let mut cancel = false;
+            ui.horizontal_wrapped(|ui| {
                 ui.spinner();
-                // fit::fit reports no progress while it runs; the time is
-                // what there is to show.
-                ui.label(format!(
-                    "fitting… {s:.1} s (each step solves the model at every row)"
-                ));
+                ui.label(fit_progress_text(seconds, progress));
+                cancel = ui
+                    .button("Cancel")
+                    .on_hover_text("Stop the fit; the inputs stay as they are")
+                    .clicked();
             });
+            if cancel {
+                self.fit.job = FitJob::Idle;
+            }
         }
         let mut apply = false;
         if let FitJob::Done(done) = &self.fit.job {
@@ -545,6 +442,23 @@ impl TrackturnApp {
         if apply {
             self.apply_fit();
         }
+    }
+}
+
+/// "fitting… 12 model evaluations, misfit χ² 95.3 (1.4 s)": what a running
+/// fit has done (χ², the best weighted sum of squares so far).
+pub fn fit_progress_text(seconds: f64, progress: Option<fit::Progress>) -> String {
+    match progress {
+        Some(p) if p.best_ssr.is_finite() => format!(
+            "fitting… {} model evaluations, misfit χ² {} ({seconds:.1} s)",
+            p.evaluations,
+            fmt_sig(p.best_ssr)
+        ),
+        Some(p) => format!(
+            "fitting… {} model evaluations ({seconds:.1} s)",
+            p.evaluations
+        ),
+        None => format!("fitting… solving the model at every measured row ({seconds:.1} s)"),
     }
 }
 
@@ -600,6 +514,9 @@ fn fit_result_ui(ui: &mut egui::Ui, fit: &Fit, done: &FitDone, applied: bool) ->
             fit.reason, fit.iterations, fit.points, done.seconds
         ),
     );
+    if let Some(w) = fit.poor_words() {
+        ui.colored_label(ui.visuals().warn_fg_color, capitalised(&w));
+    }
     let name = |path: &str| field_of(path).map_or(path.to_string(), |f| f.label.to_string());
     let unit = |path: &str| field_of(path).map_or("", |f| f.unit.trim());
     egui::Grid::new("fit estimates")
@@ -695,6 +612,12 @@ fn fit_result_ui(ui: &mut egui::Ui, fit: &Fit, done: &FitDone, applied: bool) ->
             .on_hover_text("Put the fitted values into the inputs (one step to undo)")
             .clicked()
     }
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
 }
 
 /// An output's name with its track: "turning radius R", "sinkage at the

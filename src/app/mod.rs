@@ -26,6 +26,7 @@ pub mod compute;
 pub mod data;
 pub mod fields;
 pub mod files;
+pub mod fit_job;
 pub mod inputs;
 pub mod menu;
 pub mod numbers;

@@ -64,6 +64,8 @@ fn fit_json(f: &Fit) -> Value {
         "mean_relative_error": mre,
         "points": f.points,
         "unidentified": f.unidentified,
+        "reduced_chi2": num(f.reduced_chi2),
+        "poor_fit": f.poor(),
         "left_out": f.left_out.iter().filter_map(|o| o.csv_column()).collect::<Vec<_>>(),
     })
 }
@@ -84,9 +86,16 @@ fn og(x: Option<f64>) -> String {
 /// The fit as a table.
 fn fit_text(f: &Fit) -> String {
     let mut s = format!(
-        "fit              {} after {} evaluations, {} measured entries\n\n",
-        f.reason, f.iterations, f.points
+        "fit              {} after {} evaluations, {} measured entries, misfit χ²/ν {}\n",
+        f.reason,
+        f.iterations,
+        f.points,
+        g(f.reduced_chi2)
     );
+    if let Some(w) = f.poor_words() {
+        s += &format!("warning          {w}\n");
+    }
+    s += "\n";
     s += &format!(
         "{:<36} {:>12} {:>12} {:>12}\n",
         "parameter", "initial", "fitted", "std error"

@@ -148,6 +148,21 @@ pub struct Output {
     pub side: Option<Side>,
 }
 
+/// An output crosses a boundary (the browser's fit worker) by its JSON
+/// path, and comes back by [`quantity`].
+impl serde::Serialize for Output {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.json_path())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Output {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Output, D::Error> {
+        let name = String::deserialize(d)?;
+        quantity(&name).ok_or_else(|| serde::de::Error::custom(format!("no output `{name}`")))
+    }
+}
+
 /// Two outputs are the same output when they read the same row of the
 /// table for the same track.
 impl PartialEq for Output {

@@ -62,8 +62,9 @@ fn bench(c: &mut Criterion) {
         |b| b.iter(|| trackturn::sensitivity::sensitivities(black_box(&raw), &pt)),
     );
     // Issue target: a 3-parameter fit to 30 points ≤ 2 s. The shipped
-    // synthetic data set (30 rows, R, i_i and T4 with σ) from a start 50 %,
-    // 20 % and 20 % off.
+    // synthetic data set (30 rows, R, i_i and T4 with σ) from a start 50 %
+    // low, 20 % high and 20 % low (README's worked example; a start from
+    // which the fit reaches the data, χ²/ν ≈ 1).
     let data =
         trackturn::measured::parse_csv(include_str!("../data/bulldozer_measurements.csv")).unwrap();
     let free = [
@@ -72,7 +73,7 @@ fn bench(c: &mut Criterion) {
         "soil.shear_lat.friction",
     ];
     let mut start = raw.clone();
-    for (name, factor) in free.iter().zip([1.5, 0.8, 1.2]) {
+    for (name, factor) in free.iter().zip([0.5, 1.2, 0.8]) {
         let v = trackturn::sensitivity::parameters(&start)
             .into_iter()
             .find(|p| p.name == *name)
