@@ -12,7 +12,9 @@
 // finish without freezing the tab, the app writes a share link that opens
 // the same case in a new tab, a given link opens its case, a malformed link
 // falls back to the default preset with an error, and a CSV export
-// downloads; then, at phone size with touch (390x844, devicePixelRatio 2),
+// downloads, measurements upload and a fit runs in a Web Worker while the
+// page keeps drawing and agrees with the native fit; then, at phone size
+// with touch (390x844, devicePixelRatio 2),
 // that the app fits the screen, a tap opens the Inputs panel to its content
 // and a touch drag on the K slider re-solves. Prints the load time and the
 // browser/native solver ratio. Screenshots (if a path is given): PATH,
@@ -94,6 +96,19 @@ const radius = (page) =>
     return r === "" ? NaN : Number(r);
   });
 const attr = (page, name) => page.evaluate((n) => document.body.dataset[n] ?? "", name);
+
+// Where the app last drew a widget, by name (its data-widgets attribute,
+// "name:x,y,w,h;…", centre and size in CSS px), or null.
+async function widget(page, name) {
+  for (const item of (await attr(page, "widgets")).split(";")) {
+    const [k, v] = item.split(":");
+    if (k === name) {
+      const [x, y, w, h] = v.split(",").map(Number);
+      return { x, y, w, h };
+    }
+  }
+  return null;
+}
 
 // 1. The default case.
 const first = await open(url);
@@ -265,6 +280,82 @@ for (let attempt = 1; attempt <= 3 && png === null; attempt++) {
   }
 }
 check(png !== null && png.subarray(1, 4).toString() === "PNG" && png.length > 10_000, "PNG screenshot downloads");
+
+// 5b. Measurements and a fit: File ▸ Import measurements… (rfd's file
+// input), the Data and fit window opens; tick k1, mr_L and mr_T; Fit runs
+// in the page's Web Worker while the page keeps drawing, reports its
+// progress, and ends where the native fit of the same data ends.
+fitPass: {
+  const FREE = ["soil.k1", "soil.shear_long.friction", "soil.shear_lat.friction"];
+  // The menu is tried up to three times, as for the PNG above (a first
+  // click may only focus the canvas again).
+  let item = null;
+  for (let attempt = 1; attempt <= 3 && (await attr(page, "measurementRows")) !== "30"; attempt++) {
+    await page.waitForTimeout(500);
+    await page.mouse.click(19, 12);
+    await page.waitForTimeout(700);
+    item = await widget(page, "import-measurements");
+    if (!item) continue;
+    try {
+      // rfd opens the browser's file chooser (the click is a user gesture).
+      const [chooser] = await Promise.all([
+        page.waitForEvent("filechooser", { timeout: 10_000 }),
+        page.mouse.click(item.x, item.y),
+      ]);
+      await chooser.setFiles(expect.measurements);
+      await page.waitForFunction(() => document.body.dataset.measurementRows === "30", null, { timeout: 20_000 });
+    } catch (e) {
+      console.log(`     import attempt ${attempt} failed: ${e.message.split("\n")[0]}`);
+      if (shotPath) writeFileSync(shotPath.replace(/\.png$/, `_import_attempt${attempt}.png`), await page.screenshot());
+    }
+  }
+  check(item !== null, "the File menu shows Import measurements");
+  check((await attr(page, "measurementRows")) === "30", `measurements imported by upload (${await attr(page, "measurementRows")} rows)`);
+  await page.waitForTimeout(1000);
+  for (const name of FREE) {
+    const box = await widget(page, name);
+    if (box) await page.mouse.click(box.x - box.w / 2 + 8, box.y);
+    await page.waitForTimeout(300);
+  }
+  const fit = await widget(page, "fit");
+  if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_data.png"), await page.screenshot());
+  check(fit !== null, "the Data and fit window shows Fit");
+  if (!fit) break fitPass;
+  await page.mouse.click(fit.x, fit.y);
+  // Poll the page until the fit is done (as for the sweep above): a fit on
+  // the page's own thread would leave the polls unanswered for its whole
+  // run; in the worker every poll is answered within a frame or two (the
+  // software GL of this headless browser takes 100–200 ms a frame).
+  const t0 = Date.now();
+  let slowest = 0, evaluations = 0, polls = 0, state = "", sawRunning = false;
+  for (;;) {
+    const t = Date.now();
+    const s = await page.evaluate(() => [document.body.dataset.fit ?? "", Number(document.body.dataset.fitEvaluations ?? 0)]);
+    slowest = Math.max(slowest, Date.now() - t);
+    polls++;
+    state = s[0];
+    if (state === "running") {
+      sawRunning = true;
+      evaluations = Math.max(evaluations, s[1]);
+    }
+    if ((sawRunning && state !== "running") || Date.now() - t0 > TIMEOUT) break;
+    await page.waitForTimeout(100);
+  }
+  const ms = Date.now() - t0;
+  if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_fit.png"), await page.screenshot());
+  console.log(`     fit in the browser: ${ms} ms, ${polls} polls answered meanwhile (slowest ${slowest} ms), progress seen up to ${evaluations} evaluations`);
+  check(sawRunning && state === "done", `the fit runs and ends (${state})`);
+  check(slowest < 1000 && polls >= Math.min(5, ms / 400), `the page stays responsive while the fit runs (${polls} polls, slowest ${slowest} ms)`);
+  check(evaluations > 0, "the fit reports its progress while it runs");
+  const values = Object.fromEntries((await attr(page, "fitValues")).split(";").map((kv) => kv.split("=")).map(([k, v]) => [k, Number(v)]));
+  for (const name of FREE) {
+    const native = expect.fit.parameters[name];
+    check(
+      Math.abs(values[name] - native.value) < 0.5 * native.std_error,
+      `browser fit ${name} = ${values[name]} = native ${native.value} (± ${native.std_error})`,
+    );
+  }
+}
 
 // 6. At phone size with touch: 390x844 CSS px, devicePixelRatio 2, touch
 // input (isMobile, hasTouch). Below 800 points the app is one column, the

@@ -59,19 +59,25 @@ cleanup() {
 }
 trap cleanup EXIT
 python3 - "${bin}" "${expect}" <<'PY'
-import json, subprocess, sys, re
+import json, os, subprocess, sys, re
 bin, out = sys.argv[1], sys.argv[2]
 def solve(*args):
     o = subprocess.run([bin, "solve", "--format", "json", *args], check=True, capture_output=True, text=True)
     return json.loads(o.stdout)["turning_radius_cm"]
 link = subprocess.run([bin, "link", "--steering-ratio", "2.2", "--outer-slip", "0.3"], check=True, capture_output=True, text=True).stdout.strip()
 bench = subprocess.run([bin, "bench-curve"], check=True, capture_output=True, text=True).stdout
+measurements = os.path.abspath("tests/data/bulldozer_measurements.csv")
+fit = json.loads(subprocess.run([bin, "fit", "--data", measurements, "--free",
+    "soil.k1,soil.shear_long.friction,soil.shear_lat.friction", "--format", "json"],
+    check=True, capture_output=True, text=True).stdout)
 json.dump({
     "default_radius_cm": solve(),
     "link": link,
     "link_radius_cm": solve("--steering-ratio", "2.2", "--outer-slip", "0.3"),
     "link_steering_ratio": 2.2,
     "native_curve_ms": float(re.match(r"([0-9.]+) ms", bench).group(1)),
+    "measurements": measurements,
+    "fit": fit,
 }, open(out, "w"))
 print(open(out).read()[:200], "...")
 PY

@@ -291,6 +291,43 @@ impl TrackturnApp {
         });
     }
 
+    /// The page's `data-` attributes of the measurements and the fit: rows
+    /// imported, the fit's state (`idle`, `running`, `done`, `failed`), its
+    /// evaluations so far and, once done, "path=value" of each estimate.
+    pub(super) fn fit_attributes(&self) -> Vec<(&'static str, String)> {
+        let rows = self.data.as_ref().map_or(0, |d| d.measurements.rows.len());
+        let (state, evaluations, values) = match &self.fit.job {
+            FitJob::Idle => ("idle", 0, String::new()),
+            FitJob::Running(_) => (
+                "running",
+                self.fit
+                    .job
+                    .status()
+                    .and_then(|(_, p)| p)
+                    .map_or(0, |p| p.evaluations),
+                String::new(),
+            ),
+            FitJob::Done(d) => match &d.result {
+                Ok(f) => (
+                    "done",
+                    f.iterations,
+                    f.parameters
+                        .iter()
+                        .map(|e| format!("{}={}", e.name, e.value))
+                        .collect::<Vec<_>>()
+                        .join(";"),
+                ),
+                Err(_) => ("failed", 0, String::new()),
+            },
+        };
+        vec![
+            ("data-measurement-rows", rows.to_string()),
+            ("data-fit", state.to_string()),
+            ("data-fit-evaluations", evaluations.to_string()),
+            ("data-fit-values", values),
+        ]
+    }
+
     /// Each frame: advance the comparison (only while the window is open and
     /// the inputs are settled) and take the fit's result.
     pub(super) fn work_data(&mut self, ctx: &egui::Context) {
@@ -382,8 +419,7 @@ impl TrackturnApp {
                     ui.horizontal_wrapped(|ui| {
                         for f in list {
                             let mut on = self.fit.free.contains(&f.path);
-                            if ui
-                                .checkbox(&mut on, f.label)
+                            if super::page::mark(f.path, ui.checkbox(&mut on, f.label))
                                 .on_hover_text(format!("{} ({})", f.meaning, f.path))
                                 .changed()
                             {
@@ -396,8 +432,7 @@ impl TrackturnApp {
         let running = self.fit.job.running();
         ui.horizontal(|ui| {
             let can = !running && !self.fit.free.is_empty();
-            if ui
-                .add_enabled(can, egui::Button::new("Fit"))
+            if super::page::mark("fit", ui.add_enabled(can, egui::Button::new("Fit")))
                 .on_hover_text(
                     "Fit the ticked inputs to the measurements, starting from their current values",
                 )

@@ -335,13 +335,15 @@ pub fn inputs_ui(
 
     // Operating point.
     let op = &mut inputs.raw.operation;
-    ui
-        .add(
+    super::page::mark(
+        "steering-ratio",
+        ui.add(
             Slider::new(&mut op.steering_ratio, 1.0..=5.0)
                 .text("Steering ratio K")
                 .max_decimals(3),
-        )
-        .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1");
+        ),
+    )
+    .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1");
     let is_slip = matches!(op.mode, Mode::OuterSlip(_));
     ui.horizontal(|ui| {
         ui.label("Given:");

@@ -2,7 +2,7 @@
 //! plots (tabs, pins, the page's share link): what they offer and what a click does,
 //! as methods of [`TrackturnApp`].
 
-use super::{Tab, TrackturnApp, files};
+use super::{Tab, TrackturnApp, files, page};
 use crate::preset::{self, Preset};
 use egui::{Key, KeyboardShortcut, Modifiers, RichText};
 
@@ -34,8 +34,7 @@ impl TrackturnApp {
                     ui.close();
                 }
                 ui.separator();
-                if ui
-                    .button("Import measurements…")
+                if page::mark("import-measurements", ui.button("Import measurements…"))
                     .on_hover_text("A CSV of measured values (the columns of trackturn's sweep CSV): drawn on the curves, compared with the model, and fitted in the Data and fit window")
                     .clicked()
                 {
@@ -50,7 +49,7 @@ impl TrackturnApp {
                     ui.close();
                 }
                 ui.separator();
-                if ui.button("Export curves (CSV)…").clicked() {
+                if page::mark("export-curves", ui.button("Export curves (CSV)…")).clicked() {
                     let csv = files::curves_csv(&self.session.curves());
                     self.files.save("trackturn_curves.csv", ("CSV table", "csv"), csv.into_bytes());
                     ui.close();
@@ -66,7 +65,7 @@ impl TrackturnApp {
                     }
                     ui.close();
                 }
-                if ui.button("Save screenshot (PNG)…").clicked() {
+                if page::mark("save-screenshot", ui.button("Save screenshot (PNG)…")).clicked() {
                     let tx = self.shots.0.clone();
                     let ctx = ui.ctx().clone();
                     ui.ctx().request_screenshot(move |image| {

@@ -1006,7 +1006,7 @@ impl TrackturnApp {
         if self.session.busy() {
             ctx.request_repaint();
         }
-        self.sync_page();
+        self.sync_page(&ctx);
         self.perf
             .record(t0.elapsed().as_secs_f64() * 1e3, solver_ms);
     }
@@ -1026,12 +1026,13 @@ impl TrackturnApp {
 
     /// Mirror the state to the page, if any: the share link in the URL, and
     /// `data-` attributes on `<body>` with the solver's result.
-    fn sync_page(&mut self) {
+    fn sync_page(&mut self, ctx: &egui::Context) {
         if self.page.is_none() {
             return;
         }
         let fragment = self.share_fragment();
-        let attrs = self.page_attributes();
+        let mut attrs = self.page_attributes();
+        attrs.push(("data-widgets", page::marks_text(ctx)));
         if let Some(page) = self.page.as_mut() {
             if let Some(f) = fragment {
                 page.fragment(f);
@@ -1060,6 +1061,7 @@ impl TrackturnApp {
                 .unwrap_or_default();
             attrs.push(("data-turning-radius-cm", r));
         }
+        attrs.extend(self.fit_attributes());
         let (n, pending) = self.curve_progress();
         attrs.push(("data-curves-done", format!("{}", n - pending)));
         attrs.push(("data-curves-wanted", format!("{n}")));

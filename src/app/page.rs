@@ -6,6 +6,36 @@
 //! implements and hands to [`super::TrackturnApp::with_page`]; natively
 //! there is no page. So `web` depends on `app` and not the reverse.
 
+/// Where some widgets were last drawn, in points (CSS px in the browser):
+/// the page shows them in `data-widgets` ("name:x,y,w,h;…", each the
+/// widget's centre and size) so that a test or an embedding page finds a
+/// widget by name instead of by fixed coordinates that move with the
+/// layout. Kept per context, the last place each was seen.
+#[derive(Clone, Default)]
+struct Marks(std::collections::BTreeMap<&'static str, [f32; 4]>);
+
+/// Note where `response`'s widget is, under `name`. Returns the response.
+pub fn mark(name: &'static str, response: egui::Response) -> egui::Response {
+    let r = response.rect;
+    response.ctx.data_mut(|d| {
+        d.get_temp_mut_or_default::<Marks>(egui::Id::unique("page marks"))
+            .0
+            .insert(name, [r.center().x, r.center().y, r.width(), r.height()]);
+    });
+    response
+}
+
+/// The marks as the `data-widgets` attribute's text.
+pub fn marks_text(ctx: &egui::Context) -> String {
+    ctx.data(|d| d.get_temp::<Marks>(egui::Id::unique("page marks")))
+        .unwrap_or_default()
+        .0
+        .iter()
+        .map(|(k, [x, y, w, h])| format!("{k}:{x:.0},{y:.0},{w:.0},{h:.0}"))
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
 /// Where the app's state is mirrored.
 pub trait Page {
     /// Replace the URL fragment (without adding a history entry).
