@@ -182,9 +182,10 @@ check(Number.isFinite(browserMs) && browserMs > 0, "browser benchmark ran");
     };
     requestAnimationFrame(tick);
   });
-  // The K slider's row at 1280x720: under the preset, the library vehicle
-  // and soil and "Reset to preset" (y = 162, as in the native window).
-  const kRow = 162;
+  // The K slider's row, where the app drew it (data-widgets; at 1280x720
+  // y = 162, under the preset, the library vehicle and soil and "Reset to
+  // preset").
+  const kRow = (await widget(first.page, "steering-ratio"))?.y ?? 162;
   await page.mouse.move(27, kRow);
   await page.mouse.down();
   // The slider spans K = 1…5 over ~100 px: x = 37 is about K = 2.
@@ -242,9 +243,12 @@ await page.mouse.click(19, 12);
 await page.waitForTimeout(500);
 const menuShot = await page.screenshot();
 if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_menu.png"), menuShot);
-// "Export curves (CSV)…" in the File menu, under Open/Save preset and
-// Import/Clear measurements (layout as in the README screenshot).
-await page.mouse.click(79, 150);
+// "Export curves (CSV)…" in the File menu, where the app drew it
+// (data-widgets; at 1280x720 about (79, 150)).
+{
+  const item = await widget(page, "export-curves");
+  await page.mouse.click(item?.x ?? 79, item?.y ?? 150);
+}
 let downloaded = "";
 try {
   const link = page.getByText("click here to download your file");
@@ -267,7 +271,8 @@ for (let attempt = 1; attempt <= 3 && png === null; attempt++) {
   await page.waitForTimeout(500);
   await page.mouse.click(19, 12);
   await page.waitForTimeout(700);
-  await page.mouse.click(88, 196); // "Save screenshot (PNG)…"
+  const item = await widget(page, "save-screenshot"); // "Save screenshot (PNG)…"
+  await page.mouse.click(item?.x ?? 88, item?.y ?? 196);
   try {
     const link = page.getByText("click here to download your file");
     await link.waitFor({ timeout: 20_000 });
@@ -514,7 +519,8 @@ phonePass: {
   // panel's edge (as in the native test at 390x844: K's row centre 135
   // points under the panel's bottom edge); its rail spans x = 26...125,
   // K = 1...5 (1.6 at x = 45).
-  const kY = panelEdge + 135;
+  // Where the app drew it, once open (data-widgets), else that offset.
+  const kY = (await widget(page, "steering-ratio"))?.y ?? panelEdge + 135;
   check(
     openEdge > kY + 20,
     `phone: a tap on "Inputs" opens the panel to its content (its bottom edge from y = ${panelEdge} to ${openEdge} CSS px; ` +

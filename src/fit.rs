@@ -24,8 +24,21 @@
 //!   identify (a singular or near-singular `JᵀJ`) has an infinite one and
 //!   is named in [`Fit::unidentified`].
 //!
+//! - **Which root**: the model can have more than one steady turn at the
+//!   same constants (stiff soils, high slips). Each trial solves a row by
+//!   Newton from its point in the best evaluation so far (cold only where
+//!   that fails), so a rejected trial cannot move rows onto other roots.
+//!   After the optimiser stops, the rows are solved at the best values as
+//!   [`measured::compare`] solves them, which is what the app shows; where
+//!   that gives other roots, the optimiser goes on from those (at most
+//!   three rounds). The misfit and the standard errors are those
+//!   of the compared roots.
+//! - **Goodness of fit**: χ²/ν at the optimum, and [`Fit::poor`] where it
+//!   is far above 1 with every σ given (a false minimum: the method is
+//!   local).
+//!
 //! Pure: no I/O, no threads, no clock; the work is bounded by the
-//! optimiser's evaluation limit.
+//! optimiser's evaluation limit (per round).
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra_lm::{DMatrix, DVector, Dyn, Owned};
@@ -141,7 +154,7 @@ struct Evaluation {
     jacobian: std::cell::OnceCell<Option<Vec<f64>>>,
 }
 
-struct Problem<'a> {
+struct Problem<'a, 'o> {
     base: &'a RawPreset,
     data: &'a Measurements,
     free: &'a [Free],
@@ -158,7 +171,7 @@ struct Problem<'a> {
     start_points: Vec<Option<OperatingPoint>>,
     evaluations: usize,
     /// Told after each evaluation ([`fit_observed`]).
-    observe: &'a mut dyn FnMut(Progress),
+    observe: &'o mut dyn FnMut(Progress),
 }
 
 /// `base` with the free parameters at `values`.
@@ -204,18 +217,7 @@ fn solve_rows(
     Some(points)
 }
 
-/// The preset of one row's conditions (for its sensitivities).
-fn row_preset(raw: &RawPreset, data: &Measurements, row: &measured::Row) -> RawPreset {
-    let mut r = raw.clone();
-    r.operation.steering_ratio = row.steering_ratio;
-    r.operation.mode = data.given.mode(row.given);
-    if let Some(a) = row.traction_angle_deg {
-        r.operation.traction_angle_deg = a;
-    }
-    r
-}
-
-impl Problem<'_> {
+impl Problem<'_, '_> {
     fn evaluate(&self, theta: &DVector<f64>) -> Option<Evaluation> {
         let values: Vec<f64> = self
             .free
@@ -228,9 +230,17 @@ impl Problem<'_> {
             Some((_, b, _)) => &b.points,
             None => &self.start_points,
         };
-        let points = solve_rows(&raw, self.data, near);
+        let points = solve_rows(&raw, self.data, near)?;
+        self.evaluation_at(raw, points)
+    }
 
-        let points = points?;
+    /// The evaluation of `raw` whose rows are at `points` (`None` if a row
+    /// has no point or a residual is not finite).
+    fn evaluation_at(
+        &self,
+        raw: RawPreset,
+        points: Vec<Option<OperatingPoint>>,
+    ) -> Option<Evaluation> {
         let residuals: Vec<f64> = self
             .entries
             .iter()
@@ -264,7 +274,8 @@ impl Problem<'_> {
                 for (k, entry) in self.entries.iter().enumerate() {
                     let pt = e.points[entry.row].as_ref()?;
                     if sens[entry.row].is_none() {
-                        let rp = row_preset(&e.raw, self.data, &self.data.rows[entry.row]);
+                        let rp =
+                            measured::row_raw(&e.raw, self.data.given, &self.data.rows[entry.row]);
                         sens[entry.row] = Some(
                             sensitivity::sensitivities_of(&rp, pt, |p| names.contains(&p)).ok()?,
                         );
@@ -282,7 +293,7 @@ impl Problem<'_> {
     }
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
+impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
     type ResidualStorage = Owned<f64, Dyn>;
     type JacobianStorage = Owned<f64, Dyn, Dyn>;
     type ParameterStorage = Owned<f64, Dyn>;
@@ -442,6 +453,10 @@ fn termination_words(t: &TerminationReason) -> String {
 /// and with 100.
 const STEP_BOUND: f64 = 0.1;
 
+/// Rounds of the optimiser at most (see [`fit_observed`]): a new round only
+/// where the compared rows sit on other roots than the fit's.
+const MAX_ROUNDS: usize = 3;
+
 /// A fit whose misfit per degree of freedom exceeds 1 by more than this
 /// many of its standard deviations √(2/ν) has not reached the data (the
 /// χ² of ν degrees of freedom has mean ν and variance 2ν).
@@ -528,35 +543,66 @@ pub fn fit_observed(
         .params;
     let before = measured::compare(&before_params, data);
 
-    let mut problem = Problem {
-        base,
-        data,
-        free: &vars,
-        entries: &entries,
-        theta: theta0.clone(),
-        evaluation: None,
-        best: None,
-        start_points: before.points.clone(),
-        evaluations: 0,
-        observe,
+    // Rounds of the optimiser: after each, the rows are solved at the best
+    // values as `measured::compare` solves them (cold at a row's first K,
+    // then warm along the file), which is what the app and `compare` show
+    // for these constants. Where some row sits on another of the model's
+    // roots than the fit followed it to, the fit goes on from there, on
+    // those roots; the last round's values are the answer, and the
+    // standard errors are those of the compared roots.
+    let mut start_points = before.points.clone();
+    let mut theta_start = theta0.clone();
+    let mut evaluations = 0;
+    let mut observe = observe;
+    let mut round = 0;
+    let (problem, report, theta, eval) = loop {
+        round += 1;
+        let mut problem = Problem {
+            base,
+            data,
+            free: &vars,
+            entries: &entries,
+            theta: theta_start.clone(),
+            evaluation: None,
+            best: None,
+            start_points,
+            evaluations,
+            observe,
+        };
+        problem.set_params(&theta_start);
+        if problem.evaluation.is_none() {
+            return Err(FitError::Start(
+                "some measured row has no steady turn at the starting values".into(),
+            ));
+        }
+        let (problem, report) = LevenbergMarquardt::new()
+            .with_stepbound(STEP_BOUND)
+            .with_patience(30)
+            .minimize(problem);
+        // The best values that solved.
+        let Some((theta, best, ssr)) = problem.best.clone() else {
+            return Err(FitError::Start(
+                "the fit ended where the model does not solve".into(),
+            ));
+        };
+        let compared = Preset::try_from(best.raw.clone())
+            .ok()
+            .map(|p| measured::compare(&p.params, data).points)
+            .and_then(|points| problem.evaluation_at(best.raw.clone(), points));
+        let Some(compared) = compared else {
+            break (problem, report, theta, best);
+        };
+        let compared_ssr: f64 = compared.residuals.iter().map(|r| r * r).sum();
+        let same_roots = (compared_ssr - ssr).abs() <= 1e-9 * (1.0 + ssr);
+        if same_roots || round == MAX_ROUNDS {
+            break (problem, report, theta, compared);
+        }
+        start_points = compared.points.clone();
+        theta_start = theta;
+        evaluations = problem.evaluations;
+        observe = problem.observe;
     };
-    problem.set_params(&theta0);
-    if problem.evaluation.is_none() {
-        return Err(FitError::Start(
-            "some measured row has no steady turn at the starting values".into(),
-        ));
-    }
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_stepbound(STEP_BOUND)
-        .with_patience(30)
-        .minimize(problem);
     let reason = termination_words(&report.termination);
-    // The best values that solved.
-    let Some((theta, eval, _)) = problem.best.clone() else {
-        return Err(FitError::Start(
-            "the fit ended where the model does not solve".into(),
-        ));
-    };
     let values: Vec<f64> = vars
         .iter()
         .zip(theta.iter())

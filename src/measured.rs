@@ -25,6 +25,7 @@
 use crate::driver;
 use crate::output::{self, Output};
 use crate::params::{Mode, Params};
+use crate::preset::RawPreset;
 use crate::solution::OperatingPoint;
 
 /// Why a measurement file could not be read; `line` and `column` are
@@ -442,15 +443,40 @@ pub struct Comparison {
     pub failed_lines: Vec<usize>,
 }
 
+/// A row's conditions: its steering ratio, the given quantity at its value,
+/// and its traction angle in degrees if the file gives one (else the
+/// case's). [`row_params`] and [`row_raw`] apply them.
+fn conditions(given: GivenKind, row: &Row) -> (f64, Mode, Option<f64>) {
+    (
+        row.steering_ratio,
+        given.mode(row.given),
+        row.traction_angle_deg,
+    )
+}
+
 /// `params` at one row's conditions.
 pub fn row_params(params: &Params, given: GivenKind, row: &Row) -> Params {
+    let (k, mode, alpha_deg) = conditions(given, row);
     let mut p = params.clone();
-    p.operation.steering_ratio = row.steering_ratio;
-    p.operation.mode = given.mode(row.given);
-    if let Some(a) = row.traction_angle_deg {
+    p.operation.steering_ratio = k;
+    p.operation.mode = mode;
+    if let Some(a) = alpha_deg {
         p.operation.traction_angle_rad = a.to_radians();
     }
     p
+}
+
+/// The raw preset `raw` at one row's conditions (what the sensitivities
+/// of that row take).
+pub fn row_raw(raw: &RawPreset, given: GivenKind, row: &Row) -> RawPreset {
+    let (k, mode, alpha_deg) = conditions(given, row);
+    let mut r = raw.clone();
+    r.operation.steering_ratio = k;
+    r.operation.mode = mode;
+    if let Some(a) = alpha_deg {
+        r.operation.traction_angle_deg = a;
+    }
+    r
 }
 
 /// Agreement of model values with measured ones (pairs in output units).

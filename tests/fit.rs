@@ -162,6 +162,33 @@ fn noisy_data_give_the_constants_within_their_standard_errors() {
             f.poor(),
             f.parameters.iter().map(|e| e.value).collect::<Vec<_>>()
         );
+        // The misfit reported is that of the model as `measured::compare`
+        // (and the app) solves it at the fitted values: no row on another
+        // of the model's roots than the one shown (where compare solves
+        // every row; a poor fit may end where it does not).
+        let params = trackturn::preset::Preset::try_from(f.preset.clone())
+            .unwrap()
+            .params;
+        let compared = measured::compare(&params, &data);
+        let mut ssr = 0.0;
+        for (q, out) in data.quantities.iter().enumerate() {
+            for (row, pt) in data.rows.iter().zip(&compared.points) {
+                if let (Some(m), Some(pt)) = (row.values[q], pt) {
+                    let r = (out.value(pt) - m.value) / m.sigma.unwrap();
+                    ssr += r * r;
+                }
+            }
+        }
+        let chi2 = ssr / (f.points - f.parameters.len()) as f64;
+        assert!(
+            compared.failed_lines.is_empty() || f.poor() || !f.converged,
+            "{factors:?}: a fit that reached the data where compare has no steady turn"
+        );
+        assert!(
+            !compared.failed_lines.is_empty() || (chi2 - f.reduced_chi2).abs() < 1e-9 * chi2,
+            "{factors:?}: compared χ²/ν {chi2} vs the fit's {}",
+            f.reduced_chi2
+        );
         if !f.converged || f.poor() {
             continue;
         }

@@ -1172,6 +1172,59 @@ fn a_fit_applied_sets_the_input_and_one_undo_restores_it() {
     h.get_by_role_and_label(Role::Button, "Apply");
 }
 
+/// While a fit runs the window shows its progress (model evaluations and
+/// the misfit so far, from `fit::Progress`), and *Cancel* ends it: no
+/// result, the inputs untouched, Fit offered again.
+#[test]
+fn a_running_fit_shows_its_progress_and_cancel_ends_it() {
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    for (get, factor) in [0.5, 1.2, 0.8].into_iter().enumerate() {
+        let soil = &mut h.state_mut().inputs.raw.soil;
+        let v = match get {
+            0 => &mut soil.k1,
+            1 => &mut soil.shear_long.friction,
+            _ => &mut soil.shear_lat.friction,
+        };
+        *v *= factor;
+    }
+    h.run_steps(3);
+    let inputs = h.state().inputs.clone();
+    h.state_mut()
+        .import_measurements_text("bulldozer_measurements.csv", MEASUREMENTS);
+    h.run_steps(2);
+    for label in ["k1", "mrL", "mrT"] {
+        h.get_by_role_and_label(Role::CheckBox, label).click();
+        h.run_steps(2);
+    }
+    h.get_by_label("3 free");
+    h.get_by_role_and_label(Role::Button, "Fit")
+        .click_accesskit();
+    h.run_steps(2);
+    let t = std::time::Instant::now();
+    while h
+        .query_by_label_contains("model evaluations, misfit")
+        .is_none()
+    {
+        assert!(
+            h.state().fit_running(),
+            "the fit ended before any progress was shown"
+        );
+        assert!(t.elapsed().as_secs() < 60, "no progress shown");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.step();
+    }
+    h.get_by_role_and_label(Role::Button, "Cancel")
+        .click_accesskit();
+    h.run_steps(2);
+    assert!(!h.state().fit_running());
+    assert!(h.state().fit_result().is_none());
+    assert!(h.query_by_role_and_label(Role::Button, "Cancel").is_none());
+    assert!(h.query_by_label_contains("model evaluations").is_none());
+    assert_eq!(h.state().inputs, inputs);
+    h.get_by_role_and_label(Role::Button, "Fit");
+}
+
 /// At a phone's size the *Data and fit* window fits the screen: its table
 /// and the Fit button inside the 390 points.
 #[test]
