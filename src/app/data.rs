@@ -357,17 +357,35 @@ impl TrackturnApp {
         }
         let mut open = true;
         // Over the numbers panel at first (the right), clear of the inputs
-        // and the first plots; on a phone the width of the screen.
+        // and the first plots; on a phone the width of the screen. Before
+        // a fit's results it is as tall as its content (no empty
+        // half-window over the plots); with them, as tall as the screen
+        // allows (the results without scrolling at 1280x720). egui keeps a
+        // window's size, so the two are two windows (ids), the second
+        // opening where the first was.
         let screen = ctx.content_rect();
         let width = (screen.width() - 30.0).clamp(200.0, 420.0);
-        egui::Window::new("Data and fit")
+        let tall = (screen.height() - 90.0).max(200.0);
+        let results = matches!(self.fit.job, FitJob::Done(_));
+        let id = |results: bool| egui::Id::unique(("data and fit window", results));
+        let pos = ctx.memory(|m| m.area_rect(id(!results))).map_or(
+            egui::pos2(screen.right() - width - 20.0, screen.top() + 60.0),
+            |r| r.min,
+        );
+        let window = egui::Window::new("Data and fit")
+            .id(id(results))
             .open(&mut open)
-            .default_pos([screen.right() - width - 20.0, screen.top() + 60.0])
+            .default_pos(pos)
             .default_width(width)
             .max_width(width)
-            .default_height((screen.height() - 90.0).max(200.0))
-            .vscroll(true)
-            .show(ctx, |ui| self.data_contents_ui(ui));
+            .max_height(tall)
+            .vscroll(true);
+        let window = if results {
+            window.default_height(tall)
+        } else {
+            window.resizable([true, false])
+        };
+        window.show(ctx, |ui| self.data_contents_ui(ui));
         if !open {
             self.fit.open = false;
         }
