@@ -393,6 +393,9 @@ pub struct Fit {
     /// Every entry used has its σ (else σ = 1 and χ²/ν is the residuals'
     /// variance in their units).
     pub all_sigma: bool,
+    /// Starts tried (1, or more where the given one did not reach the
+    /// data: [`fit_observed`]).
+    pub starts: usize,
     /// The preset with the fitted values.
     pub preset: RawPreset,
 }
@@ -407,6 +410,11 @@ impl Fit {
         self.all_sigma
             && dof > 0
             && self.reduced_chi2 > 1.0 + POOR_FIT_SIGMAS * (2.0 / dof as f64).sqrt()
+    }
+
+    /// The fit reached the data: converged, and not [`Fit::poor`].
+    pub fn reached(&self) -> bool {
+        self.converged && !self.poor()
     }
 
     /// The warning a poor fit gets, in words.
@@ -480,8 +488,106 @@ pub fn fit(base: &RawPreset, data: &Measurements, free: &[&str]) -> Result<Fit, 
 }
 
 /// [`fit`], telling `observe` the [`Progress`] after each evaluation (at
-/// most the optimiser's evaluation limit of them).
+/// most the optimiser's evaluation limit of them, per start).
+///
+/// **Other starts.** Where the fit from `base` does not reach the data
+/// (not converged, or [`Fit::poor`]), it is tried again from up to
+/// [`OTHER_STARTS`] other starts around the given one (each free value
+/// ×1.5 or ÷1.5 in a fixed pattern: all up, all down, alternating both
+/// ways; kept within its range), and the fit with the smallest misfit is
+/// the answer, with the initial values and the agreement before of the
+/// given start and [`Fit::starts`] saying how many were tried. A standard
+/// multistart for a local method on a sum of squares with false minima;
+/// a fit that reaches the data the first time costs nothing more.
 pub fn fit_observed(
+    base: &RawPreset,
+    data: &Measurements,
+    free: &[&str],
+    observe: &mut dyn FnMut(Progress),
+) -> Result<Fit, FitError> {
+    let mut offset = 0;
+    let mut best_ssr = f64::NAN;
+    // The evaluations over all starts, and the smallest sum of squares of
+    // any (`f64::min` takes the number where one side is NaN).
+    let mut tell = |offset: usize, best_ssr: &mut f64, p: Progress| {
+        *best_ssr = best_ssr.min(p.best_ssr);
+        observe(Progress {
+            evaluations: offset + p.evaluations,
+            best_ssr: *best_ssr,
+        });
+    };
+    let first = fit_once(base, data, free, &mut |p| tell(0, &mut best_ssr, p))?;
+    offset += first.iterations;
+    let mut best = first.clone();
+    let mut starts = 1;
+    for pattern in 0..OTHER_STARTS {
+        if best.reached() {
+            break;
+        }
+        let Some(start) = other_start(base, &first, pattern) else {
+            continue;
+        };
+        starts += 1;
+        let run = fit_once(&start, data, free, &mut |p| tell(offset, &mut best_ssr, p));
+        if let Ok(f) = run {
+            offset += f.iterations;
+            if f.reduced_chi2 < best.reduced_chi2 || (f.reached() && !best.reached()) {
+                best = f;
+            }
+        }
+    }
+    best.iterations = offset;
+    best.starts = starts;
+    for (e, e0) in best.parameters.iter_mut().zip(&first.parameters) {
+        e.initial = e0.initial;
+    }
+    for (q, q0) in best.quantities.iter_mut().zip(&first.quantities) {
+        q.before = q0.before;
+    }
+    if starts > 1 {
+        best.reason = format!(
+            "{} (best of {starts} starts: the given one did not reach the data)",
+            best.reason
+        );
+    }
+    Ok(best)
+}
+
+/// Other starts tried at most where the first does not reach the data
+/// ([`fit_observed`]).
+pub const OTHER_STARTS: usize = 4;
+
+/// The `pattern`-th other start around the given one of `first`: each
+/// free value ×1.5 or ÷1.5 (all up, all down, then alternating), within
+/// its range; a value of 0 moves by a quarter of its range instead.
+/// `None` where no start results (every value pinned at its bound).
+fn other_start(base: &RawPreset, first: &Fit, pattern: usize) -> Option<RawPreset> {
+    let mut raw = base.clone();
+    let mut moved = false;
+    for (j, e) in first.parameters.iter().enumerate() {
+        let up = match pattern {
+            0 => true,
+            1 => false,
+            2 => j % 2 == 0,
+            _ => j % 2 == 1,
+        };
+        let limit = limits::of_path(&e.name);
+        let x0 = e.initial;
+        let x = if x0 != 0.0 {
+            if up { x0 * 1.5 } else { x0 / 1.5 }
+        } else {
+            let span = limit.map_or(1.0, |l| 0.25 * (l.hi - l.lo));
+            if up { span } else { -span }
+        };
+        let x = limit.map_or(x, |l| x.clamp(l.lo, l.hi));
+        moved |= x != x0;
+        raw = set_parameter(&raw, &e.name, x).ok()?;
+    }
+    moved.then_some(raw)
+}
+
+/// One start of [`fit_observed`].
+fn fit_once(
     base: &RawPreset,
     data: &Measurements,
     free: &[&str],
@@ -654,6 +760,7 @@ pub fn fit_observed(
         unidentified,
         reduced_chi2,
         all_sigma,
+        starts: 1,
         preset,
     })
 }

@@ -116,10 +116,10 @@ fn exact_data_give_the_constants_back() {
 /// constants back within three standard errors, with honest (finite, not
 /// zero) standard errors and a misfit χ²/ν near 1, or says it did not
 /// reach the data (not converged, or flagged poor): never a confident
-/// wrong number. And at least one start reaches the data (two of the four
-/// do, from [0.5, 1.2, 0.8] and [1.5, 1.2, 0.8]; from [1.5, 0.8, 1.2] the
-/// fit stops toward the plateau of stiff soil and is flagged, and at
-/// [0.5, 0.8, 1.2] some row has no steady turn, which is refused).
+/// wrong number. Three of the four reach the data: from [1.5, 0.8, 1.2]
+/// the first run stops toward the plateau of stiff soil, and one of the
+/// other starts (`fit::OTHER_STARTS`) reaches it; at [0.5, 0.8, 1.2] some
+/// row has no steady turn, which is refused.
 #[test]
 fn noisy_data_give_the_constants_within_their_standard_errors() {
     let t = truth();
@@ -193,6 +193,13 @@ fn noisy_data_give_the_constants_within_their_standard_errors() {
             continue;
         }
         reached += 1;
+        assert_eq!(
+            f.starts > 1,
+            factors == [1.5, 0.8, 1.2],
+            "{factors:?}: {}",
+            f.reason
+        );
+        assert_eq!(f.parameters[0].initial, truths[0].1 * factors[0]);
         assert!(f.reduced_chi2 < 2.0, "{factors:?}: χ²/ν {}", f.reduced_chi2);
         for (e, (name, want)) in f.parameters.iter().zip(truths) {
             assert_eq!(e.name, name);
@@ -209,7 +216,7 @@ fn noisy_data_give_the_constants_within_their_standard_errors() {
             );
         }
     }
-    assert!(reached >= 1, "no start reached the data");
+    assert_eq!(reached, 3, "starts that reached the data");
 }
 
 /// A fit that cannot reach the data says so: every turning radius 15 cm
@@ -237,6 +244,10 @@ fn a_fit_that_cannot_reach_the_data_is_flagged() {
     let bad = fit::fit(&t, &shifted, &free).unwrap();
     assert!(bad.all_sigma);
     assert!(bad.poor(), "χ²/ν {}", bad.reduced_chi2);
+    // It tried the other starts, and says so.
+    assert_eq!(bad.starts, 1 + fit::OTHER_STARTS);
+    assert!(bad.reason.contains("best of 5 starts"), "{}", bad.reason);
+    assert_eq!(ok.starts, 1);
     assert!(
         bad.poor_words()
             .unwrap()

@@ -66,6 +66,7 @@ fn fit_json(f: &Fit) -> Value {
         "unidentified": f.unidentified,
         "reduced_chi2": num(f.reduced_chi2),
         "poor_fit": f.poor(),
+        "starts": f.starts,
         "left_out": f.left_out.iter().filter_map(|o| o.csv_column()).collect::<Vec<_>>(),
     })
 }
