@@ -304,7 +304,7 @@ fitPass: {
     try {
       // rfd opens the browser's file chooser (the click is a user gesture).
       const [chooser] = await Promise.all([
-        page.waitForEvent("filechooser", { timeout: 10_000 }),
+        page.waitForEvent("filechooser", { timeout: 5_000 }),
         page.mouse.click(item.x, item.y),
       ]);
       await chooser.setFiles(expect.measurements);
