@@ -38,14 +38,9 @@ pub fn solve_with(params: &Params, opts: &SolveOptions) -> Solution {
 /// the cold path if that fails or lands on a point that fails the sanity
 /// check.
 pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOptions) -> Solution {
-    let model = Model::new(params);
-    let (_, lambda) = Given::of(params.operation.mode);
-    let mut ws = model.workspace();
-    ws.budget = model.solve_budget();
-    let guess = solver::unknowns_from(&model, previous);
-    let out = solver::newton(&model, guess, lambda, &mut ws, opts);
-    if out.converged() && solver::plausible(&model, &out.u) {
-        return solver::finish(&model, lambda, out, &mut ws, opts);
+    let near = Near::newton(params, previous, opts);
+    if near.out.converged() && solver::plausible(&near.model, &near.out.u) {
+        return near.finish(opts);
     }
     solve_with(params, opts)
 }
@@ -53,23 +48,53 @@ pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOption
 /// Newton from `previous` only, with no cold fall-back: the point on the
 /// same branch as `previous` for parameters near its own, or `None` if
 /// Newton does not converge there. No sanity test: a branch that leaves
-/// the sane region (a pitch past 10°, say) is still that branch. For callers that
-/// must not jump to another root (a fit's trial values: a row solved cold
-/// may land on another of the model's roots, which makes the sum of
-/// squares jump; a step too long is better shortened).
+/// the sane region (a pitch past 10°, say) is still that branch. For
+/// callers that must not jump to another root (a fit's trial values: a row
+/// solved cold may land on another of the model's roots, which makes the
+/// sum of squares jump; a step too long is better shortened).
 pub fn solve_near(
     params: &Params,
     previous: &OperatingPoint,
     opts: &SolveOptions,
 ) -> Option<Solution> {
-    let model = Model::new(params);
-    let (_, lambda) = Given::of(params.operation.mode);
-    let mut ws = model.workspace();
-    ws.budget = model.solve_budget();
-    let guess = solver::unknowns_from(&model, previous);
-    let out = solver::newton(&model, guess, lambda, &mut ws, opts);
-    out.converged()
-        .then(|| solver::finish(&model, lambda, out, &mut ws, opts))
+    let near = Near::newton(params, previous, opts);
+    near.out.converged().then(|| near.finish(opts))
+}
+
+/// A Newton run at `params` from `previous`'s unknowns, within the solve
+/// budget ([`solve_warm`], [`solve_near`]).
+struct Near {
+    model: Model,
+    lambda: f64,
+    ws: Workspace,
+    out: NewtonOutcome,
+}
+
+impl Near {
+    fn newton(params: &Params, previous: &OperatingPoint, opts: &SolveOptions) -> Near {
+        let model = Model::new(params);
+        let (_, lambda) = Given::of(params.operation.mode);
+        let mut ws = model.workspace();
+        ws.budget = model.solve_budget();
+        let guess = solver::unknowns_from(&model, previous);
+        let out = solver::newton(&model, guess, lambda, &mut ws, opts);
+        Near {
+            model,
+            lambda,
+            ws,
+            out,
+        }
+    }
+
+    fn finish(self, opts: &SolveOptions) -> Solution {
+        let Near {
+            model,
+            lambda,
+            mut ws,
+            out,
+        } = self;
+        solver::finish(&model, lambda, out, &mut ws, opts)
+    }
 }
 
 /// Finish a cold outcome, or replace it by the point that continuation
