@@ -574,24 +574,26 @@ fn fit_result_ui(ui: &mut egui::Ui, fit: &Fit, done: &FitDone, applied: bool) ->
     let unit = |path: &str| field_of(path).map_or("", |f| f.unit.trim());
     egui::Grid::new("fit estimates")
         .striped(true)
-        .num_columns(4)
+        .num_columns(5)
         .show(ui, |ui| {
-            for h in ["parameter", "initial", "fitted", "± std error"] {
+            // The unit once, in its own column (with it in every cell the
+            // table ran past the window for k1's N/cm^(2+n1)).
+            for h in ["parameter", "initial", "fitted", "± std error", "unit"] {
                 ui.label(RichText::new(h).strong());
             }
             ui.end_row();
             for e in &fit.parameters {
-                let u = unit(&e.name);
                 ui.label(name(&e.name)).on_hover_text(&e.name);
-                ui.label(fmt_value(e.initial, u));
-                ui.label(fmt_value(e.value, u));
+                ui.label(fmt_value(e.initial, ""));
+                ui.label(fmt_value(e.value, ""));
                 if e.std_error.is_finite() {
-                    ui.label(format!("± {}", fmt_value(e.std_error, u)));
+                    ui.label(format!("± {}", fmt_value(e.std_error, "")));
                 } else {
                     ui.label("not identified").on_hover_text(
                         "The measurements do not pin this value down: changing it (together with the others) leaves the fit as good.",
                     );
                 }
+                ui.label(unit(&e.name));
                 ui.end_row();
             }
         });
