@@ -170,14 +170,26 @@ impl FitJob {
 }
 
 impl Running {
+    /// Everything the thread sent; a thread gone without its answer is
+    /// answered with an error (one loop, so that no message arriving
+    /// meanwhile is dropped).
     #[cfg(not(target_arch = "wasm32"))]
     fn take_messages(&mut self) -> Vec<FitMessage> {
-        let mut out: Vec<FitMessage> = self.rx.try_iter().collect();
-        let finished = out.iter().any(|m| matches!(m, FitMessage::Done(_)));
-        if !finished && let Err(std::sync::mpsc::TryRecvError::Disconnected) = self.rx.try_recv() {
-            out.push(FitMessage::Done(Box::new(Err(
-                "the fit stopped unexpectedly".into(),
-            ))));
+        use std::sync::mpsc::TryRecvError;
+        let mut out = Vec::new();
+        loop {
+            match self.rx.try_recv() {
+                Ok(m) => out.push(m),
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => {
+                    if !out.iter().any(|m| matches!(m, FitMessage::Done(_))) {
+                        out.push(FitMessage::Done(Box::new(Err(
+                            "the fit stopped unexpectedly".into(),
+                        ))));
+                    }
+                    break;
+                }
+            }
         }
         out
     }
