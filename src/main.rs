@@ -73,15 +73,14 @@ enum Command {
     BenchCurve,
 }
 
-/// Options of `link`.
+/// The operating point of a one-point command (`solve`, `sensitivity`,
+/// `link`); each overrides the preset's value.
 #[derive(Debug, Args)]
-struct LinkArgs {
-    #[command(flatten)]
-    common: Common,
-    /// Steering ratio K = V_to/V_ti, 1 to 20
+struct PointArgs {
+    /// Steering ratio K = V_to/V_ti, 1 to 20 (1 = straight running)
     #[arg(long, value_name = "K", allow_negative_numbers = true)]
     steering_ratio: Option<f64>,
-    /// Given outer-track slip i_o in (-1, 1)
+    /// Given outer-track slip i_o in (-1, 1); the drawbar pull is solved for
     #[arg(
         long,
         value_name = "I",
@@ -89,9 +88,18 @@ struct LinkArgs {
         conflicts_with = "drawbar_pull"
     )]
     outer_slip: Option<f64>,
-    /// Given drawbar pull T4 in N
+    /// Given drawbar pull T4 in N (|T4| at most 10 W); the outer slip is solved for
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     drawbar_pull: Option<f64>,
+}
+
+/// Options of `link`.
+#[derive(Debug, Args)]
+struct LinkArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    point: PointArgs,
     /// Address of the served web build; the link is printed as URL#p=…
     #[arg(long, value_name = "URL", default_value = "")]
     base_url: String,
@@ -136,19 +144,11 @@ impl From<ClosureArg> for Closure {
 }
 
 #[derive(Debug, Args)]
-#[command(group(ArgGroup::new("given").args(["outer_slip", "drawbar_pull"]).multiple(false)))]
 struct SolveArgs {
     #[command(flatten)]
     common: Common,
-    /// Steering ratio K = V_to/V_ti, 1 to 20 (1 = straight running)
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
-    steering_ratio: Option<f64>,
-    /// Given outer-track slip i_o in (-1, 1); the drawbar pull is solved for
-    #[arg(long, value_name = "I", allow_negative_numbers = true)]
-    outer_slip: Option<f64>,
-    /// Given drawbar pull T4 in N (|T4| at most 10 W); the outer slip is solved for
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    drawbar_pull: Option<f64>,
+    #[command(flatten)]
+    point: PointArgs,
     /// Include per-node profiles of both tracks (JSON only)
     #[arg(long)]
     profiles: bool,
@@ -164,19 +164,11 @@ enum SolveFormat {
 }
 
 #[derive(Debug, Args)]
-#[command(group(ArgGroup::new("given").args(["outer_slip", "drawbar_pull"]).multiple(false)))]
 struct SensitivityArgs {
     #[command(flatten)]
     common: Common,
-    /// Steering ratio K = V_to/V_ti, 1 to 20 (1 = straight running)
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
-    steering_ratio: Option<f64>,
-    /// Given outer-track slip i_o in (-1, 1); the drawbar pull is solved for
-    #[arg(long, value_name = "I", allow_negative_numbers = true)]
-    outer_slip: Option<f64>,
-    /// Given drawbar pull T4 in N (|T4| at most 10 W); the outer slip is solved for
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    drawbar_pull: Option<f64>,
+    #[command(flatten)]
+    point: PointArgs,
     /// Output format (CSV: one row per input and output)
     #[arg(long, value_enum, default_value_t = SensitivityFormat::Json)]
     format: SensitivityFormat,

@@ -101,19 +101,6 @@ pub struct Measurements {
     pub rows: Vec<Row>,
 }
 
-/// The sweep CSV's columns that are not measurements (read past).
-const SOLVER_COLUMNS: &[&str] = &[
-    "given",
-    "converged",
-    "reason",
-    "iterations",
-    "evaluations",
-    "residual_norm",
-    "pitch_residual_ncm",
-    "closure",
-    "warnings",
-];
-
 /// Split one CSV line into cells (RFC 4180 quotes: `"a, b"`, `""` inside).
 fn split_line(line: &str) -> Vec<String> {
     let mut cells = vec![String::new()];
@@ -177,7 +164,9 @@ fn header(cells: &[String]) -> Result<Header, DataError> {
             "outer_slip" => Column::OuterSlip,
             "drawbar_pull_n" => Column::DrawbarPull,
             "traction_angle_deg" => Column::TractionAngle,
-            n if SOLVER_COLUMNS.contains(&n) => Column::Ignored,
+            // The sweep CSV's other record columns (its solver account):
+            // read past.
+            n if output::csv::is_record_column(n) => Column::Ignored,
             n if n.starts_with("sigma_") => Column::Ignored, // resolved below
             n => match output::quantity(n).filter(|q| q.csv_column().as_deref() == Some(n)) {
                 Some(q) => {

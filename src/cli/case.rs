@@ -9,7 +9,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use trackturn::preset::{self, PresetError, RawOperation};
 use trackturn::{Mode, Params};
 
-use crate::Common;
+use crate::{Common, PointArgs};
 
 /// Load `--preset`: a built-in id, else a path to a RON file; the default
 /// preset when absent.
@@ -118,13 +118,14 @@ pub(crate) fn operation_with(
 /// The case of a one-point command (`solve`, `sensitivity`, `link`):
 /// [`load_case`], then its operating point with the options, K and the
 /// given quantity ([`operation_with`]).
-pub(crate) fn point_case(
-    common: &Common,
-    k: Option<f64>,
-    outer_slip: Option<f64>,
-    drawbar_pull: Option<f64>,
-) -> Result<preset::Preset> {
+pub(crate) fn point_case(common: &Common, point: &PointArgs) -> Result<preset::Preset> {
     let mut preset = load_case(common)?;
-    preset.params.operation = operation_with(&preset.params, common, k, outer_slip, drawbar_pull)?;
+    preset.params.operation = operation_with(
+        &preset.params,
+        common,
+        point.steering_ratio,
+        point.outer_slip,
+        point.drawbar_pull,
+    )?;
     Ok(preset)
 }

@@ -13,11 +13,7 @@ use trackturn::preset::{self, Preset};
 use super::case::load_case;
 use super::emit;
 use crate::{FitArgs, SolveFormat};
-
-/// A finite number as JSON, anything else as `null`.
-fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
-}
+use trackturn::output::json::num;
 
 fn opt(x: Option<f64>) -> Value {
     x.map_or(Value::Null, num)

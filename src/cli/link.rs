@@ -11,12 +11,7 @@ use crate::LinkArgs;
 /// Print `BASE_URL#p=…`, the case (preset, library parts, overrides) as a
 /// share-link fragment.
 pub(crate) fn cmd_link(args: &LinkArgs) -> Result<ExitCode> {
-    let preset = point_case(
-        &args.common,
-        args.steering_ratio,
-        args.outer_slip,
-        args.drawbar_pull,
-    )?;
+    let preset = point_case(&args.common, &args.point)?;
     let fragment = trackturn::share::encode(&preset.to_raw());
     emit(&format!("{}#{fragment}\n", args.base_url))?;
     Ok(ExitCode::SUCCESS)

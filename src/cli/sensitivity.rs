@@ -13,34 +13,13 @@ use trackturn::sensitivity::{self, N_OUTPUTS, Sensitivities};
 use super::case::point_case;
 use super::emit;
 use crate::{SensitivityArgs, SensitivityFormat};
-
-/// A finite number as JSON, anything else as `null`.
-fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
-}
-
-/// A finite number as a CSV cell (with an exponent for very small or
-/// large magnitudes, as `output::csv` writes them), else empty.
-fn cell(x: f64) -> String {
-    let a = x.abs();
-    if !x.is_finite() {
-        String::new()
-    } else if a != 0.0 && !(1e-4..1e15).contains(&a) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
+use trackturn::output::csv::cell;
+use trackturn::output::json::num;
 
 /// Solve the case's operating point and print its sensitivities; exit
 /// code 1 if it did not converge (the record is printed with nulls).
 pub(crate) fn cmd_sensitivity(args: &SensitivityArgs) -> Result<ExitCode> {
-    let preset = point_case(
-        &args.common,
-        args.steering_ratio,
-        args.outer_slip,
-        args.drawbar_pull,
-    )?;
+    let preset = point_case(&args.common, &args.point)?;
     let raw = preset.to_raw();
     // The parameters as the sensitivities see them: the raw preset validated.
     let params = Preset::try_from(raw.clone())

@@ -14,12 +14,7 @@ use crate::{SolveArgs, SolveFormat};
 /// Solve the case's operating point and print it; exit code 1 if it did
 /// not converge (its record is still printed).
 pub(crate) fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
-    let preset = point_case(
-        &args.common,
-        args.steering_ratio,
-        args.outer_slip,
-        args.drawbar_pull,
-    )?;
+    let preset = point_case(&args.common, &args.point)?;
     let params = preset.params.clone();
     if args.profiles && args.format == SolveFormat::Text {
         bail!("--profiles: per-node profiles are printed only with --format json");

@@ -41,9 +41,16 @@ pub fn csv_header() -> String {
     csv_columns().join(",")
 }
 
+/// Whether `name` is one of the sweep CSV's columns that are not a
+/// quantity: the leading account and inputs, and `warnings`
+/// ([`crate::measured`] reads past them).
+pub fn is_record_column(name: &str) -> bool {
+    LEADING.contains(&name) || name == "warnings"
+}
+
 /// A finite number as a CSV cell (shortest round-trip form, with an
 /// exponent for very small or large magnitudes), else empty.
-fn cell(x: f64) -> String {
+pub fn cell(x: f64) -> String {
     let a = x.abs();
     if !x.is_finite() {
         String::new()

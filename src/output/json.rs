@@ -9,7 +9,7 @@ use crate::solution::{OperatingPoint, Solution, TrackResult};
 use serde_json::{Map, Value, json};
 
 /// A finite number as JSON, anything else as `null`.
-fn num(x: f64) -> Value {
+pub fn num(x: f64) -> Value {
     serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
 }
 
