@@ -154,6 +154,13 @@ struct Evaluation {
     jacobian: std::cell::OnceCell<Option<Vec<f64>>>,
 }
 
+impl Evaluation {
+    /// The weighted sum of squares.
+    fn ssr(&self) -> f64 {
+        self.residuals.iter().map(|r| r * r).sum()
+    }
+}
+
 struct Problem<'a, 'o> {
     base: &'a RawPreset,
     data: &'a Measurements,
@@ -303,7 +310,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
         self.evaluations += 1;
         self.evaluation = self.evaluate(theta);
         if let Some(e) = &self.evaluation {
-            let ssr: f64 = e.residuals.iter().map(|r| r * r).sum();
+            let ssr = e.ssr();
             if self.best.as_ref().is_none_or(|(_, _, b)| ssr < *b) {
                 self.best = Some((theta.clone(), e.clone(), ssr));
             }
@@ -509,14 +516,14 @@ pub fn fit_observed(
     let mut best_ssr = f64::NAN;
     // The evaluations over all starts, and the smallest sum of squares of
     // any (`f64::min` takes the number where one side is NaN).
-    let mut tell = |offset: usize, best_ssr: &mut f64, p: Progress| {
-        *best_ssr = best_ssr.min(p.best_ssr);
+    let mut tell = |offset: usize, p: Progress| {
+        best_ssr = best_ssr.min(p.best_ssr);
         observe(Progress {
             evaluations: offset + p.evaluations,
-            best_ssr: *best_ssr,
+            best_ssr,
         });
     };
-    let first = fit_once(base, data, free, &mut |p| tell(0, &mut best_ssr, p))?;
+    let first = fit_once(base, data, free, &mut |p| tell(0, p))?;
     offset += first.iterations;
     let mut best = first.clone();
     let mut starts = 1;
@@ -528,7 +535,7 @@ pub fn fit_observed(
             continue;
         };
         starts += 1;
-        let run = fit_once(&start, data, free, &mut |p| tell(offset, &mut best_ssr, p));
+        let run = fit_once(&start, data, free, &mut |p| tell(offset, p));
         if let Ok(f) = run {
             offset += f.iterations;
             if f.reduced_chi2 < best.reduced_chi2 || (f.reached() && !best.reached()) {
@@ -661,7 +668,7 @@ fn fit_once(
     let mut evaluations = 0;
     let mut observe = observe;
     let mut round = 0;
-    let (problem, report, theta, eval) = loop {
+    let (problem, report, theta, eval, comparison) = loop {
         round += 1;
         let mut problem = Problem {
             base,
@@ -691,17 +698,18 @@ fn fit_once(
                 "the fit ended where the model does not solve".into(),
             ));
         };
-        let compared = Preset::try_from(best.raw.clone())
+        let comparison = Preset::try_from(best.raw.clone())
             .ok()
-            .map(|p| measured::compare(&p.params, data).points)
-            .and_then(|points| problem.evaluation_at(best.raw.clone(), points));
+            .map(|p| measured::compare(&p.params, data));
+        let compared = comparison
+            .as_ref()
+            .and_then(|c| problem.evaluation_at(best.raw.clone(), c.points.clone()));
         let Some(compared) = compared else {
-            break (problem, report, theta, best);
+            break (problem, report, theta, best, comparison);
         };
-        let compared_ssr: f64 = compared.residuals.iter().map(|r| r * r).sum();
-        let same_roots = (compared_ssr - ssr).abs() <= 1e-9 * (1.0 + ssr);
+        let same_roots = (compared.ssr() - ssr).abs() <= 1e-9 * (1.0 + ssr);
         if same_roots || round == MAX_ROUNDS {
-            break (problem, report, theta, compared);
+            break (problem, report, theta, compared, comparison);
         }
         start_points = compared.points.clone();
         theta_start = theta;
@@ -714,19 +722,29 @@ fn fit_once(
         .zip(theta.iter())
         .map(|(f, &t)| f.value(t).0)
         .collect();
-    let preset = preset_at(base, &vars, &values).map_err(FitError::Start)?;
+    // The evaluation's preset is `base` at these values.
+    let preset = eval.raw.clone();
     let jacobian = problem
         .jacobian_of(&eval)
         .ok_or_else(|| FitError::Start("the sensitivities at the fitted values failed".into()))?;
     let (std_errors, correlation, unidentified) =
         uncertainty(jacobian, &eval.residuals, &vars, all_sigma);
     let dof = entries.len().saturating_sub(vars.len());
-    let ssr: f64 = eval.residuals.iter().map(|r| r * r).sum();
-    let reduced_chi2 = if dof > 0 { ssr / dof as f64 } else { f64::NAN };
-    let after_params = Preset::try_from(preset.clone())
-        .map_err(|e| FitError::Start(e.to_string()))?
-        .params;
-    let after = measured::compare(&after_params, data);
+    let reduced_chi2 = if dof > 0 {
+        eval.ssr() / dof as f64
+    } else {
+        f64::NAN
+    };
+    // The agreement after: the last round's comparison (the same solves).
+    let after = match comparison {
+        Some(c) => c,
+        None => {
+            let after_params = Preset::try_from(preset.clone())
+                .map_err(|e| FitError::Start(e.to_string()))?
+                .params;
+            measured::compare(&after_params, data)
+        }
+    };
     let quantities = data
         .quantities
         .iter()

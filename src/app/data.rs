@@ -298,13 +298,9 @@ impl TrackturnApp {
         let rows = self.data.as_ref().map_or(0, |d| d.measurements.rows.len());
         let (state, evaluations, values) = match &self.fit.job {
             FitJob::Idle => ("idle", 0, String::new()),
-            FitJob::Running(_) => (
+            FitJob::Running(r) => (
                 "running",
-                self.fit
-                    .job
-                    .status()
-                    .and_then(|(_, p)| p)
-                    .map_or(0, |p| p.evaluations),
+                r.progress.map_or(0, |p| p.evaluations),
                 String::new(),
             ),
             FitJob::Done(d) => match &d.result {
