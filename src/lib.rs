@@ -15,6 +15,7 @@
 //! - [`continuation`]: curves over outer slip or drawbar pull by pseudo-arclength
 //!   continuation: the pure step, the phase-machine [`continuation::Tracer`],
 //!   and the single solve's continuation fall-back;
+//! - [`machine`]: the one protocol of resumable work ([`machine::Machine`]) and its executors;
 //! - [`driver`]: `solve` / `solve_warm`, with continuation as the last resort;
 //! - [`share`]: a parameter set in a URL fragment (share links of the web build);
 //! - [`output`]: JSON / CSV rows of solutions with units in the names;
@@ -53,6 +54,7 @@ pub mod experiments;
 pub mod fit;
 pub mod library;
 pub mod limits;
+pub mod machine;
 pub mod measured;
 pub mod model;
 pub mod output;

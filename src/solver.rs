@@ -485,6 +485,16 @@ pub fn initial_guess(model: &Model, lambda: f64) -> Vector {
     ])
 }
 
+/// [`initial_guess`] with both sinkages doubled: the second start of a
+/// cold solve (see [`ColdSolve`], step 2), where the static guess is too
+/// shallow (high slip).
+pub fn deeper_guess(model: &Model, lambda: f64) -> Vector {
+    let mut guess = initial_guess(model, lambda);
+    guess[0] *= 2.0;
+    guess[1] *= 2.0;
+    guess
+}
+
 /// The solver's unknowns that reproduce a previous operating point (the
 /// inverse of [`Model::decode`]), as a warm start for nearby parameters.
 pub fn unknowns_from(model: &Model, pt: &OperatingPoint) -> Vector {
@@ -604,10 +614,7 @@ impl ColdSolve {
                 None
             }
             ColdStage::Deeper => {
-                let mut guess = initial_guess(model, lambda);
-                guess[0] *= 2.0;
-                guess[1] *= 2.0;
-                let out = newton(model, guess, lambda, ws, opts);
+                let out = newton(model, deeper_guess(model, lambda), lambda, ws, opts);
                 if sane(&out) {
                     return Some(out);
                 }

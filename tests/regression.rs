@@ -577,3 +577,70 @@ fn a_branch_reached_by_a_restart_is_mended_below_it() {
         );
     }
 }
+
+/// The 80-curve survey's every point, written as CSV to the file named by
+/// `TRACKTURN_SURVEY_OUT` (the four built-in presets at K = 1.3, 1.6, 2.2,
+/// 3.2, 5 on the four grids of [`false_gap_survey`]): curve, traced index,
+/// path, given value, termination, sanity, evaluations and work, the
+/// sweep CSV's outputs. A refactor of the solving machinery compares two
+/// such files (every common value, every sane value kept, the work):
+/// `TRACKTURN_SURVEY_OUT=/tmp/s.csv cargo test --release --test regression
+/// -- --ignored --nocapture survey_dump`.
+#[test]
+#[ignore]
+fn survey_dump() {
+    use std::fmt::Write as _;
+    let Ok(out) = std::env::var("TRACKTURN_SURVEY_OUT") else {
+        println!("TRACKTURN_SURVEY_OUT not set: nothing written");
+        return;
+    };
+    let grid = |a: f64, b: f64, s: f64| -> Vec<f64> {
+        let n = ((b - a) / s + 1e-9).floor() as usize;
+        (0..=n)
+            .map(|k| ((a + s * k as f64) * 1e6).round() / 1e6)
+            .collect()
+    };
+    let grids = [
+        grid(0.02, 0.9, 0.02),
+        grid(0.03, 0.87, 0.04),
+        grid(0.05, 0.85, 0.05),
+        grid(0.02, 0.9, 0.01),
+    ];
+    let mut text = format!(
+        "preset,k,grid,index,path,given,termination,sane,evaluations,work_nodes,{}\n",
+        trackturn::output::csv::csv_header()
+    );
+    for b in trackturn::preset::builtin() {
+        let p = b.load().unwrap().params;
+        for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
+            for (gi, g) in grids.iter().enumerate() {
+                let spec = SweepSpec {
+                    variable: SweepVariable::OuterSlip,
+                    values: g.clone(),
+                    steering_ratios: vec![k],
+                };
+                let curve = trackturn::sweep(&p, &spec).remove(0);
+                for (i, q) in curve.points.iter().enumerate() {
+                    let r = &q.solution.report;
+                    let _ = writeln!(
+                        text,
+                        "{},{k},{gi},{i},{},{:e},{:?},{},{},{},{}",
+                        b.id,
+                        q.path,
+                        q.given,
+                        format!("{:?}", r.termination)
+                            .split(['(', ' ', '{'])
+                            .next()
+                            .unwrap_or(""),
+                        trackturn::continuation::is_sane(&q.solution),
+                        r.evaluations,
+                        r.work_nodes,
+                        trackturn::output::csv::csv_row(k, q.given, &q.solution)
+                    );
+                }
+            }
+        }
+    }
+    std::fs::write(&out, text).unwrap();
+    println!("written {out}");
+}

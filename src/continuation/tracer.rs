@@ -1127,9 +1127,7 @@ impl Tracer {
                 }
             }
             Attempt::Deeper => {
-                let mut guess = solver::initial_guess(&self.model, lambda);
-                guess[0] *= 2.0;
-                guess[1] *= 2.0;
+                let guess = solver::deeper_guess(&self.model, lambda);
                 let out = solver::newton(&self.model, guess, lambda, &mut self.ws, &RESTART);
                 f.deeper = false;
                 self.after_static(f, out)
