@@ -25,8 +25,9 @@ pub enum Step<Y, O> {
     Pending,
     /// A result along the way (a curve's next point).
     Yield(Y),
-    /// The computation ended with this outcome. Stepping again gives
-    /// `Done` again, with no more work.
+    /// The computation ended with this outcome. The machine is spent: an
+    /// executor never steps it again (what a spent machine does is its
+    /// own affair, as for a `Future` polled after `Ready`).
     Done(O),
 }
 

@@ -22,11 +22,14 @@
 //! error naming the line and column ([`DataError`]), never a partial read.
 //! Pure: the text comes from the caller (a file, an upload).
 
-use crate::driver;
+use crate::driver::Solve;
+use crate::machine::{self, Machine, Step};
 use crate::output::{self, Output};
 use crate::params::{Mode, Params};
 use crate::preset::RawPreset;
-use crate::solution::OperatingPoint;
+use crate::solution::{OperatingPoint, Solution};
+use crate::solver::SolveOptions;
+use std::borrow::Borrow;
 
 /// Why a measurement file could not be read; `line` and `column` are
 /// 1-based, as an editor shows them.
@@ -493,80 +496,125 @@ pub fn agreement(pairs: &[(f64, f64)]) -> Agreement {
 }
 
 /// Solve the model at every row (warm from the row before where the
-/// steering ratio is the same) and compare it with the measurements.
+/// steering ratio is the same) and compare it with the measurements: a
+/// [`Comparing`] run to its end.
 pub fn compare(params: &Params, data: &Measurements) -> Comparison {
-    let mut job = Comparing::new(params.clone());
-    while !job.step(data) {}
-    job.finish(data)
+    machine::run_to_end(&mut Comparing::new(params.clone(), data), |_| {})
 }
 
-/// [`compare`] one row at a time (the app spreads it over frames): the
-/// same solves in the same order, so the same numbers.
-#[derive(Debug, Clone)]
-pub struct Comparing {
+/// [`compare`] one solver run a step (the app spreads it over frames): the
+/// same solves in the same order, so the same numbers. Each row is a
+/// [`Solve`], warm from the row before on the same steering ratio (a warm
+/// solve that fails goes on as the cold one), else cold. `D` holds the
+/// measurements: a reference, or the app's `Arc`.
+pub struct Comparing<D: Borrow<Measurements>> {
     pub params: Params,
+    data: D,
     points: Vec<Option<OperatingPoint>>,
     previous: Option<(f64, OperatingPoint)>,
+    /// The solve of the next row, once begun.
+    row: Option<Box<Solve>>,
+    /// Solver runs of the rows solved.
+    runs_done: u64,
 }
 
-impl Comparing {
-    pub fn new(params: Params) -> Comparing {
+impl<D: Borrow<Measurements>> Comparing<D> {
+    pub fn new(params: Params, data: D) -> Comparing<D> {
         Comparing {
             params,
+            data,
             points: vec![],
             previous: None,
+            row: None,
+            runs_done: 0,
         }
     }
 
-    /// Solve the next row; whether every row is solved.
-    pub fn step(&mut self, data: &Measurements) -> bool {
-        let Some(row) = data.rows.get(self.points.len()) else {
-            return true;
-        };
-        let p = row_params(&self.params, data.given, row);
-        let warm = self
-            .previous
-            .as_ref()
-            .filter(|(k, _)| *k == row.steering_ratio)
-            .map(|(_, pt)| driver::solve_warm(&p, pt, &Default::default()))
-            .filter(|s| s.converged());
-        let sol = warm.unwrap_or_else(|| driver::solve(&p));
+    /// The solve of row `row`: warm from the row before on the same
+    /// steering ratio, else cold.
+    fn begin(&self, row: &Row) -> Solve {
+        let p = row_params(&self.params, self.data.borrow().given, row);
+        let opts = SolveOptions::default();
+        match &self.previous {
+            Some((k, pt)) if *k == row.steering_ratio => Solve::warm(&p, pt, &opts),
+            _ => Solve::new(&p, &opts),
+        }
+    }
+
+    /// A row's solution recorded: its point, if it converged (the next
+    /// row of the same steering ratio `k` starts from it).
+    fn record(&mut self, k: f64, sol: &Solution) {
         let pt = sol.converged_point().cloned();
         if let Some(pt) = &pt {
-            self.previous = Some((row.steering_ratio, pt.clone()));
+            self.previous = Some((k, pt.clone()));
         }
         self.points.push(pt);
-        self.points.len() == data.rows.len()
     }
 
     /// The comparison of the rows solved (all of them, after the last step).
-    pub fn finish(self, data: &Measurements) -> Comparison {
-        let points = self.points;
-        let agreement = data
-            .quantities
-            .iter()
-            .enumerate()
-            .map(|(q, out)| {
-                let pairs: Vec<(f64, f64)> = data
-                    .rows
-                    .iter()
-                    .zip(&points)
-                    .filter_map(|(row, pt)| Some((out.value(pt.as_ref()?), row.values[q]?.value)))
-                    .collect();
-                agreement(&pairs)
-            })
-            .collect();
-        let failed_lines = data
-            .rows
-            .iter()
-            .zip(&points)
-            .filter(|(_, p)| p.is_none())
-            .map(|(r, _)| r.line)
-            .collect();
-        Comparison {
-            points,
-            agreement,
-            failed_lines,
+    fn comparison(&mut self) -> Comparison {
+        finish(std::mem::take(&mut self.points), self.data.borrow())
+    }
+}
+
+impl<D: Borrow<Measurements>> Machine for Comparing<D> {
+    type Item = std::convert::Infallible;
+    type Output = Comparison;
+
+    fn step(&mut self) -> Step<std::convert::Infallible, Comparison> {
+        let n = self.data.borrow().rows.len();
+        if self.points.len() >= n {
+            return Step::Done(self.comparison());
         }
+        let mut solve = match self.row.take() {
+            Some(s) => s,
+            None => Box::new(self.begin(&self.data.borrow().rows[self.points.len()])),
+        };
+        let Step::Done(sol) = machine::step(solve.as_mut()) else {
+            self.row = Some(solve);
+            return Step::Pending;
+        };
+        self.runs_done += solve.runs();
+        let k = self.data.borrow().rows[self.points.len()].steering_ratio;
+        self.record(k, &sol);
+        if self.points.len() == n {
+            return Step::Done(self.comparison());
+        }
+        Step::Pending
+    }
+
+    fn runs(&self) -> u64 {
+        self.runs_done + self.row.as_ref().map_or(0, |s| s.runs())
+    }
+}
+
+/// The comparison of every row's `points` (the model's, `None` where it
+/// failed) with the measurements.
+fn finish(points: Vec<Option<OperatingPoint>>, data: &Measurements) -> Comparison {
+    let agreement = data
+        .quantities
+        .iter()
+        .enumerate()
+        .map(|(q, out)| {
+            let pairs: Vec<(f64, f64)> = data
+                .rows
+                .iter()
+                .zip(&points)
+                .filter_map(|(row, pt)| Some((out.value(pt.as_ref()?), row.values[q]?.value)))
+                .collect();
+            agreement(&pairs)
+        })
+        .collect();
+    let failed_lines = data
+        .rows
+        .iter()
+        .zip(&points)
+        .filter(|(_, p)| p.is_none())
+        .map(|(r, _)| r.line)
+        .collect();
+    Comparison {
+        points,
+        agreement,
+        failed_lines,
     }
 }

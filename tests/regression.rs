@@ -644,3 +644,47 @@ fn survey_dump() {
     std::fs::write(&out, text).unwrap();
     println!("written {out}");
 }
+
+/// The cold solves of the paper closure (MODEL.md 6a), written as CSV to
+/// the file named by `TRACKTURN_PAPER_OUT`: the four built-in presets at
+/// K = 1.3…5 and i_o = 0.05…0.9, each `solve`'s termination, work and
+/// outputs. Its cold solve's third stage (the full closure's cold solve
+/// as a start) is reached here, where no preset goes: a change to the
+/// solving machinery compares two such files.
+#[test]
+#[ignore]
+fn paper_closure_dump() {
+    use std::fmt::Write as _;
+    let Ok(out) = std::env::var("TRACKTURN_PAPER_OUT") else {
+        println!("TRACKTURN_PAPER_OUT not set: nothing written");
+        return;
+    };
+    let mut text = format!(
+        "preset,termination,evaluations,work_nodes,{}\n",
+        trackturn::output::csv::csv_header()
+    );
+    for b in trackturn::preset::builtin() {
+        let mut p = b.load().unwrap().params;
+        p.operation.closure = Closure::Paper;
+        for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
+            for j in 1..=18 {
+                let io = j as f64 * 0.05;
+                p.operation.steering_ratio = k;
+                p.operation.mode = Mode::OuterSlip(io);
+                let s = trackturn::solve(&p);
+                let r = &s.report;
+                let _ = writeln!(
+                    text,
+                    "{},\"{}\",{},{},{}",
+                    b.id,
+                    r.termination,
+                    r.evaluations,
+                    r.work_nodes,
+                    trackturn::output::csv::csv_row(k, io, &s)
+                );
+            }
+        }
+    }
+    std::fs::write(&out, text).unwrap();
+    println!("written {out}");
+}

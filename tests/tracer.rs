@@ -6,7 +6,7 @@
 //! evaluations than one run with its line searches.
 
 use trackturn::SweepVariable;
-use trackturn::continuation::{Fallback, FallbackPoll, Poll, SweepPoint, Tracer, slip_grid};
+use trackturn::continuation::{Poll, SweepPoint, Tracer, slip_grid};
 use trackturn::preset::{builtin, load_builtin};
 
 /// What driving a tracer by `poll` gave.
@@ -112,40 +112,6 @@ fn no_poll_makes_more_than_one_solver_run() {
             r.worst_evaluations
         );
     }
-}
-
-/// The single solve's continuation fall-back, polled, gives what it gives
-/// run to the end, one solver run per poll, and the same sane point as
-/// the driver's solve.
-#[test]
-fn the_fallback_polls_one_run_at_a_time_and_finds_the_driver_point() {
-    let mut p = load_builtin("model_bulldozer").unwrap().params;
-    p.operation.steering_ratio = 2.2;
-    p.operation.mode = trackturn::Mode::OuterSlip(0.3);
-    let run = Fallback::new(&p).run().expect("the curve passes i_o = 0.3");
-    let mut f = Fallback::new(&p);
-    let (mut polls, mut worst) = (0, 0);
-    let polled = loop {
-        let before = f.workspace().solves;
-        let r = f.poll();
-        polls += 1;
-        worst = worst.max(f.workspace().solves - before);
-        if let FallbackPoll::Finished(s) = r {
-            break s.expect("found by polling too");
-        }
-    };
-    assert_eq!(*polled, run);
-    assert!(worst <= 1, "a poll made {worst} runs");
-    assert!(polls > 3, "the search takes several polls: {polls}");
-    assert!(trackturn::continuation::is_sane(&run));
-    let direct = trackturn::solve(&p);
-    let (a, b) = (run.point.unwrap(), direct.point.unwrap());
-    assert!(
-        (a.turning_radius_cm - b.turning_radius_cm).abs() <= 1e-6 * b.turning_radius_cm,
-        "{} vs {}",
-        a.turning_radius_cm,
-        b.turning_radius_cm
-    );
 }
 
 /// Issue 8, item 2: where the curve truly has no physical solution (the

@@ -8,9 +8,9 @@
 //! the same code runs in a native window, in the browser and in tests.
 
 pub use crate::continuation::is_sane;
-use crate::continuation::{
-    Fallback, FallbackPoll, Poll, SweepPoint, SweepVariable, Tracer, slip_grid,
-};
+use crate::continuation::{SweepPoint, SweepVariable, Tracer, slip_grid};
+use crate::driver::{Policy, Solve};
+use crate::machine;
 use crate::params::{Mode, Params};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::{SolveOptions, Unphysical, unphysical};
@@ -42,8 +42,7 @@ const IN_FRAME: SolveOptions = SolveOptions {
 /// The operating point in one Newton run (at most 15 iterations), for a
 /// frame that must not wait:
 /// from `previous` (a slider step) when there is one, else from the static
-/// guess. What it cannot solve sanely goes to [`solve_slow`] (natively, on
-/// the [`super::worker::SolveWorker`]).
+/// guess. What it cannot solve sanely goes to the slow path, [`rescue`].
 pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
     let model = crate::model::Model::new(params);
     let (_, lambda) = crate::model::Given::of(params.operation.mode);
@@ -62,131 +61,41 @@ pub fn solve_in_frame(params: &Params, previous: Option<&OperatingPoint>) -> Sol
     crate::solver::finish(&model, lambda, out, &mut ws, &FAST)
 }
 
-/// The operating point's slow path, blocking: a [`Rescue`] run to its end,
-/// asking `abandon()` between its solver runs. `None` if abandoned; else
-/// what the rescue found.
-pub fn solve_slow(params: &Params, abandon: &dyn Fn() -> bool) -> Option<Option<Solution>> {
-    let mut rescue = Rescue::new(params);
-    loop {
-        if abandon() {
-            return None;
-        }
-        if let Some(found) = rescue.work(&mut || abandon()) {
-            return Some(found);
-        }
-    }
+/// Solver options of the operating point's slow path: [`FAST`]'s, with
+/// the continuation search.
+const SLOW: SolveOptions = SolveOptions {
+    continuation: true,
+    ..FAST
+};
+
+/// The operating point's slow path, one solver run per step: the core's
+/// [`Solve`] (the whole cold solve, then the continuation search along the
+/// curve, then a Newton run at the point found for the views' profiles)
+/// under [`Policy::Display`] (only a sane point ends it early; the search
+/// gets a curve's budget). Stepped over frames in the browser, on its own
+/// thread natively ([`super::worker::Worker`]).
+pub fn rescue(params: &Params) -> Solve {
+    Solve::new(params, &SLOW).with_policy(Policy::Display)
 }
 
-/// The operating point's slow path, one solver run per step: the whole
-/// cold solve ([`crate::solver::ColdSolve`]: the static guess, doubled
-/// sinkages, the K homotopy one Newton run at a time) and, if that gives
-/// no sane point, the continuation search of the core's [`Fallback`] (the
-/// same search, with the same rules, as the blocking [`crate::driver`]),
-/// then a warm re-solve at the point found for the profiles of the views.
-/// Polled over frames in the browser, run on its own thread natively.
-pub struct Rescue {
-    params: Params,
-    stage: Stage,
-}
-
-enum Stage {
-    /// The cold solve: its model, workspace and progress.
-    Cold {
-        model: Box<crate::model::Model>,
-        ws: Box<crate::model::Workspace>,
-        cold: Box<crate::solver::ColdSolve>,
-    },
-    /// The continuation search, with the cold solve's converged but
-    /// flagged result (shown if the search finds no sane point).
-    Search {
-        fallback: Box<Fallback>,
-        flagged: Option<Box<Solution>>,
-    },
-}
-
-impl Rescue {
-    pub fn new(params: &Params) -> Rescue {
-        let (_, lambda) = crate::model::Given::of(params.operation.mode);
-        let model = crate::model::Model::new(params);
-        let mut ws = model.workspace();
-        ws.budget = model.solve_budget();
-        Rescue {
-            params: params.clone(),
-            stage: Stage::Cold {
-                model: Box::new(model),
-                ws: Box::new(ws),
-                cold: Box::new(crate::solver::ColdSolve::new(lambda)),
-            },
-        }
-    }
-
-    /// The parameters being rescued.
-    pub fn params(&self) -> &Params {
-        &self.params
-    }
-
-    /// Advance until `out_of_time()` (at least one run); `Some(result)`
-    /// when the search ended: the sane solution found (with profiles), else
-    /// the cold solve's converged but flagged one, else `None`.
-    pub fn work(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> Option<Option<Solution>> {
-        loop {
-            if let Some(done) = self.step() {
-                return Some(done);
-            }
-            if out_of_time() {
-                return None;
-            }
-        }
-    }
-
-    /// One solver run; `Some` when the rescue has ended.
-    fn step(&mut self) -> Option<Option<Solution>> {
-        use crate::solver;
-        let (_, lambda) = crate::model::Given::of(self.params.operation.mode);
-        match &mut self.stage {
-            Stage::Cold { model, ws, cold } => {
-                let out = cold.step(model, ws, &FAST)?;
-                let cold = solver::finish(model, lambda, out, ws, &FAST);
-                if is_sane(&cold) {
-                    return Some(Some(cold));
-                }
-                self.stage = Stage::Search {
-                    fallback: Box::new(Fallback::new(&self.params)),
-                    flagged: cold.converged().then(|| Box::new(cold)),
-                };
-                None
-            }
-            Stage::Search { fallback, flagged } => match fallback.poll() {
-                FallbackPoll::Pending => None,
-                FallbackPoll::Finished(found) => {
-                    let sane = found.filter(|s| is_sane(s)).and_then(|s| {
-                        let pt = s.point.as_ref().expect("sane");
-                        let full = crate::solve_warm(&self.params, pt, &FAST);
-                        is_sane(&full).then_some(full)
-                    });
-                    Some(sane.or_else(|| flagged.take().map(|b| *b)))
-                }
-            },
-        }
-    }
+/// What the slow path's outcome shows: a converged point (sane, or the
+/// best flagged one), else nothing (the frame's result stays).
+pub fn rescued(found: Solution) -> Option<Solution> {
+    found.converged().then_some(found)
 }
 
 /// Solve the operating point to the end, as the app does over frames: the
-/// frame's Newton run and, if it gives no sane point, the [`Rescue`]
+/// frame's Newton run and, if it gives no sane point, the [`rescue`]
 /// (blocking; tests and tools).
 pub fn solve_operating_point(params: &Params, previous: Option<&OperatingPoint>) -> Solution {
     let first = solve_in_frame(params, previous);
     if is_sane(&first) {
         return first;
     }
-    let mut rescue = Rescue::new(params);
-    loop {
-        if let Some(found) = rescue.work(&mut || false) {
-            return match found {
-                Some(s) if is_sane(&s) || !first.converged() => s,
-                _ => first,
-            };
-        }
+    let found = rescued(machine::run_to_end(&mut rescue(params), |_| {}));
+    match found {
+        Some(s) if is_sane(&s) || !first.converged() => s,
+        _ => first,
     }
 }
 
@@ -356,7 +265,7 @@ pub struct CurveSet {
     /// Natively, optionally: the worker threads that trace the curves
     /// (then [`CurveSet::work`] only collects their points).
     #[cfg(not(target_arch = "wasm32"))]
-    worker: Option<super::worker::CurveWorker>,
+    worker: Option<super::worker::Worker<Tracer>>,
     next_id: u64,
 }
 
@@ -389,7 +298,7 @@ impl CurveSet {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn threaded(threads: usize) -> CurveSet {
         CurveSet {
-            worker: Some(super::worker::CurveWorker::new(threads)),
+            worker: Some(super::worker::Worker::new(threads)),
             ..CurveSet::new()
         }
     }
@@ -567,20 +476,20 @@ impl CurveSet {
     /// Take the points the worker threads sent; the number taken.
     #[cfg(not(target_arch = "wasm32"))]
     fn collect(&mut self) -> usize {
-        use super::worker::Message;
+        use super::worker::Report;
         let Some(w) = &self.worker else { return 0 };
         let mut n = 0;
         for m in w.drain() {
             let (id, point) = match m {
-                Message::Point(id, p) => (id, Some(p)),
-                Message::Done(id) => (id, None),
+                Report::Item(id, p) => (id, Some(p)),
+                Report::Done(id, ()) => (id, None),
             };
             let Some(e) = self.entries.iter_mut().find(|e| e.id == id) else {
                 continue;
             };
             match point {
                 Some(p) => {
-                    e.curve.points.push(*p);
+                    e.curve.points.push(p);
                     n += 1;
                 }
                 None => e.curve.done = true,
@@ -590,7 +499,7 @@ impl CurveSet {
     }
 
     /// Advance the wanted curves, the current K first, one solver step at
-    /// a time ([`Tracer::poll`]) until `out_of_time()` says stop (at least
+    /// a time ([`machine::step`]) until `out_of_time()` says stop (at least
     /// one step is taken if any curve is pending). Returns the number of
     /// points computed.
     ///
@@ -602,28 +511,28 @@ impl CurveSet {
             return self.collect();
         }
         let mut n = 0;
-        let mut steps = 0;
+        let mut first = true;
         for key in self.wanted.clone() {
             let Some(e) = self.entries.iter_mut().find(|e| e.key == key) else {
                 continue;
             };
-            while let Some(tracer) = e.tracer.as_mut() {
-                if steps > 0 && out_of_time() {
-                    return n;
-                }
-                steps += 1;
-                match tracer.poll() {
-                    Poll::Ready(p) => {
-                        e.curve.points.push(*p);
-                        n += 1;
-                    }
-                    Poll::Pending => {}
-                    Poll::Done => {
-                        e.tracer = None;
-                        e.curve.done = true;
-                    }
-                }
+            let Some(tracer) = e.tracer.as_mut() else {
+                continue;
+            };
+            if !first && out_of_time() {
+                return n;
             }
+            first = false;
+            let points = &mut e.curve.points;
+            let push = |p| {
+                points.push(p);
+                n += 1;
+            };
+            if machine::run_within(tracer, push, out_of_time).is_none() {
+                return n;
+            }
+            e.tracer = None;
+            e.curve.done = true;
         }
         n
     }
@@ -882,44 +791,48 @@ mod tests {
     }
 
     #[test]
-    fn the_slow_path_finds_what_the_blocking_solve_finds_and_can_be_abandoned() {
+    fn the_slow_path_finds_what_the_blocking_solve_finds() {
         let mut p = base();
         p.operation.steering_ratio = 2.2;
         p.operation.mode = Mode::OuterSlip(0.3);
-        let found = solve_slow(&p, &|| false).expect("not abandoned");
+        let found = rescued(machine::run_to_end(&mut rescue(&p), |_| {}));
         let found = found.expect("a sane point");
         assert!(is_sane(&found));
         let direct = crate::solve(&p).point.unwrap();
         let pt = found.point.as_ref().unwrap();
         assert!((pt.turning_radius_cm - direct.turning_radius_cm).abs() < 1e-6);
-        // A case the cold solve cannot settle sanely, abandoned at once:
-        // the search stops at its first check.
-        let mut q = base();
-        q.operation.steering_ratio = 3.2;
-        q.operation.mode = Mode::OuterSlip(0.2);
-        assert!(!is_sane(&crate::solve_with(&q, &FAST)), "pick another case");
-        assert!(solve_slow(&q, &|| true).is_none());
     }
 
     #[test]
     fn the_slow_path_runs_on_its_worker_and_only_the_latest_request_answers() {
-        let worker = super::super::worker::SolveWorker::new();
-        let p = base();
-        let mut q = p.clone();
-        q.operation.steering_ratio = 2.2;
-        worker.request(1, &p);
-        worker.request(2, &q);
+        use super::super::worker::{Report, Worker};
+        let worker: Worker<Solve> = Worker::new(1);
+        // A case the cold solve cannot settle sanely (a long search),
+        // replaced by a newer request before it ends.
+        let mut q = base();
+        q.operation.steering_ratio = 3.2;
+        q.operation.mode = Mode::OuterSlip(0.2);
+        assert!(!is_sane(&crate::solve_with(&q, &FAST)), "pick another case");
+        let mut p = base();
+        p.operation.steering_ratio = 2.2;
+        worker.submit(1, rescue(&q));
+        worker.want(&[1]);
+        worker.submit(2, rescue(&p));
+        worker.want(&[2]);
         let start = std::time::Instant::now();
+        let mut answered = vec![];
         let got = loop {
-            let d = worker.drain();
-            if let Some(r) = d.into_iter().find(|(id, _)| *id == 2) {
-                break r.1;
+            for r in worker.drain() {
+                let Report::Done(id, _) = r;
+                answered.push(id);
+            }
+            if answered.contains(&2) {
+                break answered;
             }
             assert!(start.elapsed().as_secs() < 60);
             std::thread::sleep(std::time::Duration::from_millis(2));
         };
-        let sol = got.expect("sane");
-        assert_eq!(sol.steering_ratio, 2.2);
+        assert_eq!(got, vec![2], "the replaced request never answers");
     }
 
     #[test]
@@ -929,16 +842,16 @@ mod tests {
         // (tests/physics.rs), one solver run per frame here.
         let mut p = load_builtin("rubber_track_tractor_clay").unwrap().params;
         p.operation.mode = Mode::OuterSlip(0.1);
-        let mut rescue = Rescue::new(&p);
+        let mut slow = rescue(&p);
         let mut frames = 0;
         let found = loop {
             frames += 1;
-            if let Some(found) = rescue.work(&mut || true) {
+            if let Some(found) = machine::run_within(&mut slow, |_| {}, &mut || true) {
                 break found;
             }
         };
         assert!(frames > 3, "spread over frames: {frames}");
-        let found = found.expect("sane point on the curve");
+        let found = rescued(found).expect("sane point on the curve");
         let direct = crate::solve(&p);
         let (a, b) = (found.point.unwrap(), direct.point.unwrap());
         assert!((a.turning_radius_cm - b.turning_radius_cm).abs() < 1e-6);

@@ -1,6 +1,6 @@
 //! Measured data and fitting in the app (issue 10, items 2 and 3): the
 //! imported measurements ([`Data`]), the model's agreement with them
-//! computed over frames ([`measured::Comparing`], a row per solve, within a frame
+//! computed over frames ([`measured::Comparing`], one solver run a step, within a frame
 //! budget), the fit of chosen inputs ([`FitJob`]: natively on a thread of
 //! its own, in the browser in a Web Worker; the UI never waits) and the
 //! *Data and fit* window that shows all of it.
@@ -13,6 +13,7 @@ use super::fields::{self, Field};
 use super::fit_job::{FitDone, FitJob};
 use super::{Message, TrackturnApp};
 use crate::fit::{self, Fit};
+use crate::machine;
 use crate::measured::{
     self, Agreement, Comparing, Comparison, GivenKind, Measured, Measurements, Row,
 };
@@ -34,7 +35,7 @@ pub struct Data {
     /// The comparison for these parameters, once computed.
     comparison: Option<(Params, Comparison)>,
     /// The comparison being computed, row by row.
-    comparing: Option<Comparing>,
+    comparing: Option<Comparing<Arc<Measurements>>>,
 }
 
 impl Data {
@@ -55,8 +56,8 @@ impl Data {
             .map(|(_, c)| c)
     }
 
-    /// Compute the comparison for `params` if it is not computed yet, row
-    /// by row until `budget_ms` is spent (at least one row). Returns whether
+    /// Compute the comparison for `params` if it is not computed yet, one
+    /// solver run at a time until `budget_ms` is spent (at least one). Returns whether
     /// work is left for another frame.
     pub fn work(&mut self, params: &Params, budget_ms: f64) -> bool {
         if self.comparison_for(params).is_some() {
@@ -64,25 +65,19 @@ impl Data {
             return false;
         }
         if self.comparing.as_ref().is_none_or(|c| &c.params != params) {
-            self.comparing = Some(Comparing::new(params.clone()));
+            let data = Arc::clone(&self.measurements);
+            self.comparing = Some(Comparing::new(params.clone(), data));
         }
-        let start = Instant::now();
-        let data = &self.measurements;
         let Some(job) = self.comparing.as_mut() else {
             return false;
         };
-        loop {
-            if job.step(data) {
-                break;
-            }
-            if start.elapsed().as_secs_f64() * 1e3 > budget_ms {
-                return true;
-            }
-        }
-        if let Some(job) = self.comparing.take() {
-            let params = job.params.clone();
-            self.comparison = Some((params, job.finish(data)));
-        }
+        let start = Instant::now();
+        let mut out_of_time = || start.elapsed().as_secs_f64() * 1e3 > budget_ms;
+        let Some(comparison) = machine::run_within(job, |_| {}, &mut out_of_time) else {
+            return true;
+        };
+        self.comparing = None;
+        self.comparison = Some((params.clone(), comparison));
         false
     }
 }

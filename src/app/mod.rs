@@ -7,7 +7,7 @@
 //! 3. hands the inputs to its [`Session`] ([`session`], no egui in it),
 //!    which validates them and, if the parameters changed, re-solves the
 //!    operating point in the same frame with one Newton run (warm started;
-//!    a [`compute::Rescue`] — cold solve, K homotopy, continuation search —
+//!    the slow path, [`compute::rescue`] — cold solve, K homotopy, continuation search —
 //!    over the next frames or on its own thread if that gives no sane
 //!    point) and asks the curve set for the curves of the new inputs,
 //! 4. lets the session advance the rescue and then the curves that are

@@ -2,13 +2,15 @@
 //! frame [`Session::refresh`] validates the raw preset (only if it
 //! changed), re-solves the operating point if the parameters changed (one
 //! Newton run in the frame, [`compute::solve_in_frame`]; the slow path,
-//! [`compute::Rescue`], over the next frames or on its own thread) and asks
+//! [`compute::rescue`], over the next frames or on its own thread) and asks
 //! the curve set for the curves of the new inputs; [`Session::work`]
 //! advances the rescue and then the curves within the frame's budget.
 //! Pins keep a result as a reference. Nothing runs when nothing changed.
 
-use super::compute::{self, Curve, CurveSet, OperatingState, Pin, Rescue};
+use super::compute::{self, Curve, CurveSet, OperatingState, Pin};
 use super::plots::fmt_k;
+use crate::driver::Solve;
+use crate::machine;
 use crate::params::Params;
 use crate::preset::{Preset, RawPreset};
 use crate::sensitivity::{self, Sensitivities};
@@ -51,12 +53,12 @@ pub struct Session {
     warm: Option<OperatingPoint>,
     /// Continuation search for a sane operating point, when the fast solve
     /// gave none (spread over frames, before the curves).
-    rescue: Option<Rescue>,
+    rescue: Option<Solve>,
     /// Natively ([`Session::with_worker_threads`]): the thread of the
     /// operating point's slow path, the id of the request it works on and
     /// its parameters while it is pending.
     #[cfg(not(target_arch = "wasm32"))]
-    slow: Option<(super::worker::SolveWorker, u64, Option<Params>)>,
+    slow: Option<(super::worker::Worker<Solve>, u64, Option<Params>)>,
     curves: CurveSet,
     curves_for: Option<(Params, Vec<f64>)>,
     pins: Vec<Pin>,
@@ -124,7 +126,7 @@ impl Session {
     pub fn with_worker_threads(mut self, threads: usize) -> Self {
         self.curves = CurveSet::threaded(threads);
         self.curves_for = None;
-        self.slow = Some((super::worker::SolveWorker::new(), 0, None));
+        self.slow = Some((super::worker::Worker::new(1), 0, None));
         self.op = None;
         self
     }
@@ -249,18 +251,20 @@ impl Session {
 
     /// Solve the operating point of a changed input within the frame: one
     /// Newton run here ([`compute::solve_in_frame`]); the slow path
-    /// ([`compute::Rescue`]) natively with worker threads on its thread,
+    /// ([`compute::rescue`]) natively with worker threads on its thread,
     /// else over the next frames.
     fn solve_now(&mut self, params: &Params) -> Solution {
         #[cfg(not(target_arch = "wasm32"))]
         if let Some((worker, id, pending)) = self.slow.as_mut() {
             let solution = compute::solve_in_frame(params, self.warm.as_ref());
             if compute::is_sane(&solution) {
-                worker.cancel();
+                worker.want(&[]);
                 *pending = None;
             } else {
+                // The latest request only: an older one is dropped.
                 *id += 1;
-                worker.request(*id, params);
+                worker.submit(*id, compute::rescue(params));
+                worker.want(&[*id]);
                 *pending = Some(params.clone());
             }
             self.rescue = None;
@@ -269,7 +273,7 @@ impl Session {
         let solution = compute::solve_in_frame(params, self.warm.as_ref());
         // No sane point from one Newton run: the cold solve's fall-backs and
         // the search along the curve, one solver run at a time over frames.
-        self.rescue = (!compute::is_sane(&solution)).then(|| Rescue::new(params));
+        self.rescue = (!compute::is_sane(&solution)).then(|| compute::rescue(params));
         solution
     }
 
@@ -279,10 +283,12 @@ impl Session {
         let Some((worker, id, pending)) = self.slow.as_mut() else {
             return;
         };
-        for (got, found) in worker.drain() {
+        for report in worker.drain() {
+            let super::worker::Report::Done(got, found) = report;
             if got != *id || pending.is_none() {
                 continue;
             }
+            let found = compute::rescued(found);
             let params = pending.take();
             if let (Some(solution), Some(op)) = (found, self.op.as_mut())
                 && Some(&op.params) == params.as_ref()
@@ -323,9 +329,10 @@ impl Session {
         let Some(rescue) = self.rescue.as_mut() else {
             return;
         };
-        let Some(found) = rescue.work(out_of_time) else {
+        let Some(found) = machine::run_within(rescue, |_| {}, out_of_time) else {
             return;
         };
+        let found = compute::rescued(found);
         let params = rescue.params().clone();
         self.rescue = None;
         if let Some(solution) = found

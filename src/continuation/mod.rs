@@ -25,6 +25,7 @@ pub mod tracer;
 
 pub use tracer::{Poll, Tracer};
 
+use crate::machine::{self, Machine, Step};
 use crate::params::{Mode, Params};
 use crate::solution::Solution;
 
@@ -83,10 +84,7 @@ pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
         .iter()
         .map(|&k| {
             let mut tr = Tracer::new(base, k, spec.variable, &spec.values);
-            let mut points = vec![];
-            while let Some(p) = tr.next_point() {
-                points.push(p);
-            }
+            let (points, ()) = machine::collect(&mut tr);
             SweepCurve {
                 steering_ratio: k,
                 points,
@@ -109,9 +107,7 @@ pub fn reference_curve_points() -> usize {
         .params;
     let mut tracer = Tracer::new(&base, 1.6, SweepVariable::OuterSlip, &slip_grid());
     let mut n = 0;
-    while tracer.next_point().is_some() {
-        n += 1;
-    }
+    machine::run_to_end(&mut tracer, |_| n += 1);
     n
 }
 
@@ -123,9 +119,8 @@ pub fn is_sane(s: &Solution) -> bool {
 /// The continuation fall-back of a single solve (MODEL.md §10:
 /// "continuation from a good point"): the curve of the parameters' K,
 /// traced by a [`Tracer`] over a grid through the requested value λ, until
-/// it passes λ at a sane point. The blocking driver
-/// ([`crate::driver::solve_with`]) runs it to the end; the app polls it
-/// over frames. One rule for both: a point matches λ within 1e-12
+/// it passes λ at a sane point: a [`Machine`], one step of its tracer a
+/// step, inside the driver's [`crate::driver::Solve`]. One rule for both: a point matches λ within 1e-12
 /// relative; the first sane match ends the search; failing that, the first
 /// converged match is the result.
 pub struct Fallback {
@@ -133,16 +128,6 @@ pub struct Fallback {
     tracer: Tracer,
     best: Option<Solution>,
     finished: bool,
-}
-
-/// What [`Fallback::poll`] returns.
-#[derive(Debug)]
-pub enum FallbackPoll {
-    /// One tracer step was taken; the search goes on.
-    Pending,
-    /// The search ended: the sane match, else the first converged match,
-    /// else `None` (the curve never passes λ).
-    Finished(Option<Box<Solution>>),
 }
 
 impl Fallback {
@@ -183,10 +168,24 @@ impl Fallback {
         self.tracer.workspace()
     }
 
-    /// One poll of the tracer (one solver run at most, see [`Tracer::poll`]).
-    pub fn poll(&mut self) -> FallbackPoll {
+    /// The search's result: the sane match, else the first converged
+    /// match, else `None` (the curve never passes λ).
+    fn found(&mut self) -> Option<Solution> {
+        self.finished = true;
+        self.best.take()
+    }
+}
+
+impl Machine for Fallback {
+    type Item = std::convert::Infallible;
+    /// The sane match, else the first converged match, else `None` (the
+    /// curve never passes λ).
+    type Output = Option<Solution>;
+
+    /// One step of the tracer (one solver run at most, see [`Tracer::poll`]).
+    fn step(&mut self) -> Step<std::convert::Infallible, Option<Solution>> {
         if self.finished {
-            return FallbackPoll::Finished(self.best.clone().map(Box::new));
+            return Step::Done(None);
         }
         match self.tracer.poll() {
             Poll::Ready(p) => {
@@ -197,26 +196,33 @@ impl Fallback {
                         self.best = Some(p.solution);
                     }
                     if sane {
-                        self.finished = true;
-                        return FallbackPoll::Finished(self.best.clone().map(Box::new));
+                        return Step::Done(self.found());
                     }
                 }
-                FallbackPoll::Pending
+                Step::Pending
             }
-            Poll::Pending => FallbackPoll::Pending,
-            Poll::Done => {
-                self.finished = true;
-                FallbackPoll::Finished(self.best.clone().map(Box::new))
-            }
+            Poll::Pending => Step::Pending,
+            Poll::Done => Step::Done(self.found()),
         }
     }
 
-    /// Poll to the end.
-    pub fn run(&mut self) -> Option<Solution> {
-        loop {
-            if let FallbackPoll::Finished(s) = self.poll() {
-                return s.map(|b| *b);
-            }
+    fn runs(&self) -> u64 {
+        self.tracer.workspace().solves
+    }
+}
+
+// TEMPORARY (until the tracer's own impl lands from the stage split).
+impl Machine for Tracer {
+    type Item = SweepPoint;
+    type Output = ();
+    fn step(&mut self) -> Step<SweepPoint, ()> {
+        match self.poll() {
+            Poll::Ready(p) => Step::Yield(*p),
+            Poll::Pending => Step::Pending,
+            Poll::Done => Step::Done(()),
         }
+    }
+    fn runs(&self) -> u64 {
+        self.workspace().solves
     }
 }
