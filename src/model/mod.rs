@@ -7,7 +7,9 @@
 
 pub mod geometry;
 pub mod kinematics;
+mod node;
 pub mod soil;
+mod span;
 pub mod track;
 
 use crate::dual::{Dual, Scalar};
@@ -291,25 +293,65 @@ impl Model {
         ws: &mut Workspace,
         detail: Option<&mut Detail>,
     ) -> Result<Evaluation<T>, String> {
-        let v = &self.params.vehicle;
-        let op = &self.params.operation;
-        let k = op.steering_ratio;
         ws.evaluations += 1;
+        let pose = self.pose(u, lambda)?;
+        let want_profiles = detail.as_ref().is_some_and(|d| d.profiles_wanted);
+        let tracks = self.tracks(&pose, u, lambda, ws, want_profiles);
+        let eq = self.equilibrium(&pose, &tracks);
+        let residuals = self.scaled_residuals(u, lambda, &pose, &tracks, &eq);
+        if let Some(det) = detail {
+            fill_detail(det, &pose, tracks, eq.turning_moment_ncm, ws);
+        }
+        Ok(Evaluation {
+            residuals,
+            pitch_residual_ncm: eq.pitch_ncm,
+            turning_moment_ncm: eq.turning_moment_ncm,
+        })
+    }
+
+    /// MODEL.md K3–K5, G1, G2: the unknowns decoded (rejected outside the
+    /// kinematic domain, K3), the pitch and roll, the outer track's
+    /// sinkages and both yaw rates.
+    fn pose<T: Scalar>(&self, u: &[T; N_UNKNOWNS], lambda: T) -> Result<Pose<T>, String> {
+        let v = &self.params.vehicle;
+        let k = self.params.operation.steering_ratio;
         if !u.iter().all(|x| x.re().is_finite()) || !lambda.re().is_finite() {
             return Err("an unknown is not a finite number".to_string());
         }
         let dec = self.decode(u, lambda);
         kinematics::check_domain(k, dec.outer_slip.re(), dec.inner_slip.re())?;
-        let (wt, d, c) = (v.weight_n, v.contact_length_cm, v.track_gauge_cm);
-        let (sin_a, cos_a) = op.traction_angle_rad.sin_cos();
+        let (d, c) = (v.contact_length_cm, v.track_gauge_cm);
         let (s_t, c_t) = geometry::pitch_sin_cos(dec.front_inner_cm, dec.rear_inner_cm, d);
         let (s_l, c_l) = (dec.roll_rad.sin(), dec.roll_rad.cos());
         let front_o = geometry::outer_sinkage(dec.front_inner_cm, s_l, c);
         let rear_o = geometry::outer_sinkage(dec.rear_inner_cm, s_l, c);
         let (om_o, om_i) = kinematics::yaw_rates(k, c, dec.outer_slip, dec.inner_slip);
-        let xp = dec.pole_x_cm;
+        Ok(Pose {
+            dec,
+            s_t,
+            c_t,
+            s_l,
+            c_l,
+            front_o,
+            rear_o,
+            om_o,
+            om_i,
+        })
+    }
 
-        let want_profiles = detail.as_ref().is_some_and(|d| d.profiles_wanted);
+    /// MODEL.md §5–§7 for both tracks (`track::evaluate_track`), the span
+    /// roots warm from `ws.span_base` where [`Workspace::warm_spans`] is
+    /// set, and the span deflections kept in `ws` for the next evaluation.
+    fn tracks<T: Scalar>(
+        &self,
+        pose: &Pose<T>,
+        u: &[T; N_UNKNOWNS],
+        lambda: T,
+        ws: &mut Workspace,
+        want_profiles: bool,
+    ) -> Tracks<T> {
+        let dec = &pose.dec;
+        let xp = dec.pole_x_cm;
         let at: [f64; track::SLOPES] = std::array::from_fn(|k| {
             if k < N_UNKNOWNS {
                 u[k].re()
@@ -329,11 +371,11 @@ impl Model {
         let outer = evaluate_track(
             &self.track,
             &TrackState {
-                front_cm: front_o,
-                rear_cm: rear_o,
+                front_cm: pose.front_o,
+                rear_cm: pose.rear_o,
                 slip: dec.outer_slip,
                 slip_pow_c2l: dec.outer_slip_pow,
-                omega_per_cm: om_o,
+                omega_per_cm: pose.om_o,
                 pole_x_cm: xp,
             },
             &mut ws.deflection_outer_cm,
@@ -352,7 +394,7 @@ impl Model {
                 rear_cm: dec.rear_inner_cm,
                 slip: dec.inner_slip,
                 slip_pow_c2l: dec.inner_slip_pow,
-                omega_per_cm: om_i,
+                omega_per_cm: pose.om_i,
                 pole_x_cm: xp,
             },
             &mut ws.deflection_inner_cm,
@@ -370,8 +412,27 @@ impl Model {
         last.delta_outer_cm.copy_from_slice(&ws.deflection_outer_cm);
         last.delta_inner_cm.copy_from_slice(&ws.deflection_inner_cm);
         ws.span_base = last;
+        Tracks {
+            outer,
+            inner,
+            profile_outer: prof_o,
+            profile_inner: prof_i,
+        }
+    }
 
-        let t4 = dec.drawbar_pull_n;
+    /// MODEL.md §8 eqs. 1–5 and 6b, unscaled, and the turning moment `M`
+    /// (R2).
+    fn equilibrium<T: Scalar>(&self, pose: &Pose<T>, tracks: &Tracks<T>) -> Equilibrium<T> {
+        let v = &self.params.vehicle;
+        let op = &self.params.operation;
+        let (wt, d, c) = (v.weight_n, v.contact_length_cm, v.track_gauge_cm);
+        let (sin_a, cos_a) = op.traction_angle_rad.sin_cos();
+        let Pose {
+            s_t, c_t, s_l, c_l, ..
+        } = *pose;
+        let (outer, inner) = (&tracks.outer, &tracks.inner);
+        let xp = pose.dec.pole_x_cm;
+        let t4 = pose.dec.drawbar_pull_n;
         let p_sum = outer.normal_n + inner.normal_n;
         let t3_sum = outer.thrust_n + inner.thrust_n;
         let t2_sum = outer.compaction_n + inner.compaction_n;
@@ -403,12 +464,36 @@ impl Model {
         let e6b = -((c_t * v.cg_offset_cm - s_t * v.cg_height_cm) * wt)
             + t4 * cos_a
                 * ((s_t * (v.cg_offset_cm - v.hitch_distance_cm)) + c_t * v.hitch_height_cm)
-            + outer.compaction_n * ((s_t * d + front_o) * 0.5)
-            + inner.compaction_n * ((s_t * d + dec.front_inner_cm) * 0.5)
+            + outer.compaction_n * ((s_t * d + pose.front_o) * 0.5)
+            + inner.compaction_n * ((s_t * d + pose.dec.front_inner_cm) * 0.5)
             + outer.first_moment_ncm
             + inner.first_moment_ncm;
+        Equilibrium {
+            forces: [e1, e2, e3, e4, e5],
+            pitch_ncm: e6b,
+            turning_moment_ncm: m,
+        }
+    }
+
+    /// The residuals scaled for the solver (MODEL.md §8: eqs. 1–3 by `W`,
+    /// 4–6b by `W·D`, 6a by `D`): eqs. 1–5 and the closure, 6b (full) or
+    /// 6a (paper); in straight running (§9, K7) eqs. 1, 2 and 6b with
+    /// `θlat = 0`, `i_i = i_o` and the pole at mid-contact.
+    fn scaled_residuals<T: Scalar>(
+        &self,
+        u: &[T; N_UNKNOWNS],
+        lambda: T,
+        pose: &Pose<T>,
+        tracks: &Tracks<T>,
+        eq: &Equilibrium<T>,
+    ) -> [T; N_UNKNOWNS] {
+        let v = &self.params.vehicle;
+        let (wt, d) = (v.weight_n, v.contact_length_cm);
+        let [e1, e2, e3, e4, e5] = eq.forces;
+        let e6b = eq.pitch_ncm;
+        let xp = pose.dec.pole_x_cm;
         let wd = wt * d;
-        let residuals = if self.straight() {
+        if self.straight() {
             // MODEL.md §9: θlat = 0, i_i = i_o, no lateral slide; eqs. 1, 2, 6b.
             let c2l = self.params.soil.slip_sinkage_long.c2;
             let w_o = match self.given {
@@ -419,9 +504,9 @@ impl Model {
                 }
                 Given::DrawbarPull => u[3],
             };
-            [e1 / wt, e2 / wt, s_l, e6b / wd, u[4] - w_o, xp / d]
+            [e1 / wt, e2 / wt, pose.s_l, e6b / wd, u[4] - w_o, xp / d]
         } else {
-            let e6 = match op.closure {
+            let e6 = match self.params.operation.closure {
                 Closure::Full => e6b / wd,
                 Closure::Paper => {
                     // 6a: x_p + D(e_o + e_i)/2 = 0, with e_k = −∫p·x/(D∫p).
@@ -432,51 +517,94 @@ impl Model {
                             T::cst(0.0)
                         }
                     };
-                    (xp + (ecc(&outer) + ecc(&inner)) * (0.5 * d)) / d
+                    (xp + (ecc(&tracks.outer) + ecc(&tracks.inner)) * (0.5 * d)) / d
                 }
             };
             [e1 / wt, e2 / wt, e3 / wt, e4 / wd, e5 / wd, e6]
-        };
-        if let Some(det) = detail {
-            let re = |x: T| x.re();
-            let tf = |f: &TrackForces<T>| TrackForces {
-                normal_n: f.normal_n.re(),
-                thrust_n: f.thrust_n.re(),
-                lateral_n: f.lateral_n.re(),
-                moment_ncm: f.moment_ncm.re(),
-                first_moment_ncm: f.first_moment_ncm.re(),
-                compaction_n: f.compaction_n.re(),
-            };
-            *det = Detail {
-                profiles_wanted: det.profiles_wanted,
-                decoded: Decoded {
-                    front_inner_cm: re(dec.front_inner_cm),
-                    rear_inner_cm: re(dec.rear_inner_cm),
-                    roll_rad: re(dec.roll_rad),
-                    drawbar_pull_n: re(dec.drawbar_pull_n),
-                    outer_slip: re(dec.outer_slip),
-                    inner_slip: re(dec.inner_slip),
-                    outer_slip_pow: re(dec.outer_slip_pow),
-                    inner_slip_pow: re(dec.inner_slip_pow),
-                    pole_x_cm: re(dec.pole_x_cm),
-                },
-                pitch_rad: re(s_t).atan2(re(c_t)),
-                outer: tf(&outer),
-                inner: tf(&inner),
-                outer_front_cm: re(front_o),
-                outer_rear_cm: re(rear_o),
-                turning_moment_ncm: re(m),
-                omega_outer_per_cm: re(om_o),
-                deflection_outer_cm: ws.deflection_outer_cm.clone(),
-                deflection_inner_cm: ws.deflection_inner_cm.clone(),
-                profile_outer: prof_o,
-                profile_inner: prof_i,
-            };
         }
-        Ok(Evaluation {
-            residuals,
-            pitch_residual_ncm: e6b,
-            turning_moment_ncm: m,
-        })
     }
+}
+
+/// The pose and kinematics at one point (MODEL.md K3–K5, G1, G2): what
+/// both tracks' marches and the equilibrium read.
+#[derive(Debug, Clone, Copy)]
+struct Pose<T> {
+    dec: Decoded<T>,
+    /// `sin θt`, `cos θt` (G1).
+    s_t: T,
+    c_t: T,
+    /// `sin θlat`, `cos θlat`.
+    s_l: T,
+    c_l: T,
+    /// `S_fo`, `S_ro` (G2).
+    front_o: T,
+    rear_o: T,
+    /// `Ω_o`, `Ω_i` (K5).
+    om_o: T,
+    om_i: T,
+}
+
+/// Both tracks' resultants at one point (MODEL.md R1–R4), with their
+/// per-node profiles where wanted (else empty).
+struct Tracks<T> {
+    outer: TrackForces<T>,
+    inner: TrackForces<T>,
+    profile_outer: Profile,
+    profile_inner: Profile,
+}
+
+/// The equilibrium equations at one point, unscaled (MODEL.md §8).
+struct Equilibrium<T> {
+    /// Eqs. 1–3 (N) and 4–5 (N·cm).
+    forces: [T; 5],
+    /// Eq. 6b, the pitch moment, N·cm.
+    pitch_ncm: T,
+    /// `M` (R2), N·cm.
+    turning_moment_ncm: T,
+}
+
+/// The real parts of one evaluation into `det` (its `profiles_wanted`
+/// kept), with the profiles of `tracks` and the span deflections of `ws`.
+fn fill_detail<T: Scalar>(
+    det: &mut Detail,
+    pose: &Pose<T>,
+    tracks: Tracks<T>,
+    turning_moment_ncm: T,
+    ws: &Workspace,
+) {
+    let re = |x: T| x.re();
+    let dec = &pose.dec;
+    let tf = |f: &TrackForces<T>| TrackForces {
+        normal_n: f.normal_n.re(),
+        thrust_n: f.thrust_n.re(),
+        lateral_n: f.lateral_n.re(),
+        moment_ncm: f.moment_ncm.re(),
+        first_moment_ncm: f.first_moment_ncm.re(),
+        compaction_n: f.compaction_n.re(),
+    };
+    *det = Detail {
+        profiles_wanted: det.profiles_wanted,
+        decoded: Decoded {
+            front_inner_cm: re(dec.front_inner_cm),
+            rear_inner_cm: re(dec.rear_inner_cm),
+            roll_rad: re(dec.roll_rad),
+            drawbar_pull_n: re(dec.drawbar_pull_n),
+            outer_slip: re(dec.outer_slip),
+            inner_slip: re(dec.inner_slip),
+            outer_slip_pow: re(dec.outer_slip_pow),
+            inner_slip_pow: re(dec.inner_slip_pow),
+            pole_x_cm: re(dec.pole_x_cm),
+        },
+        pitch_rad: re(pose.s_t).atan2(re(pose.c_t)),
+        outer: tf(&tracks.outer),
+        inner: tf(&tracks.inner),
+        outer_front_cm: re(pose.front_o),
+        outer_rear_cm: re(pose.rear_o),
+        turning_moment_ncm: re(turning_moment_ncm),
+        omega_outer_per_cm: re(pose.om_o),
+        deflection_outer_cm: ws.deflection_outer_cm.clone(),
+        deflection_inner_cm: ws.deflection_inner_cm.clone(),
+        profile_outer: tracks.profile_outer,
+        profile_inner: tracks.profile_inner,
+    };
 }
