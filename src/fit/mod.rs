@@ -40,18 +40,24 @@
 //! Pure: no I/O, no threads, no clock; the work is bounded by the
 //! optimiser's evaluation limit (per round).
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
-use nalgebra_lm::{DMatrix, DVector, Dyn, Owned};
+mod bounds;
+mod problem;
+mod stats;
 
-use crate::driver;
-use crate::limits::{self, Limit};
-use crate::measured::{self, Agreement, Measurements};
+use levenberg_marquardt::{
+    LeastSquaresProblem, LevenbergMarquardt, MinimizationReport, TerminationReason,
+};
+use nalgebra_lm::DVector;
+
+use crate::limits;
+use crate::measured::{self, Agreement, Comparison, Measurements};
 use crate::model::Given;
 use crate::output::Output;
 use crate::preset::{Preset, RawPreset};
 use crate::sensitivity::{self, set_parameter};
 use crate::solution::OperatingPoint;
-use crate::solver::SolveOptions;
+use bounds::Free;
+use problem::{Entry, Evaluation, Problem};
 
 /// Why a fit could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -70,289 +76,6 @@ pub enum FitError {
     TooFewEntries(usize, usize),
     #[error("the model does not solve at the starting values: {0}")]
     Start(String),
-}
-
-/// One free parameter and its change of variable.
-#[derive(Debug, Clone, PartialEq)]
-struct Free {
-    name: String,
-    initial: f64,
-    /// The range the variable keeps to, in `ln x` where `log`.
-    range: Option<(f64, f64)>,
-    log: bool,
-}
-
-impl Free {
-    fn new(name: &str, initial: f64) -> Free {
-        let limit: Option<Limit> = limits::of_path(name);
-        let log = limit.is_some_and(|l| l.lo > 0.0 && l.hi / l.lo >= 1e3) && initial > 0.0;
-        let range = limit.map(|l| {
-            if log {
-                (l.lo.ln(), l.hi.ln())
-            } else {
-                (l.lo, l.hi)
-            }
-        });
-        Free {
-            name: name.to_string(),
-            initial,
-            range,
-            log,
-        }
-    }
-
-    /// The optimiser's variable θ of a value.
-    fn theta(&self, x: f64) -> f64 {
-        let s = if self.log { x.ln() } else { x };
-        match self.range {
-            Some((a, b)) => (2.0 * (s - a) / (b - a) - 1.0).clamp(-1.0, 1.0).asin(),
-            None => s,
-        }
-    }
-
-    /// The value of θ, and dx/dθ.
-    fn value(&self, theta: f64) -> (f64, f64) {
-        let (s, ds) = match self.range {
-            Some((a, b)) => (
-                a + (b - a) * (theta.sin() + 1.0) / 2.0,
-                (b - a) / 2.0 * theta.cos(),
-            ),
-            None => (theta, 1.0),
-        };
-        if self.log {
-            let x = s.exp();
-            (x, x * ds)
-        } else {
-            (s, ds)
-        }
-    }
-}
-
-/// One measured entry the fit uses: a row, an output, its value and σ.
-#[derive(Debug, Clone, Copy)]
-struct Entry {
-    row: usize,
-    /// Index into the data's quantities.
-    quantity: usize,
-    /// Index into the main outputs (the sensitivities' rows).
-    output: usize,
-    value: f64,
-    sigma: f64,
-}
-
-/// Residuals at one set of parameter values, and their Jacobian (in the
-/// parameters themselves, weighted) when the optimiser asks for it: a
-/// rejected trial never needs one, and the sensitivities of every row are
-/// most of an evaluation's cost.
-#[derive(Clone)]
-struct Evaluation {
-    residuals: Vec<f64>,
-    raw: RawPreset,
-    points: Vec<Option<OperatingPoint>>,
-    /// `∂r/∂x`, entries × parameters, row-major; `None` inside if a row's
-    /// sensitivities failed.
-    jacobian: std::cell::OnceCell<Option<Vec<f64>>>,
-}
-
-impl Evaluation {
-    /// The weighted sum of squares.
-    fn ssr(&self) -> f64 {
-        self.residuals.iter().map(|r| r * r).sum()
-    }
-}
-
-struct Problem<'a, 'o> {
-    base: &'a RawPreset,
-    data: &'a Measurements,
-    free: &'a [Free],
-    entries: &'a [Entry],
-    theta: DVector<f64>,
-    evaluation: Option<Evaluation>,
-    /// The best values that solved so far, their evaluation and its sum of
-    /// squares: a trial where some row has no steady turn is answered with
-    /// the best residuals made ten times larger, so the optimiser rejects
-    /// it and shrinks its step instead of stopping.
-    best: Option<(DVector<f64>, Evaluation, f64)>,
-    /// The starting comparison's points: each row's incumbent until a
-    /// first evaluation solves (then the best evaluation's points are).
-    start_points: Vec<Option<OperatingPoint>>,
-    evaluations: usize,
-    /// Told after each evaluation ([`fit_observed`]).
-    observe: &'o mut dyn FnMut(Progress),
-}
-
-/// `base` with the free parameters at `values`.
-fn preset_at(base: &RawPreset, free: &[Free], values: &[f64]) -> Result<RawPreset, String> {
-    let mut raw = base.clone();
-    for (f, &v) in free.iter().zip(values) {
-        raw = set_parameter(&raw, &f.name, v)?;
-    }
-    Ok(raw)
-}
-
-/// Solve every row at `raw`, each by Newton from its point in `near` (the
-/// best evaluation so far, or the starting comparison), with no cold
-/// fall-back: the model can have more than one steady turn at the same
-/// constants (a stiff soil, a high slip), and a row solved cold, or warm
-/// from a rejected trial, can land on another of them, which makes the sum
-/// of squares jump between branches at the same values and strands the
-/// optimiser there. A trial too far for Newton is answered as failed, and
-/// the optimiser shortens its step. `None` at the first row with no steady
-/// turn near its incumbent.
-fn solve_rows(
-    raw: &RawPreset,
-    data: &Measurements,
-    near: &[Option<OperatingPoint>],
-) -> Option<Vec<Option<OperatingPoint>>> {
-    let params = Preset::try_from(raw.clone()).ok()?.params;
-    let cold = SolveOptions {
-        continuation: false,
-        ..Default::default()
-    };
-    let mut points = Vec::with_capacity(data.rows.len());
-    for (i, row) in data.rows.iter().enumerate() {
-        let p = measured::row_params(&params, data.given, row);
-        let sol = match near.get(i).and_then(Option::as_ref) {
-            Some(pt) => match driver::solve_near(&p, pt, &Default::default()) {
-                Some(s) => s,
-                None => driver::solve_with(&p, &cold),
-            },
-            None => driver::solve_with(&p, &cold),
-        };
-        points.push(Some(sol.converged_point()?.clone()));
-    }
-    Some(points)
-}
-
-impl Problem<'_, '_> {
-    fn evaluate(&self, theta: &DVector<f64>) -> Option<Evaluation> {
-        let values: Vec<f64> = self
-            .free
-            .iter()
-            .zip(theta.iter())
-            .map(|(f, &t)| f.value(t).0)
-            .collect();
-        let raw = preset_at(self.base, self.free, &values).ok()?;
-        let near = match &self.best {
-            Some((_, b, _)) => &b.points,
-            None => &self.start_points,
-        };
-        let points = solve_rows(&raw, self.data, near)?;
-        self.evaluation_at(raw, points)
-    }
-
-    /// The evaluation of `raw` whose rows are at `points` (`None` if a row
-    /// has no point or a residual is not finite).
-    fn evaluation_at(
-        &self,
-        raw: RawPreset,
-        points: Vec<Option<OperatingPoint>>,
-    ) -> Option<Evaluation> {
-        let residuals: Vec<f64> = self
-            .entries
-            .iter()
-            .map(|e| {
-                let pt = points[e.row].as_ref()?;
-                let model = self.data.quantities[e.quantity].value(pt);
-                Some((model - e.value) / e.sigma)
-            })
-            .collect::<Option<_>>()?;
-        if residuals.iter().any(|r| !r.is_finite()) {
-            return None;
-        }
-        Some(Evaluation {
-            residuals,
-            raw,
-            points,
-            jacobian: std::cell::OnceCell::new(),
-        })
-    }
-
-    /// `∂r/∂x` of an evaluation: the sensitivities of each row used, in the
-    /// free parameters only.
-    fn jacobian_of<'e>(&self, e: &'e Evaluation) -> Option<&'e Vec<f64>> {
-        e.jacobian
-            .get_or_init(|| {
-                let n = self.free.len();
-                let names: Vec<&str> = self.free.iter().map(|f| f.name.as_str()).collect();
-                let mut jacobian = vec![0.0; self.entries.len() * n];
-                let mut sens: Vec<Option<sensitivity::Sensitivities>> =
-                    vec![None; self.data.rows.len()];
-                for (k, entry) in self.entries.iter().enumerate() {
-                    let pt = e.points[entry.row].as_ref()?;
-                    if sens[entry.row].is_none() {
-                        let rp =
-                            measured::row_raw(&e.raw, self.data.given, &self.data.rows[entry.row]);
-                        sens[entry.row] = Some(
-                            sensitivity::sensitivities_of(&rp, pt, |p| names.contains(&p)).ok()?,
-                        );
-                    }
-                    let s = sens[entry.row].as_ref()?;
-                    for (j, f) in self.free.iter().enumerate() {
-                        let ps = s.parameters.iter().find(|p| p.parameter.name == f.name)?;
-                        let d = ps.derivatives[entry.output];
-                        jacobian[k * n + j] = if d.is_finite() { d / entry.sigma } else { 0.0 };
-                    }
-                }
-                Some(jacobian)
-            })
-            .as_ref()
-    }
-}
-
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, theta: &DVector<f64>) {
-        self.theta = theta.clone();
-        self.evaluations += 1;
-        self.evaluation = self.evaluate(theta);
-        if let Some(e) = &self.evaluation {
-            let ssr = e.ssr();
-            if self.best.as_ref().is_none_or(|(_, _, b)| ssr < *b) {
-                self.best = Some((theta.clone(), e.clone(), ssr));
-            }
-        }
-        (self.observe)(Progress {
-            evaluations: self.evaluations,
-            best_ssr: self.best.as_ref().map_or(f64::NAN, |b| b.2),
-        });
-    }
-
-    fn params(&self) -> DVector<f64> {
-        self.theta.clone()
-    }
-
-    fn residuals(&self) -> Option<DVector<f64>> {
-        match (&self.evaluation, &self.best) {
-            (Some(e), _) => Some(DVector::from_vec(e.residuals.clone())),
-            (None, Some((_, b, _))) => Some(DVector::from_vec(
-                b.residuals.iter().map(|r| 10.0 * r + 1.0).collect(),
-            )),
-            (None, None) => None,
-        }
-    }
-
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let e = self
-            .evaluation
-            .as_ref()
-            .or(self.best.as_ref().map(|(_, b, _)| b))?;
-        let jacobian = self.jacobian_of(e)?;
-        let n = self.free.len();
-        // ∂r/∂θ = ∂r/∂x · dx/dθ.
-        let dx: Vec<f64> = self
-            .free
-            .iter()
-            .zip(self.theta.iter())
-            .map(|(f, &t)| f.value(t).1)
-            .collect();
-        Some(DMatrix::from_fn(self.entries.len(), n, |i, j| {
-            jacobian[i * n + j] * dx[j]
-        }))
-    }
 }
 
 /// One fitted parameter.
@@ -600,6 +323,32 @@ fn fit_once(
     free: &[&str],
     observe: &mut dyn FnMut(Progress),
 ) -> Result<Fit, FitError> {
+    let vars = free_variables(base, free)?;
+    let (entries, left_out) = entries_of(data, vars.len())?;
+    let all_sigma = entries
+        .iter()
+        .all(|e| data.rows[e.row].values[e.quantity].is_some_and(|m| m.sigma.is_some()));
+    let theta0 = DVector::from_iterator(vars.len(), vars.iter().map(|f| f.theta(f.initial)));
+    let before_params = Preset::try_from(base.clone())
+        .map_err(|e| FitError::Start(e.to_string()))?
+        .params;
+    let before = measured::compare(&before_params, data);
+    let start_points = before.points.clone();
+    let optimum = optimise(base, data, &vars, &entries, start_points, theta0, observe)?;
+    fit_at_optimum(
+        optimum,
+        &vars,
+        entries.len(),
+        left_out,
+        all_sigma,
+        &before,
+        data,
+    )
+}
+
+/// The free parameters named `free`, each at its value in `base` (none,
+/// an unknown name or the rows' given quantity is an error).
+fn free_variables(base: &RawPreset, free: &[&str]) -> Result<Vec<Free>, FitError> {
     if free.is_empty() {
         return Err(FitError::NoParameter);
     }
@@ -615,6 +364,16 @@ fn fit_once(
         }
         vars.push(Free::new(name, p.value));
     }
+    Ok(vars)
+}
+
+/// The measured entries the fit uses (those of the main outputs), and the
+/// measured columns it leaves out; an error with no entry, or fewer than
+/// the `parameters` to fit.
+fn entries_of(
+    data: &Measurements,
+    parameters: usize,
+) -> Result<(Vec<Entry>, Vec<Output>), FitError> {
     let given = match data.given {
         measured::GivenKind::OuterSlip => Given::OuterSlip,
         measured::GivenKind::DrawbarPull => Given::DrawbarPull,
@@ -644,37 +403,52 @@ fn fit_once(
         let names: Vec<String> = outputs.iter().filter_map(|o| o.csv_column()).collect();
         return Err(FitError::NoEntries(names.join(", ")));
     }
-    if entries.len() < vars.len() {
-        return Err(FitError::TooFewEntries(entries.len(), vars.len()));
+    if entries.len() < parameters {
+        return Err(FitError::TooFewEntries(entries.len(), parameters));
     }
-    let all_sigma = entries
-        .iter()
-        .all(|e| data.rows[e.row].values[e.quantity].is_some_and(|m| m.sigma.is_some()));
-    let theta0 = DVector::from_iterator(vars.len(), vars.iter().map(|f| f.theta(f.initial)));
-    let before_params = Preset::try_from(base.clone())
-        .map_err(|e| FitError::Start(e.to_string()))?
-        .params;
-    let before = measured::compare(&before_params, data);
+    Ok((entries, left_out))
+}
 
-    // Rounds of the optimiser: after each, the rows are solved at the best
-    // values as `measured::compare` solves them (cold at a row's first K,
-    // then warm along the file), which is what the app and `compare` show
-    // for these constants. Where some row sits on another of the model's
-    // roots than the fit followed it to, the fit goes on from there, on
-    // those roots; the last round's values are the answer, and the
-    // standard errors are those of the compared roots.
-    let mut start_points = before.points.clone();
-    let mut theta_start = theta0.clone();
+/// Where the optimiser's rounds ended: the last round's problem and
+/// report, the best values θ, their evaluation, and the comparison at
+/// them (`None` where the fitted preset does not validate).
+struct Optimum<'a, 'o> {
+    problem: Problem<'a, 'o>,
+    report: MinimizationReport<f64>,
+    theta: DVector<f64>,
+    eval: Evaluation,
+    comparison: Option<Comparison>,
+}
+
+/// Rounds of the optimiser from `theta0`, the rows starting at
+/// `start_points`: after each, the rows are solved at the best values as
+/// `measured::compare` solves them (cold at a row's first K, then warm
+/// along the file), which is what the app and `compare` show for these
+/// constants. Where some row sits on another of the model's roots than
+/// the fit followed it to, the fit goes on from there, on those roots; the
+/// last round's values are the answer, and the standard errors are those
+/// of the compared roots.
+fn optimise<'a, 'o>(
+    base: &'a RawPreset,
+    data: &'a Measurements,
+    vars: &'a [Free],
+    entries: &'a [Entry],
+    start_points: Vec<Option<OperatingPoint>>,
+    theta0: DVector<f64>,
+    observe: &'o mut dyn FnMut(Progress),
+) -> Result<Optimum<'a, 'o>, FitError> {
+    let mut start_points = start_points;
+    let mut theta_start = theta0;
     let mut evaluations = 0;
     let mut observe = observe;
     let mut round = 0;
-    let (problem, report, theta, eval, comparison) = loop {
+    loop {
         round += 1;
         let mut problem = Problem {
             base,
             data,
-            free: &vars,
-            entries: &entries,
+            free: vars,
+            entries,
             theta: theta_start.clone(),
             evaluation: None,
             best: None,
@@ -705,17 +479,50 @@ fn fit_once(
             .as_ref()
             .and_then(|c| problem.evaluation_at(best.raw.clone(), c.points.clone()));
         let Some(compared) = compared else {
-            break (problem, report, theta, best, comparison);
+            return Ok(Optimum {
+                problem,
+                report,
+                theta,
+                eval: best,
+                comparison,
+            });
         };
         let same_roots = (compared.ssr() - ssr).abs() <= 1e-9 * (1.0 + ssr);
         if same_roots || round == MAX_ROUNDS {
-            break (problem, report, theta, compared, comparison);
+            return Ok(Optimum {
+                problem,
+                report,
+                theta,
+                eval: compared,
+                comparison,
+            });
         }
         start_points = compared.points.clone();
         theta_start = theta;
         evaluations = problem.evaluations;
         observe = problem.observe;
-    };
+    }
+}
+
+/// The fit at the optimum (module doc): the estimates with their standard
+/// errors and correlations, χ²/ν over the `points` entries used, and the
+/// agreement per quantity before and after.
+fn fit_at_optimum(
+    optimum: Optimum<'_, '_>,
+    vars: &[Free],
+    points: usize,
+    left_out: Vec<Output>,
+    all_sigma: bool,
+    before: &Comparison,
+    data: &Measurements,
+) -> Result<Fit, FitError> {
+    let Optimum {
+        problem,
+        report,
+        theta,
+        eval,
+        comparison,
+    } = optimum;
     let reason = termination_words(&report.termination);
     let values: Vec<f64> = vars
         .iter()
@@ -728,8 +535,8 @@ fn fit_once(
         .jacobian_of(&eval)
         .ok_or_else(|| FitError::Start("the sensitivities at the fitted values failed".into()))?;
     let (std_errors, correlation, unidentified) =
-        uncertainty(jacobian, &eval.residuals, &vars, all_sigma);
-    let dof = entries.len().saturating_sub(vars.len());
+        stats::uncertainty(jacobian, &eval.residuals, vars, all_sigma);
+    let dof = points.saturating_sub(vars.len());
     let reduced_chi2 = if dof > 0 {
         eval.ssr() / dof as f64
     } else {
@@ -745,17 +552,6 @@ fn fit_once(
             measured::compare(&after_params, data)
         }
     };
-    let quantities = data
-        .quantities
-        .iter()
-        .enumerate()
-        .filter(|(_, q)| !left_out.contains(q))
-        .map(|(i, q)| QuantityFit {
-            output: *q,
-            before: before.agreement[i],
-            after: after.agreement[i],
-        })
-        .collect();
     Ok(Fit {
         converged: report.termination.was_successful(),
         reason,
@@ -772,8 +568,8 @@ fn fit_once(
             })
             .collect(),
         correlation,
-        quantities,
-        points: entries.len(),
+        quantities: quantity_fits(data, &left_out, before, &after),
+        points,
         left_out,
         unidentified,
         reduced_chi2,
@@ -783,71 +579,21 @@ fn fit_once(
     })
 }
 
-/// Standard errors, correlation matrix and the unidentified parameters at
-/// the optimum (module doc).
-fn uncertainty(
-    jacobian: &[f64],
-    residuals: &[f64],
-    vars: &[Free],
-    all_sigma: bool,
-) -> (Vec<f64>, Vec<Vec<f64>>, Vec<String>) {
-    let n = vars.len();
-    let m = residuals.len();
-    let j = nalgebra::DMatrix::from_row_slice(m, n, jacobian);
-    let jtj = j.transpose() * &j;
-    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
-    let scale = if all_sigma || m <= n {
-        1.0
-    } else {
-        ssr / (m - n) as f64
-    };
-    // A parameter is unidentified where JᵀJ has (numerically) no rank in
-    // its direction: its SVD's small singular values.
-    let svd = jtj.clone().svd(true, true);
-    let smax = svd.singular_values.max();
-    let tiny = smax * 1e-12;
-    let mut unidentified = Vec::new();
-    let (Some(u), Some(vt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
-        return (
-            vec![f64::INFINITY; n],
-            vec![vec![f64::NAN; n]; n],
-            vars.iter().map(|v| v.name.clone()).collect(),
-        );
-    };
-    let mut cov = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for (k, &s) in svd.singular_values.iter().enumerate() {
-        if s > tiny {
-            cov += (vt.row(k).transpose() * u.column(k).transpose()) / s;
-        } else {
-            for (i, v) in vars.iter().enumerate() {
-                if vt[(k, i)].abs() > 1e-3 && !unidentified.contains(&v.name) {
-                    unidentified.push(v.name.clone());
-                }
-            }
-        }
-    }
-    cov *= scale;
-    let std: Vec<f64> = (0..n)
-        .map(|i| {
-            if unidentified.contains(&vars[i].name) {
-                f64::INFINITY
-            } else {
-                cov[(i, i)].max(0.0).sqrt()
-            }
+/// The agreement before and after per measured quantity the fit used.
+fn quantity_fits(
+    data: &Measurements,
+    left_out: &[Output],
+    before: &Comparison,
+    after: &Comparison,
+) -> Vec<QuantityFit> {
+    data.quantities
+        .iter()
+        .enumerate()
+        .filter(|(_, q)| !left_out.contains(q))
+        .map(|(i, q)| QuantityFit {
+            output: *q,
+            before: before.agreement[i],
+            after: after.agreement[i],
         })
-        .collect();
-    let corr = (0..n)
-        .map(|a| {
-            (0..n)
-                .map(|b| {
-                    if std[a].is_finite() && std[b].is_finite() && std[a] > 0.0 && std[b] > 0.0 {
-                        cov[(a, b)] / (std[a] * std[b])
-                    } else {
-                        f64::NAN
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    (std, corr, unidentified)
+        .collect()
 }
