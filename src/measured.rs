@@ -337,8 +337,26 @@ pub fn parse_csv(text: &str) -> Result<Measurements, DataError> {
         return Err(DataError::File("no data rows under the header".into()));
     };
     let given = given_kind(&h, first);
-    // The other of outer slip / drawbar pull, when its column is there, is
-    // a measured output (first in the list).
+    let other_measured = other_quantity(&mut h, given)?;
+    let mut rows = Vec::new();
+    for (line, c) in parsed {
+        if let Some(row) = row_of(line, c, &names, h.quantities.len(), given, other_measured)? {
+            rows.push(row);
+        }
+    }
+    if rows.is_empty() {
+        return Err(DataError::File("no row measures any output".into()));
+    }
+    Ok(Measurements {
+        given,
+        quantities: h.quantities,
+        rows,
+    })
+}
+
+/// The other of outer slip / drawbar pull than `given`, when its column is
+/// there, is a measured output (first in the header's list): whether it is.
+fn other_quantity(h: &mut Header, given: GivenKind) -> Result<bool, DataError> {
     let (other_column, other) = match given {
         GivenKind::OuterSlip => (Column::DrawbarPull, "drawbar_pull_n"),
         GivenKind::DrawbarPull => (Column::OuterSlip, "outer_slip"),
@@ -349,61 +367,65 @@ pub fn parse_csv(text: &str) -> Result<Measurements, DataError> {
             .ok_or_else(|| DataError::File(format!("`{other}` is not in the output table")))?;
         h.quantities.insert(0, q);
     }
-    let mut rows = Vec::new();
-    for (line, c) in parsed {
-        let need = |v: Option<f64>, name: &str| {
-            v.ok_or_else(|| DataError::Cell {
-                line,
-                column: names
-                    .iter()
-                    .position(|n| n.trim() == name)
-                    .map_or(1, |i| i + 1),
-                name: name.to_string(),
-                message: "empty: every row needs it".into(),
-            })
-        };
-        let steering_ratio = need(c.steering_ratio, "steering_ratio")?;
-        let (given_value, other_value, other_sigma) = match given {
-            GivenKind::OuterSlip => (
-                need(c.outer_slip, "outer_slip")?,
-                c.drawbar_pull,
-                c.sigma_drawbar_pull,
-            ),
-            GivenKind::DrawbarPull => (
-                need(c.drawbar_pull, "drawbar_pull_n")?,
-                c.outer_slip,
-                c.sigma_outer_slip,
-            ),
-        };
-        let mut values: Vec<Option<Measured>> = Vec::with_capacity(h.quantities.len());
-        if other_measured {
-            values.push(other_value.map(|value| Measured {
-                value,
-                sigma: other_sigma,
-            }));
-        }
-        for (v, s) in c.values.iter().zip(&c.sigmas) {
-            values.push(v.map(|value| Measured { value, sigma: *s }));
-        }
-        if values.iter().all(Option::is_none) {
-            continue;
-        }
-        rows.push(Row {
+    Ok(other_measured)
+}
+
+/// The row of the cells `c` read on `line`, its measured values in the
+/// order of the header's `quantities` (the other given quantity first
+/// where `other_measured`); `None` where it measures nothing, an error
+/// where a cell every row needs is empty.
+fn row_of(
+    line: usize,
+    c: Cells,
+    names: &[String],
+    quantities: usize,
+    given: GivenKind,
+    other_measured: bool,
+) -> Result<Option<Row>, DataError> {
+    let need = |v: Option<f64>, name: &str| {
+        v.ok_or_else(|| DataError::Cell {
             line,
-            steering_ratio,
-            given: given_value,
-            traction_angle_deg: c.traction_angle_deg,
-            values,
-        });
+            column: names
+                .iter()
+                .position(|n| n.trim() == name)
+                .map_or(1, |i| i + 1),
+            name: name.to_string(),
+            message: "empty: every row needs it".into(),
+        })
+    };
+    let steering_ratio = need(c.steering_ratio, "steering_ratio")?;
+    let (given_value, other_value, other_sigma) = match given {
+        GivenKind::OuterSlip => (
+            need(c.outer_slip, "outer_slip")?,
+            c.drawbar_pull,
+            c.sigma_drawbar_pull,
+        ),
+        GivenKind::DrawbarPull => (
+            need(c.drawbar_pull, "drawbar_pull_n")?,
+            c.outer_slip,
+            c.sigma_outer_slip,
+        ),
+    };
+    let mut values: Vec<Option<Measured>> = Vec::with_capacity(quantities);
+    if other_measured {
+        values.push(other_value.map(|value| Measured {
+            value,
+            sigma: other_sigma,
+        }));
     }
-    if rows.is_empty() {
-        return Err(DataError::File("no row measures any output".into()));
+    for (v, s) in c.values.iter().zip(&c.sigmas) {
+        values.push(v.map(|value| Measured { value, sigma: *s }));
     }
-    Ok(Measurements {
-        given,
-        quantities: h.quantities,
-        rows,
-    })
+    if values.iter().all(Option::is_none) {
+        return Ok(None);
+    }
+    Ok(Some(Row {
+        line,
+        steering_ratio,
+        given: given_value,
+        traction_angle_deg: c.traction_angle_deg,
+        values,
+    }))
 }
 
 /// The agreement of the model with one measured quantity.

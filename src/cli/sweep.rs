@@ -53,6 +53,8 @@ fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<tracktu
     curves.into_iter().map(|(_, c)| c).collect()
 }
 
+/// `trackturn sweep`: the curves over the swept values, one per steering
+/// ratio, as CSV or JSON.
 pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let preset = load_case(&args.common)?;
     let mut params = preset.params.clone();
@@ -64,42 +66,19 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
         (None, Some(Values(v))) => (SweepVariable::DrawbarPull, v.clone(), "--drawbar-pull"),
         _ => unreachable!("clap requires exactly one of --outer-slip, --drawbar-pull"),
     };
-    let mode = |x: f64| match variable {
-        SweepVariable::OuterSlip => Mode::OuterSlip(x),
-        SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
-    };
+    let mode = |x: f64| sweep_mode(variable, x);
     let steering_ratios = match &args.steering_ratio {
         Some(Values(ks)) => ks.clone(),
         None => vec![base.steering_ratio],
     };
-    // Every K and every swept value passes the preset's rules.
-    base.mode = mode(values[0]);
-    for &k in &steering_ratios {
-        validate_operation(
-            &params,
-            &RawOperation {
-                steering_ratio: k,
-                ..base
-            },
-        )?;
-    }
-    base.steering_ratio = steering_ratios[0];
-    for &x in &values {
-        validate_operation(
-            &params,
-            &RawOperation {
-                mode: mode(x),
-                ..base
-            },
-        )?;
-    }
-    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
-        bail!(
-            "{option}: the swept values must be strictly increasing ({} is followed by {})",
-            w[0],
-            w[1]
-        );
-    }
+    validate_sweep(
+        &params,
+        &mut base,
+        variable,
+        &values,
+        &steering_ratios,
+        option,
+    )?;
     params.operation = validate_operation(&params, &base)?;
     // The tracer of the base K starts next to the base operating value
     // (`Tracer::new`'s anchor). A sweep has none of its own: the middle of
@@ -119,40 +98,97 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let curves = sweep_on_threads(&params, &spec);
 
     let text = match args.format {
-        SweepFormat::Csv => {
-            let mut s = output::csv_header();
-            s.push('\n');
-            for curve in &curves {
-                for pt in &curve.points {
-                    s.push_str(&output::csv_row(
-                        curve.steering_ratio,
-                        pt.given,
-                        &pt.solution,
-                    ));
-                    s.push('\n');
-                }
-            }
-            s
-        }
-        SweepFormat::Json => {
-            let given_name = output::given_key(mode(0.0)).0;
-            let v: Vec<serde_json::Value> = curves
-                .iter()
-                .map(|c| {
-                    serde_json::json!({
-                        "steering_ratio": c.steering_ratio,
-                        "given": given_name,
-                        "points": c.points.iter()
-                            .map(|p| output::solution_json_given(&p.solution, mode(p.given), false))
-                            .collect::<Vec<_>>(),
-                    })
-                })
-                .collect();
-            let mut s = serde_json::to_string_pretty(&v)?;
-            s.push('\n');
-            s
-        }
+        SweepFormat::Csv => sweep_csv(&curves),
+        SweepFormat::Json => sweep_json(&curves, variable)?,
     };
     emit(&text)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The operating mode of the swept variable at `x`.
+fn sweep_mode(variable: SweepVariable, x: f64) -> Mode {
+    match variable {
+        SweepVariable::OuterSlip => Mode::OuterSlip(x),
+        SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
+    }
+}
+
+/// Every K and every swept value passes the preset's rules (checked on
+/// `base` at the first swept value, then at the first K, which `base`
+/// keeps), and the swept values (of `option`) are strictly increasing.
+fn validate_sweep(
+    params: &trackturn::Params,
+    base: &mut RawOperation,
+    variable: SweepVariable,
+    values: &[f64],
+    steering_ratios: &[f64],
+    option: &str,
+) -> Result<()> {
+    let mode = |x: f64| sweep_mode(variable, x);
+    base.mode = mode(values[0]);
+    for &k in steering_ratios {
+        validate_operation(
+            params,
+            &RawOperation {
+                steering_ratio: k,
+                ..*base
+            },
+        )?;
+    }
+    base.steering_ratio = steering_ratios[0];
+    for &x in values {
+        validate_operation(
+            params,
+            &RawOperation {
+                mode: mode(x),
+                ..*base
+            },
+        )?;
+    }
+    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
+        bail!(
+            "{option}: the swept values must be strictly increasing ({} is followed by {})",
+            w[0],
+            w[1]
+        );
+    }
+    Ok(())
+}
+
+/// The curves as the sweep CSV: the header, then one row per point.
+fn sweep_csv(curves: &[trackturn::SweepCurve]) -> String {
+    let mut s = output::csv_header();
+    s.push('\n');
+    for curve in curves {
+        for pt in &curve.points {
+            s.push_str(&output::csv_row(
+                curve.steering_ratio,
+                pt.given,
+                &pt.solution,
+            ));
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// The curves as JSON: one record per curve with its points.
+fn sweep_json(curves: &[trackturn::SweepCurve], variable: SweepVariable) -> Result<String> {
+    let mode = |x: f64| sweep_mode(variable, x);
+    let given_name = output::given_key(mode(0.0)).0;
+    let v: Vec<serde_json::Value> = curves
+        .iter()
+        .map(|c| {
+            serde_json::json!({
+                "steering_ratio": c.steering_ratio,
+                "given": given_name,
+                "points": c.points.iter()
+                    .map(|p| output::solution_json_given(&p.solution, mode(p.given), false))
+                    .collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let mut s = serde_json::to_string_pretty(&v)?;
+    s.push('\n');
+    Ok(s)
 }
