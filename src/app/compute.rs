@@ -334,8 +334,30 @@ impl CurveSet {
         set_ks: &[f64],
         hint: Option<&OperatingPoint>,
     ) {
-        // Remember the finished curves being replaced (a slot keeps its
-        // last finished curve through a drag, whose curves never finish).
+        self.keep_ghosts();
+        self.tick += 1;
+        let mut ks = vec![current_k];
+        for &k in set_ks {
+            if !ks.iter().any(|&q| (q - k).abs() < 1e-9) {
+                ks.push(k);
+            }
+        }
+        self.wanted.clear();
+        for k in ks {
+            let key = curve_key(params, k);
+            match self.entries.iter_mut().find(|e| e.key == key) {
+                Some(e) => e.used = self.tick,
+                None => self.begin_curve(params, k, key.clone(), hint),
+            }
+            self.wanted.push(key);
+        }
+        self.evict();
+        self.want_on_workers();
+    }
+
+    /// Remember the finished curves being replaced (a slot keeps its last
+    /// finished curve through a drag, whose curves never finish).
+    fn keep_ghosts(&mut self) {
         if let Some(c) = self.current().filter(|c| c.done) {
             self.previous_current = Some(c.clone());
         }
@@ -351,47 +373,39 @@ impl CurveSet {
                 .retain(|g| g.steering_ratio != c.steering_ratio);
             self.previous_set.push(c);
         }
-        self.tick += 1;
-        let mut ks = vec![current_k];
-        for &k in set_ks {
-            if !ks.iter().any(|&q| (q - k).abs() < 1e-9) {
-                ks.push(k);
-            }
+    }
+
+    /// A new entry for the curve of `k` (under `key`): its tracer, started
+    /// from `hint` on the current K's curve and re-traced from a near
+    /// curve's points where there is one ([`CurveSet::seed_for`]).
+    fn begin_curve(&mut self, params: &Params, k: f64, key: String, hint: Option<&OperatingPoint>) {
+        let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &slip_grid());
+        if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
+            tracer = tracer.with_hint(pt);
         }
-        self.wanted.clear();
-        for k in ks {
-            let key = curve_key(params, k);
-            match self.entries.iter_mut().find(|e| e.key == key) {
-                Some(e) => e.used = self.tick,
-                None => {
-                    let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &slip_grid());
-                    if let Some(pt) = hint.filter(|_| k == params.operation.steering_ratio) {
-                        tracer = tracer.with_hint(pt);
-                    }
-                    if let Some(seed) = self.seed_for(params, k) {
-                        tracer = tracer.with_seed(&seed);
-                    }
-                    self.next_id += 1;
-                    let id = self.next_id;
-                    let tracer = self.place(id, tracer);
-                    self.entries.push(Entry {
-                        key: key.clone(),
-                        params: params.clone(),
-                        id,
-                        curve: Curve {
-                            steering_ratio: k,
-                            points: vec![],
-                            done: false,
-                        },
-                        tracer,
-                        used: self.tick,
-                    });
-                }
-            }
-            self.wanted.push(key);
+        if let Some(seed) = self.seed_for(params, k) {
+            tracer = tracer.with_seed(&seed);
         }
-        // Unfinished curves that are not wanted are dropped; finished ones
-        // are kept up to CACHE_EXTRA, least recently wanted first out.
+        self.next_id += 1;
+        let id = self.next_id;
+        let tracer = self.place(id, tracer);
+        self.entries.push(Entry {
+            key,
+            params: params.clone(),
+            id,
+            curve: Curve {
+                steering_ratio: k,
+                points: vec![],
+                done: false,
+            },
+            tracer,
+            used: self.tick,
+        });
+    }
+
+    /// Drop the unfinished curves not wanted; keep finished ones up to
+    /// [`CACHE_EXTRA`], least recently wanted first out.
+    fn evict(&mut self) {
         let tick = self.tick;
         self.entries.retain(|e| e.used == tick || e.curve.done);
         let mut extra: Vec<(u64, String)> = self
@@ -408,6 +422,11 @@ impl CurveSet {
                 .collect();
             self.entries.retain(|e| !drop.contains(&e.key));
         }
+    }
+
+    /// Tell the worker threads, if any, which curves are wanted, the
+    /// current K first.
+    fn want_on_workers(&self) {
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(w) = &self.worker {
             let ids: Vec<u64> = self

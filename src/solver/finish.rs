@@ -100,47 +100,24 @@ pub fn operating_point(
 /// per-node profiles if it has them), with its sanity warnings; `None` if
 /// a reported number is not finite.
 pub fn point_from_detail(model: &Model, det: &Detail) -> Option<OperatingPoint> {
-    let profiles = det.profiles_wanted;
     let p = &model.params;
     let v = &p.vehicle;
-    let d = v.contact_length_cm;
     let dec = det.decoded;
-    let track = |f: &crate::model::track::TrackForces<f64>,
-                 slip: f64,
-                 front: f64,
-                 rear: f64,
-                 defl: &[f64],
-                 prof: &crate::solution::Profile| TrackResult {
-        slip,
-        sinkage_front_cm: front,
-        sinkage_rear_cm: rear,
-        normal_force_n: f.normal_n,
-        thrust_n: f.thrust_n,
-        compaction_resistance_n: f.compaction_n,
-        lateral_force_n: f.lateral_n,
-        eccentricity: if f.normal_n > 0.0 {
-            -f.first_moment_ncm / (d * f.normal_n)
-        } else {
-            0.0
-        },
-        span_deflection_cm: defl.to_vec(),
-        profile: profiles.then(|| prof.clone()),
-    };
-    let outer = track(
+    let outer = track_result(
+        det,
         &det.outer,
-        dec.outer_slip,
-        det.outer_front_cm,
-        det.outer_rear_cm,
+        [dec.outer_slip, det.outer_front_cm, det.outer_rear_cm],
         &det.deflection_outer_cm,
         &det.profile_outer,
+        v.contact_length_cm,
     );
-    let inner = track(
+    let inner = track_result(
+        det,
         &det.inner,
-        dec.inner_slip,
-        dec.front_inner_cm,
-        dec.rear_inner_cm,
+        [dec.inner_slip, dec.front_inner_cm, dec.rear_inner_cm],
         &det.deflection_inner_cm,
         &det.profile_inner,
+        v.contact_length_cm,
     );
     let k = p.operation.steering_ratio;
     let radius = if model.straight() {
@@ -162,7 +139,46 @@ pub fn point_from_detail(model: &Model, det: &Detail) -> Option<OperatingPoint> 
         inner,
         warnings: vec![],
     };
-    let scalars = [
+    if !reported_finite(&point) || (k > 1.0 && !radius.is_finite()) {
+        return None;
+    }
+    point.warnings = sanity_warnings(model, &point);
+    Some(point)
+}
+
+/// One track's result from its resultants (MODEL.md R1–R4) and
+/// `[slip, front sinkage, rear sinkage]`; its eccentricity is the normal
+/// load's centre from the first moment, as a fraction of the contact
+/// length `d` (0 where unloaded).
+fn track_result(
+    det: &Detail,
+    f: &crate::model::track::TrackForces<f64>,
+    [slip, front, rear]: [f64; 3],
+    defl: &[f64],
+    prof: &crate::solution::Profile,
+    d: f64,
+) -> TrackResult {
+    TrackResult {
+        slip,
+        sinkage_front_cm: front,
+        sinkage_rear_cm: rear,
+        normal_force_n: f.normal_n,
+        thrust_n: f.thrust_n,
+        compaction_resistance_n: f.compaction_n,
+        lateral_force_n: f.lateral_n,
+        eccentricity: if f.normal_n > 0.0 {
+            -f.first_moment_ncm / (d * f.normal_n)
+        } else {
+            0.0
+        },
+        span_deflection_cm: defl.to_vec(),
+        profile: det.profiles_wanted.then(|| prof.clone()),
+    }
+}
+
+/// Whether the point's reported scalars are all finite.
+fn reported_finite(point: &OperatingPoint) -> bool {
+    [
         point.outer_slip,
         point.inner_slip,
         point.drawbar_pull_n,
@@ -174,12 +190,9 @@ pub fn point_from_detail(model: &Model, det: &Detail) -> Option<OperatingPoint> 
         point.inner.normal_force_n,
         point.outer.thrust_n,
         point.inner.thrust_n,
-    ];
-    if !scalars.iter().all(|x| x.is_finite()) || (k > 1.0 && !radius.is_finite()) {
-        return None;
-    }
-    point.warnings = sanity_warnings(model, &point);
-    Some(point)
+    ]
+    .iter()
+    .all(|x| x.is_finite())
 }
 
 /// The physical-sanity check of MODEL.md §10: pole within the contact,
