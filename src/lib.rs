@@ -52,6 +52,7 @@ pub mod driver;
 pub mod dual;
 pub mod experiments;
 pub mod fit;
+pub mod inputs;
 pub mod library;
 pub mod limits;
 pub mod machine;

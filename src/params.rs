@@ -4,12 +4,13 @@
 //! raw preset ([`crate::preset::RawPreset`]) through `TryFrom`, which checks
 //! every field once, at the edge; everything downstream may assume the
 //! invariants documented here. Units are in the field names (N, cm, rad);
-//! see `MODEL.md` §2 for the meaning of each symbol.
+//! see `MODEL.md` §2 for the meaning of each symbol. Each number's path,
+//! range and unit are its row of [`crate::inputs::INPUTS`].
 
 use serde::{Deserialize, Serialize};
 
 /// Vehicle geometry and mass (MODEL.md §2, "Vehicle").
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vehicle {
     /// `W`, vehicle weight, N. > 0.
     pub weight_n: f64,
@@ -46,7 +47,7 @@ pub struct Vehicle {
 }
 
 /// One Janosi–Hanamoto shear set (MODEL.md T1): `τ = (mc + mr·p)(1 − e^(−a·j))`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ShearSet {
     /// `mc`, cohesive shear term, N/cm². ≥ 0.
     pub cohesion_n_per_cm2: f64,
@@ -59,7 +60,7 @@ pub struct ShearSet {
 /// One slip-sinkage set (MODEL.md P2): `ΔS_sl = c0·p̄^c1·Δ(J^c2)`.
 ///
 /// `c0` is in cm / ((N/cm²)^c1 · cm^c2), so that `S_sl` is in cm.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct SlipSinkageSet {
     /// `c0`, coefficient. ≥ 0.
     pub c0: f64,
@@ -70,7 +71,7 @@ pub struct SlipSinkageSet {
 }
 
 /// Soil constants (MODEL.md §2, "Soil").
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Soil {
     /// `k1`, loading pressure-sinkage modulus, N/cm^(2+n1): `p = k1·s^n1`. > 0.
     pub k1: f64,
@@ -131,8 +132,15 @@ pub enum Mode {
     DrawbarPull(f64),
 }
 
+/// A blank: zero outer slip given (see [`Params`]'s `Default`).
+impl Default for Mode {
+    fn default() -> Mode {
+        Mode::OuterSlip(0.0)
+    }
+}
+
 /// Operating point and numerics (MODEL.md §2, "Operation" and "Numerics").
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Operation {
     /// `K = V_to/V_ti`, steering ratio. ≥ 1 (1 = straight running, §9).
     pub steering_ratio: f64,
@@ -147,7 +155,11 @@ pub struct Operation {
 }
 
 /// A complete, validated parameter set.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// `Default` is a blank (zeros, an empty roller list), not a valid set:
+/// the preset validator starts from it and copies the inputs in
+/// ([`crate::inputs::Input::params`]).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     pub vehicle: Vehicle,
     pub soil: Soil,

@@ -67,6 +67,7 @@
 use nalgebra::SVector;
 
 use crate::dual::{Dual, Scalar};
+use crate::inputs;
 use crate::model::{Given, Jet, LAMBDA, Model, N_UNKNOWNS, Workspace, geometry};
 use crate::output::{self, Output, Side};
 use crate::preset::{Preset, RawPreset};
@@ -89,10 +90,6 @@ pub const DRAWING_ONLY: &[&str] = &[
     "vehicle.sprocket_radius_cm",
     "vehicle.road_roller_radius_cm",
 ];
-
-/// Numeric inputs of a preset that are not parameters of the model:
-/// `operation.sections` is the grid (an integer).
-const NOT_PARAMETERS: &[&str] = &["operation.sections"];
 
 /// The difference step of an input of value `p` (file units).
 pub fn step(p: f64) -> f64 {
@@ -122,94 +119,29 @@ impl Parameter {
     }
 }
 
-/// The unit of an input by its path (file units).
-fn unit_of(path: &str) -> &'static str {
-    let leaf = path.rsplit('.').next().unwrap_or(path);
-    let leaf = leaf.split('[').next().unwrap_or(leaf);
-    match leaf {
-        "k1" => "N/cm^(2+n1)",
-        "k2" => "N/cm^(2+n2)",
-        "c0" => "cm/((N/cm²)^c1·cm^c2)",
-        "DrawbarPull" => "N",
-        l if l.ends_with("_n_per_cm2") => "N/cm²",
-        l if l.ends_with("_n_per_cm3") => "N/cm³",
-        l if l.ends_with("_per_cm") => "1/cm",
-        l if l.ends_with("_cm") => "cm",
-        l if l.ends_with("_deg") => "°",
-        l if l.ends_with("_n") => "N",
-        _ => "",
-    }
-}
-
-/// Every numeric input of `raw`, in file order: its vehicle, soil and
-/// operation numbers (the given quantity as `operation.mode.OuterSlip` or
-/// `operation.mode.DrawbarPull`), arrays element by element
-/// (`vehicle.road_roller_x_cm[1]`); `operation.sections` is left out.
-/// Found by walking the preset's serde form, so a new numeric field is a
-/// parameter without a change here.
+/// Every numeric input of `raw`, in file order: a value per row of
+/// [`inputs::INPUTS`] (the given quantity as `operation.mode.OuterSlip` or
+/// `operation.mode.DrawbarPull`, arrays element by element:
+/// `vehicle.road_roller_x_cm[1]`), with its row's unit; the grid's
+/// `operation.sections` is not a row. A new row is a parameter without a
+/// change here.
 pub fn parameters(raw: &RawPreset) -> Vec<Parameter> {
-    fn walk(v: &serde_json::Value, path: String, out: &mut Vec<Parameter>) {
-        match v {
-            serde_json::Value::Number(n) => {
-                if !NOT_PARAMETERS.contains(&path.as_str())
-                    && let Some(value) = n.as_f64()
-                {
-                    let unit = unit_of(&path);
-                    out.push(Parameter {
-                        name: path,
-                        value,
-                        unit,
-                    });
-                }
-            }
-            serde_json::Value::Array(a) => {
-                for (i, x) in a.iter().enumerate() {
-                    walk(x, format!("{path}[{i}]"), out);
-                }
-            }
-            serde_json::Value::Object(m) => {
-                for (k, x) in m {
-                    walk(x, format!("{path}.{k}"), out);
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut out = Vec::new();
-    let v = serde_json::to_value(raw).expect("a preset serialises");
-    for part in ["vehicle", "soil", "operation"] {
-        walk(&v[part], part.to_string(), &mut out);
-    }
-    out
+    inputs::INPUTS
+        .iter()
+        .flat_map(|input| {
+            input.values(raw).map(|(index, value)| Parameter {
+                name: input.name(index),
+                value,
+                unit: input.unit,
+            })
+        })
+        .collect()
 }
 
 /// The input at `path` ([`Parameter::name`]) set to `value` (file units),
 /// unvalidated; `Err` names an unknown path.
 pub fn set_parameter(raw: &RawPreset, path: &str, value: f64) -> Result<RawPreset, String> {
-    let unknown = || format!("unknown parameter `{path}`");
-    let mut v = serde_json::to_value(raw).map_err(|e| e.to_string())?;
-    let mut slot = &mut v;
-    for seg in path.split('.') {
-        let (key, index) = match seg.split_once('[') {
-            Some((k, rest)) => {
-                let i: usize = rest
-                    .strip_suffix(']')
-                    .and_then(|s| s.parse().ok())
-                    .ok_or_else(unknown)?;
-                (k, Some(i))
-            }
-            None => (seg, None),
-        };
-        slot = slot.get_mut(key).ok_or_else(unknown)?;
-        if let Some(i) = index {
-            slot = slot.get_mut(i).ok_or_else(unknown)?;
-        }
-    }
-    if !slot.is_number() {
-        return Err(unknown());
-    }
-    *slot = serde_json::Value::from(value);
-    serde_json::from_value(v).map_err(|e| format!("{path}: {e}"))
+    inputs::set(raw, path, value).ok_or_else(|| format!("unknown parameter `{path}`"))
 }
 
 /// The main outputs for a given quantity: T4 (or `i_o` when T4 is given),

@@ -686,3 +686,169 @@ fn builtin_preset_type_is_plain_data() {
     assert_eq!(b.id, DEFAULT_PRESET);
     assert!(b.source.contains("weight_n"));
 }
+
+/// Today's ranges (issue 8), literally: the table of inputs keeps them.
+#[test]
+fn the_table_keeps_the_ranges_of_issue_8() {
+    use trackturn::limits::{self, Limit};
+    let want: &[(&str, Limit, (f64, f64))] = &[
+        ("soil.k1", limits::K1, (1e-4, 1e4)),
+        ("soil.n1", limits::N1, (0.05, 5.0)),
+        ("soil.k2", limits::K2, (1e-4, 1e5)),
+        ("soil.n2", limits::N2, (0.05, 5.0)),
+        (
+            "soil.shear_lat.cohesion_n_per_cm2",
+            limits::SHEAR_COHESION,
+            (0.0, 100.0),
+        ),
+        (
+            "soil.shear_lat.friction",
+            limits::SHEAR_FRICTION,
+            (0.0, 3.0),
+        ),
+        (
+            "soil.shear_lat.modulus_per_cm",
+            limits::SHEAR_MODULUS,
+            (1e-3, 100.0),
+        ),
+        ("soil.slip_sinkage_lat.c0", limits::SLIP_C0, (0.0, 10.0)),
+        ("soil.slip_sinkage_lat.c1", limits::SLIP_C1, (0.0, 3.0)),
+        ("soil.slip_sinkage_lat.c2", limits::SLIP_C2, (0.01, 1.0)),
+        (
+            "soil.unit_weight_n_per_cm3",
+            limits::UNIT_WEIGHT,
+            (0.0, 0.1),
+        ),
+        ("soil.cohesion_n_per_cm2", limits::COHESION, (0.0, 100.0)),
+        (
+            "soil.friction_angle_deg",
+            limits::FRICTION_ANGLE_DEG,
+            (0.0, 60.0),
+        ),
+        ("vehicle.weight_n", limits::WEIGHT, (1.0, 1e7)),
+        (
+            "vehicle.contact_length_cm",
+            limits::CONTACT_LENGTH,
+            (1.0, 2000.0),
+        ),
+        ("vehicle.track_width_cm", limits::TRACK_WIDTH, (0.5, 500.0)),
+        ("vehicle.track_gauge_cm", limits::TRACK_GAUGE, (1.0, 2000.0)),
+        ("vehicle.cg_height_cm", limits::CG_HEIGHT, (0.0, 1000.0)),
+        ("vehicle.cg_offset_cm", limits::CG_OFFSET, (-1000.0, 1000.0)),
+        (
+            "vehicle.hitch_height_cm",
+            limits::HITCH_HEIGHT,
+            (0.0, 1000.0),
+        ),
+        (
+            "vehicle.hitch_distance_cm",
+            limits::HITCH_DISTANCE,
+            (0.0, 2000.0),
+        ),
+        (
+            "vehicle.max_track_deflection_cm",
+            limits::MAX_DEFLECTION,
+            (0.0, 50.0),
+        ),
+        (
+            "vehicle.track_tension_n",
+            limits::TRACK_TENSION,
+            (1e-3, 1e7),
+        ),
+        (
+            "vehicle.idler_radius_cm",
+            limits::IDLER_RADIUS,
+            (0.1, 200.0),
+        ),
+        (
+            "vehicle.sprocket_radius_cm",
+            limits::SPROCKET_RADIUS,
+            (0.1, 200.0),
+        ),
+        (
+            "vehicle.road_roller_radius_cm",
+            limits::ROLLER_RADIUS,
+            (0.1, 100.0),
+        ),
+    ];
+    for &(path, constant, (lo, hi)) in want {
+        assert_eq!((constant.lo, constant.hi), (lo, hi), "{path}");
+        assert_eq!(limits::of_path(path), Some(constant), "{path}");
+    }
+    // The longitudinal sets share the lateral ranges.
+    for side in ["shear_long", "slip_sinkage_long"] {
+        for leaf in [
+            "cohesion_n_per_cm2",
+            "friction",
+            "modulus_per_cm",
+            "c0",
+            "c1",
+            "c2",
+        ] {
+            let long = limits::of_path(&format!("soil.{side}.{leaf}"));
+            let lat = limits::of_path(&format!("soil.{}.{leaf}", side.replace("long", "lat")));
+            assert_eq!(long, lat, "{side}.{leaf}");
+        }
+    }
+    // Bounded by the validator's rules, not a range of their own.
+    for path in [
+        "vehicle.road_roller_x_cm[0]",
+        "operation.steering_ratio",
+        "operation.traction_angle_deg",
+        "operation.mode.OuterSlip",
+        "operation.mode.DrawbarPull",
+        "operation.sections",
+        "soil.k9",
+    ] {
+        assert_eq!(limits::of_path(path), None, "{path}");
+    }
+    let ranged = trackturn::inputs::INPUTS
+        .iter()
+        .filter(|i| i.range.is_some());
+    assert_eq!(ranged.count(), want.len() + 6);
+}
+
+/// Every row's range is the validator's: a value just outside it is the
+/// error that names the row's path and its range, its ends are not
+/// (another rule may still refuse them, e.g. |x_g| < D/2); `limits::of_path`
+/// gives the same range.
+#[test]
+fn every_row_range_is_the_validators() {
+    use trackturn::inputs::INPUTS;
+    let raw = trackturn::preset::load_builtin("model_bulldozer")
+        .unwrap()
+        .to_raw();
+    for input in INPUTS {
+        let Some(limit) = input.range else { continue };
+        assert_eq!(trackturn::limits::of_path(input.path), Some(limit));
+        for (index, _) in input.values(&raw).collect::<Vec<_>>() {
+            let name = input.name(index);
+            let at = |v: f64| {
+                let r = trackturn::sensitivity::set_parameter(&raw, &name, v).unwrap();
+                Preset::try_from(r).err()
+            };
+            let outside = [
+                limit.lo - 1e-3 * (1.0 + limit.lo.abs()),
+                limit.hi * (1.0 + 1e-3) + 1e-3,
+            ];
+            for v in outside {
+                match at(v) {
+                    Some(PresetError::Invalid { field, allowed, .. }) => {
+                        assert_eq!(field, name);
+                        assert!(allowed.starts_with("must be in ["), "{name}: {allowed}");
+                        assert!(allowed.contains(&format!("[{}, {}]", limit.lo, limit.hi)));
+                    }
+                    other => panic!("{name} = {v}: {other:?}"),
+                }
+            }
+            for v in [limit.lo, limit.hi] {
+                if let Some(PresetError::Invalid { field, allowed, .. }) = at(v) {
+                    assert!(
+                        field != name || !allowed.starts_with("must be in ["),
+                        "{name} = {v}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -354,3 +354,45 @@ fn cli_failed_point_has_nulls() {
     );
     assert!(v["reason"].as_str().unwrap() != "converged");
 }
+
+/// The parameters are the table of inputs' values, in its order, with its
+/// units: a row added to `trackturn::inputs::INPUTS` is a parameter.
+#[test]
+fn parameters_are_the_rows_of_the_table() {
+    use trackturn::inputs::INPUTS;
+    for id in trackturn::preset::builtin_ids() {
+        let raw = load_builtin(id).unwrap().to_raw();
+        let want: Vec<(String, f64, &str)> = INPUTS
+            .iter()
+            .flat_map(|i| i.values(&raw).map(move |(k, v)| (i.name(k), v, i.unit)))
+            .collect();
+        let got: Vec<(String, f64, &str)> = sensitivity::parameters(&raw)
+            .into_iter()
+            .map(|p| (p.name, p.value, p.unit))
+            .collect();
+        assert_eq!(got, want, "{id}");
+        let units: Vec<(&str, &str)> = got
+            .iter()
+            .map(|(n, _, u)| (n.as_str(), *u))
+            .filter(|(n, _)| {
+                [
+                    "soil.k1",
+                    "soil.slip_sinkage_lat.c0",
+                    "operation.traction_angle_deg",
+                    "vehicle.road_roller_x_cm[0]",
+                ]
+                .contains(n)
+            })
+            .collect();
+        assert_eq!(
+            units,
+            [
+                ("vehicle.road_roller_x_cm[0]", "cm"),
+                ("soil.k1", "N/cm^(2+n1)"),
+                ("soil.slip_sinkage_lat.c0", "cm/((N/cm²)^c1·cm^c2)"),
+                ("operation.traction_angle_deg", "°"),
+            ],
+            "{id}"
+        );
+    }
+}

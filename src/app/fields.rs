@@ -1,18 +1,21 @@
-//! The table of editable numeric inputs: for each one, where it lives in a
-//! [`RawPreset`], its label, symbol, unit, meaning, MODEL.md tag and the
-//! range a control lets a user enter. One table drives the inputs panel's
-//! soil, vehicle and numerics sections, so every control has a unit and a
-//! tooltip by construction.
+//! The editable numbers of the inputs panel's soil, vehicle and numerics
+//! sections: for each one, where it lives in a [`RawPreset`], its label,
+//! symbol, unit, meaning, MODEL.md tag and the range a control lets a user
+//! enter, so every control has a unit and a tooltip by construction.
 //!
-//! The ranges are the core's ([`crate::limits`]), which the preset
+//! Each [`Field`] is a row of the core's table of inputs
+//! ([`crate::inputs::INPUTS`], at compile time), whose ranges the preset
 //! validator applies too, so a control, a preset file, a CLI option and a
-//! share link accept the same values; cross-field rules (road
-//! rollers inside the contact length, CG offset within ±D/2, …) are the
-//! preset validator's (`TryFrom<RawPreset>`), whose message the panel shows.
+//! share link accept the same values; cross-field rules (road rollers
+//! inside the contact length, CG offset within ±D/2, …) are the preset
+//! validator's (`TryFrom<RawPreset>`), whose message the panel shows. The
+//! road rollers and the operating point have controls of their own.
 
-use crate::limits;
+use crate::inputs::{Access, Group, INPUTS, Input};
 use crate::preset::RawPreset;
 use std::ops::RangeInclusive;
+
+pub use crate::inputs::Scale;
 
 /// One editable number.
 pub struct Field {
@@ -20,7 +23,8 @@ pub struct Field {
     pub label: &'static str,
     /// The symbol in MODEL.md / the paper.
     pub symbol: &'static str,
-    /// Unit suffix shown in the control ("" for dimensionless).
+    /// Unit shown after the number ("" for dimensionless, or where the
+    /// meaning gives it).
     pub unit: &'static str,
     /// What it means, for the tooltip.
     pub meaning: &'static str,
@@ -38,27 +42,40 @@ pub struct Field {
     pub path: &'static str,
 }
 
-/// How a field's slider maps its range.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Scale {
-    /// Even steps: ranges of one or two decades (exponents, friction).
-    Linear,
-    /// Even steps in the logarithm: ranges that span decades (k1, k2, the
-    /// shear moduli, weights and lengths). A range from zero is mapped
-    /// from [`LOG_FLOOR`] of its upper end.
-    Log,
-    /// No slider, the number box only: a signed range much wider than any
-    /// vehicle's (the CG offset, ±1000 cm, where the preset check allows
-    /// ±D/2).
-    NumberOnly,
-}
-
 /// The smallest positive value of a logarithmic slider whose range starts
 /// at zero, relative to its upper end (three decades of slider; 0 itself
 /// is at the left end).
 pub const LOG_FLOOR: f64 = 1e-3;
 
 impl Field {
+    /// The field of a row: a number of the file with a fixed range (a row
+    /// without one does not compile into a table).
+    const fn of(input: &Input) -> Field {
+        let (Access::Number { place, .. }, Some(limit)) = (input.raw, input.range) else {
+            panic!("a field is a number of the file with a fixed range");
+        };
+        Field {
+            label: input.label,
+            symbol: input.symbol,
+            unit: input.shown_unit(),
+            meaning: input.meaning,
+            tag: input.tag,
+            range: limit.lo..=limit.hi,
+            scale: input.scale,
+            get: place,
+            path: input.path,
+        }
+    }
+
+    /// The unit as the number box's suffix: a space, then the unit.
+    pub fn suffix(&self) -> String {
+        if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        }
+    }
+
     /// The travel of the field's slider for a loaded value `reference`:
     /// on a logarithmic scale two decades around it (÷10 … ×10, inside the
     /// field's range), so that a drag explores the neighbourhood of the
@@ -102,371 +119,63 @@ impl Field {
     }
 }
 
-/// `"p.soil.k1"` → `"soil.k1"` (the macro's accessor text without its
-/// binding).
-const fn trim_binding(accessor: &'static str) -> &'static str {
-    match accessor.split_at_checked(2) {
-        Some((_, rest)) => rest,
-        None => accessor,
+/// The number of rows in `group`.
+const fn count(group: Group) -> usize {
+    let (mut i, mut n) = (0, 0);
+    while i < INPUTS.len() {
+        if INPUTS[i].group as u8 == group as u8 {
+            n += 1;
+        }
+        i += 1;
     }
+    n
 }
 
-macro_rules! field {
-    ($label:expr, $sym:expr, $unit:expr, $meaning:expr, $tag:expr, $limit:expr, $scale:ident, |$p:ident| $path:expr) => {
-        Field {
-            label: $label,
-            symbol: $sym,
-            unit: $unit,
-            meaning: $meaning,
-            tag: $tag,
-            range: $limit.lo..=$limit.hi,
-            scale: Scale::$scale,
-            get: |$p: &mut RawPreset| &mut $path,
-            // `stringify!(p.soil.k1)` is "p.soil.k1": the path after `p.`.
-            path: trim_binding(stringify!($path)),
-        }
+/// The fields of the rows in `group`, in table order (`N` = [`count`]).
+const fn fields<const N: usize>(group: Group) -> [Field; N] {
+    const BLANK: Field = Field {
+        label: "",
+        symbol: "",
+        unit: "",
+        meaning: "",
+        tag: "",
+        range: 0.0..=0.0,
+        scale: Scale::NumberOnly,
+        get: |p| &mut p.vehicle.weight_n,
+        path: "",
     };
+    let mut out = [BLANK; N];
+    let (mut i, mut n) = (0, 0);
+    while i < INPUTS.len() {
+        if INPUTS[i].group as u8 == group as u8 {
+            out[n] = Field::of(&INPUTS[i]);
+            n += 1;
+        }
+        i += 1;
+    }
+    out
 }
+
+static SINKAGE: [Field; count(Group::SoilSinkage)] = fields(Group::SoilSinkage);
+static SHEAR: [Field; count(Group::SoilShear)] = fields(Group::SoilShear);
+static SLIP_SINKAGE: [Field; count(Group::SoilSlipSinkage)] = fields(Group::SoilSlipSinkage);
+static BULLDOZING: [Field; count(Group::SoilBulldozing)] = fields(Group::SoilBulldozing);
+static DIMENSIONS: [Field; count(Group::Vehicle)] = fields(Group::Vehicle);
 
 /// Soil: pressure–sinkage constants.
-pub static SOIL_SINKAGE: &[Field] = &[
-    field!(
-        "k1",
-        "k1",
-        " N/cm^(2+n1)",
-        "loading pressure–sinkage modulus, p = k1·s^n1",
-        "§2, P1",
-        limits::K1,
-        Log,
-        |p| p.soil.k1
-    ),
-    field!(
-        "n1",
-        "n1",
-        "",
-        "loading sinkage exponent",
-        "§2, P1",
-        limits::N1,
-        Linear,
-        |p| p.soil.n1
-    ),
-    field!(
-        "k2",
-        "k2",
-        " N/cm^(2+n2)",
-        "unloading–reloading modulus",
-        "§2, P1",
-        limits::K2,
-        Log,
-        |p| p.soil.k2
-    ),
-    field!(
-        "n2",
-        "n2",
-        "",
-        "unloading–reloading exponent",
-        "§2, P1",
-        limits::N2,
-        Linear,
-        |p| p.soil.n2
-    ),
-];
+pub static SOIL_SINKAGE: &[Field] = &SINKAGE;
 
 /// Soil: the two Janosi–Hanamoto shear sets.
-pub static SOIL_SHEAR: &[Field] = &[
-    field!(
-        "mcL",
-        "mc_L",
-        " N/cm²",
-        "longitudinal cohesive shear term",
-        "§2, T1",
-        limits::SHEAR_COHESION,
-        Log,
-        |p| p.soil.shear_long.cohesion_n_per_cm2
-    ),
-    field!(
-        "mrL",
-        "mr_L",
-        "",
-        "longitudinal friction (shear per unit pressure)",
-        "§2, T1",
-        limits::SHEAR_FRICTION,
-        Linear,
-        |p| p.soil.shear_long.friction
-    ),
-    field!(
-        "aL",
-        "a_L",
-        " 1/cm",
-        "longitudinal shear deformation modulus",
-        "§2, T1",
-        limits::SHEAR_MODULUS,
-        Log,
-        |p| p.soil.shear_long.modulus_per_cm
-    ),
-    field!(
-        "mcT",
-        "mc_T",
-        " N/cm²",
-        "lateral cohesive shear term",
-        "§2, T1",
-        limits::SHEAR_COHESION,
-        Log,
-        |p| p.soil.shear_lat.cohesion_n_per_cm2
-    ),
-    field!(
-        "mrT",
-        "mr_T",
-        "",
-        "lateral friction (shear per unit pressure)",
-        "§2, T1",
-        limits::SHEAR_FRICTION,
-        Linear,
-        |p| p.soil.shear_lat.friction
-    ),
-    field!(
-        "aT",
-        "a_T",
-        " 1/cm",
-        "lateral shear deformation modulus",
-        "§2, T1",
-        limits::SHEAR_MODULUS,
-        Log,
-        |p| p.soil.shear_lat.modulus_per_cm
-    ),
-];
+pub static SOIL_SHEAR: &[Field] = &SHEAR;
 
 /// Soil: the two slip-sinkage sets.
-pub static SOIL_SLIP_SINKAGE: &[Field] = &[
-    field!(
-        "c0L",
-        "c0_L",
-        "",
-        "longitudinal slip-sinkage coefficient (cm per (N/cm²)^c1·cm^c2)",
-        "§2, P2",
-        limits::SLIP_C0,
-        Log,
-        |p| p.soil.slip_sinkage_long.c0
-    ),
-    field!(
-        "c1L",
-        "c1_L",
-        "",
-        "longitudinal slip-sinkage pressure exponent",
-        "§2, P2",
-        limits::SLIP_C1,
-        Linear,
-        |p| p.soil.slip_sinkage_long.c1
-    ),
-    field!(
-        "c2L",
-        "c2_L",
-        "",
-        "longitudinal slip-sinkage path exponent (0, 1]",
-        "§2, P2",
-        limits::SLIP_C2,
-        Linear,
-        |p| p.soil.slip_sinkage_long.c2
-    ),
-    field!(
-        "c0T",
-        "c0_T",
-        "",
-        "lateral slip-sinkage coefficient",
-        "§2, P2",
-        limits::SLIP_C0,
-        Log,
-        |p| p.soil.slip_sinkage_lat.c0
-    ),
-    field!(
-        "c1T",
-        "c1_T",
-        "",
-        "lateral slip-sinkage pressure exponent",
-        "§2, P2",
-        limits::SLIP_C1,
-        Linear,
-        |p| p.soil.slip_sinkage_lat.c1
-    ),
-    field!(
-        "c2T",
-        "c2_T",
-        "",
-        "lateral slip-sinkage path exponent (0, 1]",
-        "§2, P2",
-        limits::SLIP_C2,
-        Linear,
-        |p| p.soil.slip_sinkage_lat.c2
-    ),
-];
+pub static SOIL_SLIP_SINKAGE: &[Field] = &SLIP_SINKAGE;
 
 /// Soil: bulldozing constants.
-pub static SOIL_BULLDOZING: &[Field] = &[
-    field!(
-        "γ",
-        "γ",
-        " N/cm³",
-        "soil unit weight for bulldozing",
-        "§2, T2",
-        limits::UNIT_WEIGHT,
-        Linear,
-        |p| p.soil.unit_weight_n_per_cm3
-    ),
-    field!(
-        "c",
-        "c",
-        " N/cm²",
-        "soil cohesion for bulldozing",
-        "§2, T2",
-        limits::COHESION,
-        Log,
-        |p| p.soil.cohesion_n_per_cm2
-    ),
-    field!(
-        "φ",
-        "φ",
-        " °",
-        "internal friction angle for bulldozing",
-        "§2, T2",
-        limits::FRICTION_ANGLE_DEG,
-        Linear,
-        |p| p.soil.friction_angle_deg
-    ),
-];
+pub static SOIL_BULLDOZING: &[Field] = &BULLDOZING;
 
 /// Vehicle dimensions and mass (road rollers are edited separately).
-pub static VEHICLE: &[Field] = &[
-    field!(
-        "W",
-        "W",
-        " N",
-        "vehicle weight",
-        "§2",
-        limits::WEIGHT,
-        Log,
-        |p| p.vehicle.weight_n
-    ),
-    field!(
-        "D",
-        "D",
-        " cm",
-        "contact length, idler bottom to sprocket bottom",
-        "§2, §6",
-        limits::CONTACT_LENGTH,
-        Log,
-        |p| p.vehicle.contact_length_cm
-    ),
-    field!(
-        "B",
-        "B",
-        " cm",
-        "width of one track",
-        "§2",
-        limits::TRACK_WIDTH,
-        Log,
-        |p| p.vehicle.track_width_cm
-    ),
-    field!(
-        "C",
-        "C",
-        " cm",
-        "track gauge, centre to centre",
-        "§2, K1",
-        limits::TRACK_GAUGE,
-        Log,
-        |p| p.vehicle.track_gauge_cm
-    ),
-    field!(
-        "Hg",
-        "Hg",
-        " cm",
-        "height of the centre of gravity above track bottom",
-        "§2, §8",
-        limits::CG_HEIGHT,
-        Log,
-        |p| p.vehicle.cg_height_cm
-    ),
-    field!(
-        "x_g",
-        "x_g",
-        " cm",
-        "longitudinal CG offset from mid-contact, forward positive",
-        "§2, §8",
-        limits::CG_OFFSET,
-        NumberOnly,
-        |p| p.vehicle.cg_offset_cm
-    ),
-    field!(
-        "Hdp",
-        "Hdp",
-        " cm",
-        "drawbar hitch height above track bottom",
-        "§2, §8",
-        limits::HITCH_HEIGHT,
-        Log,
-        |p| p.vehicle.hitch_height_cm
-    ),
-    field!(
-        "Ldp",
-        "Ldp",
-        " cm",
-        "hitch distance behind the centre of gravity",
-        "§2, §8",
-        limits::HITCH_DISTANCE,
-        Log,
-        |p| p.vehicle.hitch_distance_cm
-    ),
-    field!(
-        "δmax",
-        "δmax",
-        " cm",
-        "maximum track deflection between supports (0 = inextensible)",
-        "§2, G4",
-        limits::MAX_DEFLECTION,
-        Log,
-        |p| p.vehicle.max_track_deflection_cm
-    ),
-    field!(
-        "H0",
-        "H0",
-        " N",
-        "initial track tension",
-        "§2, G4",
-        limits::TRACK_TENSION,
-        Log,
-        |p| p.vehicle.track_tension_n
-    ),
-    field!(
-        "idler r",
-        "r_idler",
-        " cm",
-        "front idler radius (drawing only)",
-        "§2",
-        limits::IDLER_RADIUS,
-        Log,
-        |p| p.vehicle.idler_radius_cm
-    ),
-    field!(
-        "sprocket r",
-        "r_sprocket",
-        " cm",
-        "rear sprocket radius (drawing only)",
-        "§2",
-        limits::SPROCKET_RADIUS,
-        Log,
-        |p| p.vehicle.sprocket_radius_cm
-    ),
-    field!(
-        "roller r",
-        "r_roller",
-        " cm",
-        "road roller radius (drawing only)",
-        "§2",
-        limits::ROLLER_RADIUS,
-        Log,
-        |p| p.vehicle.road_roller_radius_cm
-    ),
-];
+pub static VEHICLE: &[Field] = &DIMENSIONS;
 
 /// Every table, for tests that walk all fields.
 pub fn all_tables() -> [&'static [Field]; 5] {

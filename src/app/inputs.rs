@@ -161,7 +161,7 @@ fn number_row(
                 .range(f.range.clone())
                 .speed(speed)
                 .max_decimals(4)
-                .suffix(f.unit),
+                .suffix(f.suffix()),
         )
         .labelled_by(label.id)
         .on_hover_text(f.tooltip());
