@@ -445,3 +445,91 @@ fn a_seeded_retry_from_the_seed_itself_is_a_poll_of_its_own() {
         );
     }
 }
+
+/// What driving a tracer by the checked `machine::step` gave: its points,
+/// the steps taken and the most solver runs of one step.
+fn stepped(mut t: Tracer) -> (Vec<SweepPoint>, u64, u64) {
+    use trackturn::machine::{Machine, Step, step};
+    let (mut points, mut steps, mut worst) = (vec![], 0, 0);
+    loop {
+        let before = t.runs();
+        let s = step(&mut t);
+        steps += 1;
+        worst = worst.max(t.runs() - before);
+        assert_eq!(t.runs(), t.workspace().solves);
+        match s {
+            Step::Yield(p) => points.push(p),
+            Step::Pending => {}
+            Step::Done(()) => break,
+        }
+    }
+    // Stepping a finished tracer gives `Done` again, with no more work.
+    let runs = t.runs();
+    assert_eq!(step(&mut t), Step::Done(()));
+    assert_eq!(t.runs(), runs);
+    (points, steps, worst)
+}
+
+/// The tracer as a `Machine` (issue 20, item 2): driven by the checked
+/// `machine::step` (which fails a debug assertion on a step of more than
+/// one run), fresh, seeded and with a hint, on curves with restarts,
+/// gaps, a last search and a given-up trace, each step makes at most one
+/// solver run, and the points are those of `next_point`.
+#[test]
+fn the_tracer_as_a_machine_makes_one_run_a_step_and_the_points_of_next_point() {
+    let bulldozer = load_builtin("model_bulldozer").unwrap().params;
+    let m113 = load_builtin("m113_dry_sand").unwrap().params;
+    let rubber = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    let mut m113_up = m113.clone();
+    m113_up.soil.k1 *= 1.01;
+    let mut bulldozer_up = bulldozer.clone();
+    bulldozer_up.soil.k1 *= 1.02;
+    let grid = slip_grid();
+    let fresh = |p: &trackturn::Params, k: f64| Tracer::new(p, k, SweepVariable::OuterSlip, &grid);
+    let mut cases: Vec<(String, Box<dyn Fn() -> Tracer>)> = vec![];
+    for (id, p, k) in [
+        ("model_bulldozer", &bulldozer, 1.6),
+        ("model_bulldozer", &bulldozer, 3.2),
+        ("m113 k1 +1 %", &m113_up, 3.2),
+        ("rubber_track_tractor_clay", &rubber, 1.6),
+    ] {
+        let p = p.clone();
+        let g = grid.clone();
+        cases.push((
+            format!("fresh {id} K {k}"),
+            Box::new(move || Tracer::new(&p, k, SweepVariable::OuterSlip, &g)),
+        ));
+    }
+    for k in [2.2, 3.2] {
+        let (before, _) = traced(fresh(&bulldozer, k));
+        let (q, g) = (bulldozer_up.clone(), grid.clone());
+        cases.push((
+            format!("seeded model_bulldozer k1 +2 % K {k}"),
+            Box::new(move || Tracer::new(&q, k, SweepVariable::OuterSlip, &g).with_seed(&before)),
+        ));
+    }
+    let mut near = bulldozer_up.clone();
+    near.operation.steering_ratio = 1.6;
+    near.operation.mode = trackturn::Mode::OuterSlip(0.3);
+    let hint = trackturn::solve(&near)
+        .point
+        .expect("a cold solve converges");
+    let (p, g) = (bulldozer.clone(), grid.clone());
+    cases.push((
+        "hinted model_bulldozer K 1.6".to_string(),
+        Box::new(move || Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &g).with_hint(&hint)),
+    ));
+    for (name, make) in &cases {
+        let (points, steps, worst) = stepped(make());
+        let (blocking, _) = traced(make());
+        println!(
+            "{name}: {steps} steps, {} points, at most {worst} run(s) in one step",
+            points.len()
+        );
+        assert!(worst <= 1, "{name}: a step made {worst} runs");
+        // Compared as printed: a failed point's numbers are NaN, which is
+        // not equal to itself.
+        assert_eq!(format!("{points:?}"), format!("{blocking:?}"), "{name}");
+        assert!(points.len() >= grid.len(), "{name}: every value reported");
+    }
+}

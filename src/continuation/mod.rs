@@ -20,7 +20,17 @@
 //! values that no traced branch reaches are emitted as failed points, never
 //! as numbers.
 
+mod curve;
+mod fill;
+mod fresh;
+mod ledger;
+mod mend;
+mod restart;
+mod seeded;
+mod start;
 pub mod step;
+mod stepper;
+mod trace;
 pub mod tracer;
 
 pub use tracer::{Poll, Tracer};
