@@ -59,12 +59,12 @@ pub(super) enum Attempt {
     /// Newton from the last good point (restart options).
     FromLast(Vector),
     /// Newton from a converged neighbour (restart options), on a workspace
-    /// of its own ([`Tracer::neighbour_newton`]).
+    /// of its own ([`super::curve::Curve::neighbour_newton`]).
     FromNeighbour(Vector),
     /// Newton from the static guess (restart options).
     Static,
     /// Where that found no plausible point (its outcome kept), Newton from
-    /// the static guess on the coarse grid ([`Tracer::coarse`]).
+    /// the static guess on the coarse grid ([`super::curve::Curve::coarse`]).
     Coarse(Box<NewtonOutcome>),
     /// Newton from the coarse grid's solution (restart options); the
     /// static try's outcome is kept unless this one is plausible.
