@@ -1,12 +1,14 @@
-//! The tracer's polling contract (issue 8, item 4): `poll` gives the points
-//! of `next_point`, in the same order, and no poll makes more than one
+//! The tracer's stepping contract (issue 8, item 4; issue 20): its
+//! `Machine::step` gives the points of `next_point`, in the same order,
+//! and no step makes more than one
 //! solver run — one Newton run or one arclength corrector run, counted by
 //! the workspace (`Workspace::solves`, incremented inside `solver::newton`
 //! and `continuation::step::corrector`) — and so no more residual
 //! evaluations than one run with its line searches.
 
 use trackturn::SweepVariable;
-use trackturn::continuation::{Poll, SweepPoint, Tracer, slip_grid};
+use trackturn::continuation::{SweepPoint, Tracer, slip_grid};
+use trackturn::machine::{Machine, Step};
 use trackturn::preset::{builtin, load_builtin};
 
 /// What driving a tracer by `poll` gave.
@@ -35,7 +37,7 @@ fn polled(mut t: Tracer) -> Polled {
     };
     loop {
         let (evaluations, solves) = (t.workspace().evaluations, t.workspace().solves);
-        let r = t.poll();
+        let r = Machine::step(&mut t);
         out.polls += 1;
         out.worst_evaluations = out
             .worst_evaluations
@@ -44,9 +46,9 @@ fn polled(mut t: Tracer) -> Polled {
         out.solves = t.workspace().solves;
         out.solves_evaluations = t.workspace().evaluations;
         match r {
-            Poll::Ready(p) => out.points.push(*p),
-            Poll::Pending => {}
-            Poll::Done => return out,
+            Step::Yield(p) => out.points.push(p),
+            Step::Pending => {}
+            Step::Done(()) => return out,
         }
     }
 }
@@ -66,7 +68,7 @@ fn curves() -> Vec<(String, trackturn::Params, f64)> {
 }
 
 #[test]
-fn poll_gives_the_points_of_next_point() {
+fn steps_give_the_points_of_next_point() {
     for (id, p, k) in curves() {
         let mut t = Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid());
         let mut blocking = vec![];

@@ -6,10 +6,18 @@
 //!   frame (scales, grid, bounds), the tangent, the step plan (a natural
 //!   step to the next grid value, or pseudo-arclength step sizes) and the
 //!   arclength corrector.
-//! - [`tracer`]: the loop that drives it: [`Tracer`], a phase machine
-//!   (start search, downward trace, values below it, upward trace,
-//!   restarts) that does one solver run per [`Tracer::poll`] and yields the
-//!   curve's points in traced order; [`sweep`] drives one per K to the end.
+//! - [`tracer`]: [`Tracer`], a short executor that drives it: the curve's
+//!   context (`curve`: model, workspace, frame, options, step control), a
+//!   ledger (`ledger`: points, failures, the work of each point) and a
+//!   phase; a [`crate::machine::Machine`] of one solver run a step that
+//!   yields the curve's points in traced order. Each stage is a file that
+//!   owns its state and its step: `start` (the start search), `trace`
+//!   (down, the values below, up), `restart`, `fill` (the last search),
+//!   `seeded` (the re-trace from a near curve's points); `fresh` is the
+//!   ladder of fresh starts of one value, `stepper` the predictor-corrector
+//!   step and the grid values it crossed, `mend` the no-false-gap retry of
+//!   a value next to a sane point that all of them call. [`sweep`] runs one
+//!   tracer per K to the end.
 //! - [`Fallback`]: the continuation fall-back of a single solve (the
 //!   driver's and the app's): trace the curve of the same K to the
 //!   requested value.
@@ -33,7 +41,7 @@ mod stepper;
 mod trace;
 pub mod tracer;
 
-pub use tracer::{Poll, Tracer};
+pub use tracer::Tracer;
 
 use crate::machine::{self, Machine, Step};
 use crate::params::{Mode, Params};
@@ -192,13 +200,13 @@ impl Machine for Fallback {
     /// curve never passes λ).
     type Output = Option<Solution>;
 
-    /// One step of the tracer (one solver run at most, see [`Tracer::poll`]).
+    /// One step of the tracer (one solver run at most).
     fn step(&mut self) -> Step<std::convert::Infallible, Option<Solution>> {
         if self.finished {
             return Step::Done(None);
         }
-        match self.tracer.poll() {
-            Poll::Ready(p) => {
+        match machine::step(&mut self.tracer) {
+            Step::Yield(p) => {
                 let hit = (p.given - self.lambda).abs() <= 1e-12 * (1.0 + self.lambda.abs());
                 if hit && p.solution.converged() {
                     let sane = is_sane(&p.solution);
@@ -211,28 +219,12 @@ impl Machine for Fallback {
                 }
                 Step::Pending
             }
-            Poll::Pending => Step::Pending,
-            Poll::Done => Step::Done(self.found()),
+            Step::Pending => Step::Pending,
+            Step::Done(()) => Step::Done(self.found()),
         }
     }
 
     fn runs(&self) -> u64 {
         self.tracer.workspace().solves
-    }
-}
-
-// TEMPORARY (until the tracer's own impl lands from the stage split).
-impl Machine for Tracer {
-    type Item = SweepPoint;
-    type Output = ();
-    fn step(&mut self) -> Step<SweepPoint, ()> {
-        match self.poll() {
-            Poll::Ready(p) => Step::Yield(*p),
-            Poll::Pending => Step::Pending,
-            Poll::Done => Step::Done(()),
-        }
-    }
-    fn runs(&self) -> u64 {
-        self.workspace().solves
     }
 }

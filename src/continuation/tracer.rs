@@ -63,21 +63,10 @@ use super::start::StartSearch;
 use super::stepper::Stepper;
 use super::trace::DownTrace;
 use super::{SweepPoint, SweepVariable};
-use crate::machine::{Machine, Step};
+use crate::machine::{self, Machine, Step};
 use crate::model::Workspace;
 use crate::params::Params;
 use crate::solver::{self, Vector};
-
-/// What [`Tracer::poll`] returns.
-#[derive(Debug)]
-pub enum Poll {
-    /// The next point (boxed: a point is large, the other variants empty).
-    Ready(Box<SweepPoint>),
-    /// A step was taken; no point is ready yet.
-    Pending,
-    /// The curve is finished.
-    Done,
-}
 
 /// Where the tracer is. Each variant holds what its next solver run needs.
 pub(super) enum Phase {
@@ -189,23 +178,11 @@ impl Tracer {
         self.cx.model.params.operation.steering_ratio
     }
 
-    /// Advance by at most one solver run and return a point if one is
-    /// ready: what a GUI calls until its frame budget is spent. The points
-    /// and their order are those of [`Tracer::next_point`]. (A wrapper of
-    /// [`Machine::step`].)
-    pub fn poll(&mut self) -> Poll {
-        match Machine::step(self) {
-            Step::Yield(p) => Poll::Ready(Box::new(p)),
-            Step::Pending => Poll::Pending,
-            Step::Done(()) => Poll::Done,
-        }
-    }
-
     /// The next point of the curve, or `None` when the curve is finished
-    /// ([`Machine::step`] until a point or the end).
+    /// (checked steps, [`machine::step`], until a point or the end).
     pub fn next_point(&mut self) -> Option<SweepPoint> {
         loop {
-            match Machine::step(self) {
+            match machine::step(self) {
                 Step::Yield(p) => return Some(p),
                 Step::Pending => {}
                 Step::Done(()) => return None,
