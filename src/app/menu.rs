@@ -2,7 +2,7 @@
 //! plots (tabs, pins, the page's share link): what they offer and what a click does,
 //! as methods of [`TrackturnApp`].
 
-use super::{Tab, TrackturnApp, files, page};
+use super::{TrackturnApp, files, page, tabs};
 use crate::preset::{self, Preset};
 use egui::{Key, KeyboardShortcut, Modifiers, RichText};
 
@@ -42,7 +42,7 @@ impl TrackturnApp {
                     ui.close();
                 }
                 if ui
-                    .add_enabled(self.data.is_some(), egui::Button::new("Clear measurements"))
+                    .add_enabled(self.measurements().is_some(), egui::Button::new("Clear measurements"))
                     .clicked()
                 {
                     self.clear_measurements();
@@ -154,14 +154,8 @@ impl TrackturnApp {
     /// The tabs, pins and (in the browser) the share link, above the plots.
     pub(super) fn toolbar_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
-            for (tab, name) in [
-                (Tab::Overview, "Overview"),
-                (Tab::Curves, "Curves vs slip"),
-                (Tab::Tracks, "Tracks: sinkage, pressure, shear"),
-                (Tab::TopView, "Top view"),
-                (Tab::Sensitivity, "Sensitivity"),
-            ] {
-                ui.selectable_value(&mut self.view.tab, tab, name);
+            for t in &tabs::TABS {
+                ui.selectable_value(&mut self.view.tab, t.tab, t.name);
             }
             ui.separator();
             if ui
@@ -181,7 +175,7 @@ impl TrackturnApp {
                 ui.label(format!("{} pinned", self.pins().len()));
             }
             ui.separator();
-            let mut open = self.fit.open;
+            let mut open = self.data_window.is_open();
             if ui
                 .toggle_value(&mut open, "Data and fit")
                 .on_hover_text(

@@ -24,6 +24,7 @@
 
 pub mod compute;
 pub mod data;
+pub mod data_window;
 pub mod fields;
 pub mod files;
 pub mod fit_job;
@@ -33,6 +34,7 @@ pub mod numbers;
 pub mod page;
 pub mod plots;
 pub mod session;
+pub mod tabs;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod worker;
 
@@ -40,8 +42,9 @@ use crate::experiments::{self, Experiment, Focus};
 use crate::params::Mode;
 use crate::preset::{self, RawPreset};
 use compute::{OperatingState, Pin};
+use data_window::{DataRequest, DataWindow};
 use egui::util::undoer::{Settings as UndoSettings, Undoer};
-use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText, Vec2};
+use egui::{Color32, Key, KeyboardShortcut, Modifiers, RichText};
 use files::{FileEvent, Files};
 use inputs::{Inputs, PanelState, Request};
 use serde::{Deserialize, Serialize};
@@ -107,9 +110,6 @@ impl Default for View {
         }
     }
 }
-
-/// What the two series of a sinkage plot are.
-const SINKAGE_KEY: &str = "Sinkage plots: line = front idler, dots = rear sprocket.";
 
 /// Below this width (points) the app is one column: a phone or a small
 /// tablet in the browser.
@@ -210,11 +210,9 @@ pub struct TrackturnApp {
     page: Option<page::PageSync>,
     /// The guided experiment open (*Experiments* menu), shown above the plots.
     experiment: Option<&'static Experiment>,
-    /// Imported measurements (not inputs: not undone, not saved; *File →
-    /// Clear measurements*), and the model's agreement with them.
-    data: Option<data::Data>,
-    /// The *Data and fit* window: free parameters and the fit.
-    fit: data::FitPanel,
+    /// The *Data and fit* window: the measurements, the free parameters and
+    /// the fit ([`DataWindow`]).
+    data_window: DataWindow,
 }
 
 fn default_inputs() -> Inputs {
@@ -319,8 +317,7 @@ impl TrackturnApp {
             share_error: None,
             page: None,
             experiment: None,
-            data: None,
-            fit: data::FitPanel::default(),
+            data_window: DataWindow::default(),
         };
         app.refresh();
         app
@@ -482,6 +479,95 @@ impl TrackturnApp {
             Err(e) => self.error(format!(
                 "Could not open {name}: {e}. The inputs are unchanged."
             )),
+        }
+    }
+
+    /// Import measurements from CSV text (what the file dialog or an upload
+    /// returns). A bad file shows its line and column and changes nothing.
+    pub fn import_measurements_text(&mut self, name: &str, text: &str) {
+        match crate::measured::parse_csv(text) {
+            Ok(m) => {
+                let quantities: Vec<String> = m.quantities.iter().map(|q| q.symbol()).collect();
+                self.info(format!(
+                    "Imported {name}: {} rows measuring {}.",
+                    m.rows.len(),
+                    quantities.join(", ")
+                ));
+                self.data_window.import(name, m);
+            }
+            Err(e) => self.error(format!(
+                "Could not import {name}: {e}. Nothing was changed."
+            )),
+        }
+    }
+
+    /// Forget the measurements (and any fit of them).
+    pub fn clear_measurements(&mut self) {
+        if self.data_window.clear() {
+            self.info("Measurements cleared.".to_string());
+        }
+    }
+
+    /// The measurements imported, if any.
+    pub fn measurements(&self) -> Option<&crate::measured::Measurements> {
+        self.data_window.measurements()
+    }
+
+    /// The model's agreement with the measurements, once computed for the
+    /// parameters shown (only while the *Data and fit* window is open).
+    pub fn comparison(&self) -> Option<&crate::measured::Comparison> {
+        let params = &self.session.operating_state()?.params;
+        self.data_window.comparison(params)
+    }
+
+    /// Open or close the *Data and fit* window.
+    pub fn show_data_window(&mut self, open: bool) {
+        self.data_window.set_open(open);
+    }
+
+    /// Free or fix a parameter of the fit (a field path).
+    pub fn set_free(&mut self, path: &'static str, free: bool) {
+        self.data_window.set_free(path, free);
+    }
+
+    /// Start a fit of the free parameters from the current inputs.
+    pub fn start_fit(&mut self) {
+        if let Err(e) = self.data_window.start_fit(&self.inputs.raw) {
+            self.error(e);
+        }
+    }
+
+    /// Whether a fit is running.
+    pub fn fit_running(&self) -> bool {
+        self.data_window.fit_running()
+    }
+
+    /// The last fit's result, if done.
+    pub fn fit_result(&self) -> Option<&Result<crate::fit::Fit, String>> {
+        self.data_window.fit_result()
+    }
+
+    /// Put the fit's estimates into the inputs (one undo step: the history
+    /// records it once the inputs settle).
+    pub fn apply_fit(&mut self) {
+        if self.data_window.apply_to(&mut self.inputs.raw) {
+            self.restored = false;
+            self.message = Some(Message {
+                text: "The fitted values are now the inputs (Edit menu: Undo takes them back)."
+                    .into(),
+                error: false,
+            });
+        }
+    }
+
+    /// The *Data and fit* window, and what it asked for.
+    fn data_window_ui(&mut self, ctx: &egui::Context) {
+        let params = self.session.operating_state().map(|o| &o.params);
+        match self.data_window.ui(ctx, &self.inputs.raw, params) {
+            Some(DataRequest::Import) => self.files.open_measurements(),
+            Some(DataRequest::Apply) => self.apply_fit(),
+            Some(DataRequest::Error(e)) => self.error(e),
+            None => {}
         }
     }
 
@@ -708,60 +794,11 @@ impl TrackturnApp {
     /// The tab's plots one under the other, each as wide as the screen (the
     /// narrow layout), then the numbers.
     fn plots_column_ui(&self, ui: &mut egui::Ui) {
-        let Some(op) = self.session.operating_state() else {
+        if self.session.operating_state().is_none() {
             return;
-        };
-        let set = self.session.curve_set();
-        let (curves, ghosts) = (set.curves(), set.ghosts());
-        let data = plots::PlotData {
-            scrolls_column: true,
-            ..self.plot_data(op, &curves, &ghosts)
-        };
-        use plots::*;
-        if matches!(self.view.tab, Tab::Overview | Tab::Curves | Tab::TopView) {
-            legend_strip_ui(ui, &data);
         }
-        if self.view.tab == Tab::Curves {
-            ui.label(RichText::new(SINKAGE_KEY).small());
-        }
-        let w = ui.available_width();
-        let c = Vec2::new(w, (0.75 * w).clamp(160.0, 420.0));
-        let half = Vec2::new(w, 0.5 * c.y);
-        match self.view.tab {
-            Tab::Overview => {
-                for q in [&DRAWBAR_PULL, &RADIUS, &MOMENT, &INNER_SLIP] {
-                    curve_plot_ui(ui, q, None, &data, c);
-                }
-                side_view_ui(ui, true, &data, half);
-                side_view_ui(ui, false, &data, half);
-                top_view_ui(ui, &data, c);
-            }
-            Tab::Curves => {
-                for q in [&DRAWBAR_PULL, &INNER_SLIP, &RADIUS, &MOMENT] {
-                    curve_plot_ui(ui, q, None, &data, c);
-                }
-                curve_plot_ui(ui, &SINK_OUTER_FRONT, Some(&SINK_OUTER_REAR), &data, c);
-                curve_plot_ui(ui, &SINK_INNER_FRONT, Some(&SINK_INNER_REAR), &data, c);
-            }
-            Tab::Tracks => {
-                side_view_ui(ui, true, &data, c);
-                side_view_ui(ui, false, &data, c);
-                profile_legend_ui(ui);
-                for kind in [
-                    ProfileKind::Pressure,
-                    ProfileKind::ShearX,
-                    ProfileKind::ShearY,
-                ] {
-                    profile_plot_ui(ui, kind, &data, c);
-                }
-            }
-            Tab::TopView => {
-                top_view_ui(ui, &data, c);
-                curve_plot_ui(ui, &RADIUS, None, &data, c);
-                curve_plot_ui(ui, &MOMENT, None, &data, c);
-            }
-            // Drawn by `sensitivity_ui` (it sets the view's choices).
-            Tab::Sensitivity => {}
+        if let Some(layout) = &tabs::entry(self.view.tab).layout {
+            self.with_plot_data(true, |data| tabs::column_ui(ui, layout, data));
         }
         if self.view.show_numbers {
             egui::CollapsingHeader::new("Numbers")
@@ -770,6 +807,21 @@ impl TrackturnApp {
                     numbers::numbers_ui(ui, self.session.operating_state())
                 });
         }
+    }
+
+    /// Call `draw` with what the plots need, if there is a result to show;
+    /// `scrolls_column`: the narrow layout ([`plots::PlotData::scrolls_column`]).
+    fn with_plot_data(&self, scrolls_column: bool, draw: impl FnOnce(&plots::PlotData)) {
+        let Some(op) = self.session.operating_state() else {
+            return;
+        };
+        let set = self.session.curve_set();
+        let (curves, ghosts) = (set.curves(), set.ghosts());
+        let data = plots::PlotData {
+            scrolls_column,
+            ..self.plot_data(op, &curves, &ghosts)
+        };
+        draw(&data);
     }
 
     fn plot_data<'a>(
@@ -789,92 +841,14 @@ impl TrackturnApp {
             pins: self.session.pins(),
             exaggeration: self.view.exaggeration,
             scrolls_column: false,
-            measured: self.data.as_ref().map(|d| d.measurements.as_ref()),
+            measured: self.data_window.measurements(),
         }
     }
 
+    /// The tab's plots filling the central area (the wide layout).
     fn plots_ui(&self, ui: &mut egui::Ui) {
-        let Some(op) = self.session.operating_state() else {
-            return;
-        };
-        let set = self.session.curve_set();
-        let (curves, ghosts) = (set.curves(), set.ghosts());
-        let data = self.plot_data(op, &curves, &ghosts);
-        if matches!(self.view.tab, Tab::Overview | Tab::Curves | Tab::TopView) {
-            plots::legend_strip_ui(ui, &data);
-        }
-        if self.view.tab == Tab::Curves {
-            // Above the plots, so a projector's 720 lines never cut it off.
-            ui.label(RichText::new(SINKAGE_KEY).small());
-        }
-        let avail = ui.available_size();
-        let gap = ui.spacing().item_spacing;
-        let cell = |cols: f32, rows: f32| {
-            Vec2::new(
-                ((avail.x - gap.x * (cols - 1.0)) / cols).max(120.0),
-                ((avail.y - gap.y * (rows - 1.0)) / rows).max(100.0),
-            )
-        };
-        use plots::*;
-        match self.view.tab {
-            Tab::Overview => {
-                let c = cell(3.0, 2.0);
-                ui.horizontal(|ui| {
-                    curve_plot_ui(ui, &DRAWBAR_PULL, None, &data, c);
-                    curve_plot_ui(ui, &RADIUS, None, &data, c);
-                    curve_plot_ui(ui, &MOMENT, None, &data, c);
-                });
-                ui.horizontal(|ui| {
-                    curve_plot_ui(ui, &INNER_SLIP, None, &data, c);
-                    ui.vertical(|ui| {
-                        let half = Vec2::new(c.x, (c.y - gap.y) / 2.0);
-                        side_view_ui(ui, true, &data, half);
-                        side_view_ui(ui, false, &data, half);
-                    });
-                    top_view_ui(ui, &data, c);
-                });
-            }
-            Tab::Curves => {
-                let c = cell(3.0, 2.0);
-                ui.horizontal(|ui| {
-                    curve_plot_ui(ui, &DRAWBAR_PULL, None, &data, c);
-                    curve_plot_ui(ui, &INNER_SLIP, None, &data, c);
-                    curve_plot_ui(ui, &RADIUS, None, &data, c);
-                });
-                ui.horizontal(|ui| {
-                    curve_plot_ui(ui, &MOMENT, None, &data, c);
-                    curve_plot_ui(ui, &SINK_OUTER_FRONT, Some(&SINK_OUTER_REAR), &data, c);
-                    curve_plot_ui(ui, &SINK_INNER_FRONT, Some(&SINK_INNER_REAR), &data, c);
-                });
-            }
-            Tab::Tracks => {
-                let top = cell(2.0, 2.0);
-                ui.horizontal(|ui| {
-                    side_view_ui(ui, true, &data, top);
-                    side_view_ui(ui, false, &data, top);
-                });
-                profile_legend_ui(ui);
-                // What is left under the side views and the legend.
-                let c = Vec2::new(cell(3.0, 2.0).x, ui.available_height().max(100.0));
-                ui.horizontal(|ui| {
-                    profile_plot_ui(ui, ProfileKind::Pressure, &data, c);
-                    profile_plot_ui(ui, ProfileKind::ShearX, &data, c);
-                    profile_plot_ui(ui, ProfileKind::ShearY, &data, c);
-                });
-            }
-            Tab::TopView => {
-                let c = cell(3.0, 1.0);
-                ui.horizontal(|ui| {
-                    top_view_ui(ui, &data, Vec2::new(2.0 * c.x + gap.x, c.y));
-                    ui.vertical(|ui| {
-                        let half = Vec2::new(c.x, (c.y - gap.y) / 2.0);
-                        curve_plot_ui(ui, &RADIUS, None, &data, half);
-                        curve_plot_ui(ui, &MOMENT, None, &data, half);
-                    });
-                });
-            }
-            // Drawn by `sensitivity_ui` (it sets the view's choices).
-            Tab::Sensitivity => {}
+        if let Some(layout) = &tabs::entry(self.view.tab).layout {
+            self.with_plot_data(false, |data| tabs::plots_ui(ui, layout, data));
         }
     }
 
@@ -938,6 +912,45 @@ impl TrackturnApp {
         // Below NARROW_WIDTH (a phone, a small tablet): one column, the
         // inputs collapsible above the plots, no numbers panel beside them.
         let narrow = ui.available_width() < NARROW_WIDTH;
+        self.inputs_side_ui(ui, narrow);
+        self.record_history(&ctx);
+        // Same frame: solve what the panel changed, then advance the curves.
+        let t_solver = Instant::now();
+        self.refresh();
+        let dt_ms = f64::from(ctx.input(|i| i.stable_dt)) * 1e3;
+        self.work_curves(dt_ms);
+        // Only while the view is shown, and only if the point or the
+        // inputs changed (cached by both).
+        if self.view.tab == Tab::Sensitivity {
+            self.session.update_sensitivities();
+        }
+        let solver_ms = t_solver.elapsed().as_secs_f64() * 1e3;
+        // The comparison with measurements (over frames) and the fit's result.
+        let params = self.session.operating_state().map(|o| &o.params);
+        self.data_window.update(&ctx, params);
+        if self.view.show_numbers && !narrow {
+            egui::Panel::right("numbers")
+                .resizable(true)
+                .default_size(270.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        numbers::numbers_ui(ui, self.session.operating_state());
+                        self.perf_ui(ui);
+                    });
+                });
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, narrow));
+        self.data_window_ui(&ctx);
+        if self.session.busy() {
+            ctx.request_repaint();
+        }
+        self.sync_page(&ctx);
+        self.perf
+            .record(t0.elapsed().as_secs_f64() * 1e3, solver_ms);
+    }
+
+    /// The inputs panel: on the left, or (`narrow`) collapsible on top.
+    fn inputs_side_ui(&mut self, ui: &mut egui::Ui, narrow: bool) {
         if narrow {
             let height = 0.6 * ui.available_height();
             egui::Panel::top("inputs_narrow").show(ui, |ui| {
@@ -959,56 +972,27 @@ impl TrackturnApp {
                 .default_size(300.0)
                 .show(ui, |ui| self.inputs_panel_ui(ui));
         }
-        self.record_history(&ctx);
-        // Same frame: solve what the panel changed, then advance the curves.
-        let t_solver = Instant::now();
-        self.refresh();
-        let dt_ms = f64::from(ctx.input(|i| i.stable_dt)) * 1e3;
-        self.work_curves(dt_ms);
-        // Only while the view is shown, and only if the point or the
-        // inputs changed (cached by both).
+    }
+
+    /// The central area: status, toolbar, the experiment's card and the
+    /// tab's view, wide or (`narrow`) in one scrolled column.
+    fn central_ui(&mut self, ui: &mut egui::Ui, narrow: bool) {
+        self.status_ui(ui);
+        self.toolbar_ui(ui);
+        self.experiment_ui(ui);
+        ui.separator();
         if self.view.tab == Tab::Sensitivity {
-            self.session.update_sensitivities();
-        }
-        let solver_ms = t_solver.elapsed().as_secs_f64() * 1e3;
-        // The comparison with measurements (over frames) and the fit's result.
-        self.work_data(&ctx);
-        if self.view.show_numbers && !narrow {
-            egui::Panel::right("numbers")
-                .resizable(true)
-                .default_size(270.0)
-                .show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| {
-                        numbers::numbers_ui(ui, self.session.operating_state());
-                        self.perf_ui(ui);
-                    });
-                });
-        }
-        egui::CentralPanel::default().show(ui, |ui| {
-            self.status_ui(ui);
-            self.toolbar_ui(ui);
-            self.experiment_ui(ui);
-            ui.separator();
-            if self.view.tab == Tab::Sensitivity {
-                let height = if narrow {
-                    f32::INFINITY
-                } else {
-                    ui.available_height()
-                };
-                egui::ScrollArea::vertical().show(ui, |ui| self.sensitivity_ui(ui, narrow, height));
-            } else if narrow {
-                egui::ScrollArea::vertical().show(ui, |ui| self.plots_column_ui(ui));
+            let height = if narrow {
+                f32::INFINITY
             } else {
-                self.plots_ui(ui);
-            }
-        });
-        self.data_window_ui(&ctx);
-        if self.session.busy() {
-            ctx.request_repaint();
+                ui.available_height()
+            };
+            egui::ScrollArea::vertical().show(ui, |ui| self.sensitivity_ui(ui, narrow, height));
+        } else if narrow {
+            egui::ScrollArea::vertical().show(ui, |ui| self.plots_column_ui(ui));
+        } else {
+            self.plots_ui(ui);
         }
-        self.sync_page(&ctx);
-        self.perf
-            .record(t0.elapsed().as_secs_f64() * 1e3, solver_ms);
     }
 
     /// Mirror the state to the page the app runs in ([`TrackturnApp::with_page`]),
@@ -1061,7 +1045,7 @@ impl TrackturnApp {
                 .unwrap_or_default();
             attrs.push(("data-turning-radius-cm", r));
         }
-        attrs.extend(self.fit_attributes());
+        attrs.extend(self.data_window.page_attributes());
         let (n, pending) = self.curve_progress();
         attrs.push(("data-curves-done", format!("{}", n - pending)));
         attrs.push(("data-curves-wanted", format!("{n}")));
