@@ -293,7 +293,25 @@ pub fn inputs_ui(
 ) -> Option<Request> {
     let mut request = None;
     ui.heading("Inputs");
-    // Preset picker.
+    preset_ui(ui, inputs, &mut request);
+    library_ui(ui, inputs, &mut request);
+    reset_ui(ui, inputs, &mut request);
+    if let Some(err) = validation_error {
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("Invalid input: {err}\nShowing the result of the last valid input."),
+        );
+    }
+    ui.separator();
+    operation_ui(ui, inputs, &mut request);
+    curve_ks_ui(ui, inputs, state);
+    ui.separator();
+    sections_ui(ui, inputs);
+    request
+}
+
+/// The preset picker.
+fn preset_ui(ui: &mut egui::Ui, inputs: &Inputs, request: &mut Option<Request>) {
     ui.horizontal(|ui| {
         let label = ui.label("Preset").on_hover_text(
             "Load a built-in preset (replaces every input). Files: File ▸ Open preset…",
@@ -304,14 +322,17 @@ pub fn inputs_ui(
             .show_ui(ui, |ui| {
                 for id in crate::preset::builtin_ids() {
                     if ui.selectable_label(inputs.source == id, id).clicked() {
-                        request = Some(Request::LoadBuiltin(id));
+                        *request = Some(Request::LoadBuiltin(id));
                     }
                 }
             })
             .response
             .labelled_by(label.id);
     });
-    library_ui(ui, inputs, &mut request);
+}
+
+/// *Reset to preset*, and "edited" while the inputs differ from it.
+fn reset_ui(ui: &mut egui::Ui, inputs: &Inputs, request: &mut Option<Request>) {
     ui.horizontal(|ui| {
         let edited = inputs.raw != inputs.reference;
         if ui
@@ -319,21 +340,17 @@ pub fn inputs_ui(
             .on_hover_text("Every input back to the values of the loaded preset")
             .clicked()
         {
-            request = Some(Request::Reset);
+            *request = Some(Request::Reset);
         }
         if edited {
             ui.label(RichText::new("edited").italics());
         }
     });
-    if let Some(err) = validation_error {
-        ui.colored_label(
-            ui.visuals().error_fg_color,
-            format!("Invalid input: {err}\nShowing the result of the last valid input."),
-        );
-    }
-    ui.separator();
+}
 
-    // Operating point.
+/// The operating point: K, the given quantity and its slider, the traction
+/// angle, the closure.
+fn operation_ui(ui: &mut egui::Ui, inputs: &mut Inputs, request: &mut Option<Request>) {
     let op = &mut inputs.raw.operation;
     super::page::mark(
         "steering-ratio",
@@ -344,7 +361,32 @@ pub fn inputs_ui(
         ),
     )
     .on_hover_text("K = V_to / V_ti, theoretical speed of the outer over the inner track (1 = straight). MODEL.md §2, K1");
-    let is_slip = matches!(op.mode, Mode::OuterSlip(_));
+    mode_ui(ui, &op.mode, request);
+    let weight = inputs.raw.vehicle.weight_n;
+    let op = &mut inputs.raw.operation;
+    given_ui(ui, &mut op.mode, weight);
+    ui.add(
+        Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
+            .text("Traction angle α")
+            .suffix(" °")
+            .max_decimals(1),
+    )
+    .on_hover_text(
+        "α, angle of the drawbar pull, positive toward the turning centre (MODEL.md §1, §8)",
+    );
+    ui.horizontal(|ui| {
+        ui.label("Closure:").on_hover_text(
+            "The sixth equation (MODEL.md §8, eq. 6): full = rigid-body pitch balance (6b), paper = pole at the mean eccentricity (6a)",
+        );
+        ui.radio_value(&mut op.closure, Closure::Full, "full (6b)");
+        ui.radio_value(&mut op.closure, Closure::Paper, "paper (6a)");
+    });
+}
+
+/// Which quantity is given: outer slip or drawbar pull (a switch asks the
+/// app to seed the new one from the last result).
+fn mode_ui(ui: &mut egui::Ui, mode: &Mode, request: &mut Option<Request>) {
+    let is_slip = matches!(mode, Mode::OuterSlip(_));
     ui.horizontal(|ui| {
         ui.label("Given:");
         if ui
@@ -353,7 +395,7 @@ pub fn inputs_ui(
             .clicked()
             && !is_slip
         {
-            request = Some(Request::SwitchMode(true));
+            *request = Some(Request::SwitchMode(true));
         }
         if ui
             .radio(!is_slip, "drawbar pull T4")
@@ -361,12 +403,15 @@ pub fn inputs_ui(
             .clicked()
             && is_slip
         {
-            request = Some(Request::SwitchMode(false));
+            *request = Some(Request::SwitchMode(false));
         }
     });
-    let weight = inputs.raw.vehicle.weight_n;
-    let op = &mut inputs.raw.operation;
-    match &mut op.mode {
+}
+
+/// The given quantity's slider (the drawbar pull's range from the
+/// vehicle's `weight`, N).
+fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64) {
+    match mode {
         Mode::OuterSlip(i) => {
             ui.add(
                 Slider::new(i, -0.5..=0.95)
@@ -386,24 +431,11 @@ pub fn inputs_ui(
             .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)");
         }
     }
-    ui.add(
-        Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
-            .text("Traction angle α")
-            .suffix(" °")
-            .max_decimals(1),
-    )
-    .on_hover_text(
-        "α, angle of the drawbar pull, positive toward the turning centre (MODEL.md §1, §8)",
-    );
-    ui.horizontal(|ui| {
-        ui.label("Closure:").on_hover_text(
-            "The sixth equation (MODEL.md §8, eq. 6): full = rigid-body pitch balance (6b), paper = pole at the mean eccentricity (6a)",
-        );
-        ui.radio_value(&mut op.closure, Closure::Full, "full (6b)");
-        ui.radio_value(&mut op.closure, Closure::Paper, "paper (6a)");
-    });
+}
 
-    // Steering-ratio set of the curves.
+/// The steering-ratio set of the curves, as text (kept while typed, taken
+/// once it parses or the field loses focus).
+fn curve_ks_ui(ui: &mut egui::Ui, inputs: &mut Inputs, state: &mut PanelState) {
     ui.horizontal(|ui| {
         let label = ui.label("Curves for K =").on_hover_text(
             "Steering ratios of the curve set, comma separated, each in [1, 5] (the current K is always added)",
@@ -427,8 +459,10 @@ pub fn inputs_ui(
     if let Some(e) = &state.ks_error {
         ui.colored_label(ui.visuals().error_fg_color, e);
     }
-    ui.separator();
+}
 
+/// The collapsible soil, vehicle and numerics sections, scrolled.
+fn sections_ui(ui: &mut egui::Ui, inputs: &mut Inputs) {
     let library_soil = inputs.library_soil().map(|(entry, soil)| {
         let mut raw = inputs.raw.clone();
         raw.soil = soil;
@@ -461,7 +495,6 @@ pub fn inputs_ui(
                 .on_hover_text("n, sections per track of the pressure march (MODEL.md §6). More is finer and slower.");
         });
     });
-    request
 }
 
 /// Road roller positions: one number each, add and remove.

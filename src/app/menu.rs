@@ -22,88 +22,11 @@ impl TrackturnApp {
         }
     }
 
+    /// The menu bar: File, Edit, Presets, Experiments, View.
     pub(super) fn menu_ui(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
-            ui.menu_button("File", |ui| {
-                if ui.button("Open preset…").clicked() {
-                    self.files.open_preset();
-                    ui.close();
-                }
-                if ui.button("Save preset…").clicked() {
-                    self.save_preset();
-                    ui.close();
-                }
-                ui.separator();
-                if page::mark("import-measurements", ui.button("Import measurements…"))
-                    .on_hover_text("A CSV of measured values (the columns of trackturn's sweep CSV): drawn on the curves, compared with the model, and fitted in the Data and fit window")
-                    .clicked()
-                {
-                    self.files.open_measurements();
-                    ui.close();
-                }
-                if ui
-                    .add_enabled(self.measurements().is_some(), egui::Button::new("Clear measurements"))
-                    .clicked()
-                {
-                    self.clear_measurements();
-                    ui.close();
-                }
-                ui.separator();
-                if page::mark("export-curves", ui.button("Export curves (CSV)…")).clicked() {
-                    let csv = files::curves_csv(&self.session.curves());
-                    self.files.save("trackturn_curves.csv", ("CSV table", "csv"), csv.into_bytes());
-                    ui.close();
-                }
-                let profiles = self.session.operating_state().filter(|o| o.solution.converged());
-                if ui
-                    .add_enabled(profiles.is_some(), egui::Button::new("Export profiles (CSV)…"))
-                    .clicked()
-                {
-                    if let Some(o) = profiles {
-                        let csv = files::profiles_csv(&o.solution);
-                        self.files.save("trackturn_profiles.csv", ("CSV table", "csv"), csv.into_bytes());
-                    }
-                    ui.close();
-                }
-                if page::mark("save-screenshot", ui.button("Save screenshot (PNG)…")).clicked() {
-                    let tx = self.shots.0.clone();
-                    let ctx = ui.ctx().clone();
-                    ui.ctx().request_screenshot(move |image| {
-                        let _ = tx.send(image);
-                        ctx.request_repaint();
-                    });
-                    ui.close();
-                }
-            });
-            ui.menu_button("Edit", |ui| {
-                let (undo, redo) = (self.can_undo(), self.can_redo());
-                let keys = |m: Modifiers| ui.ctx().format_shortcut(&KeyboardShortcut::new(m, Key::Z));
-                let (undo_keys, redo_keys) = (keys(Modifiers::COMMAND), keys(Modifiers::COMMAND | Modifiers::SHIFT));
-                if ui
-                    .add_enabled(undo, egui::Button::new("Undo").shortcut_text(undo_keys))
-                    .on_hover_text("Back to the inputs before the last change (a whole slider drag is one change)")
-                    .clicked()
-                {
-                    self.undo();
-                    ui.close();
-                }
-                if ui
-                    .add_enabled(redo, egui::Button::new("Redo").shortcut_text(redo_keys))
-                    .clicked()
-                {
-                    self.redo();
-                    ui.close();
-                }
-                ui.separator();
-                if ui
-                    .button("Reset all")
-                    .on_hover_text("Every input back to the loaded preset's values, the curves to K = 1.6, 2.2, 3.2 (undo brings your case back)")
-                    .clicked()
-                {
-                    self.reset_all();
-                    ui.close();
-                }
-            });
+            ui.menu_button("File", |ui| self.file_menu_ui(ui));
+            ui.menu_button("Edit", |ui| self.edit_menu_ui(ui));
             ui.menu_button("Presets", |ui| {
                 for id in preset::builtin_ids() {
                     if ui.button(id).clicked() {
@@ -120,34 +43,148 @@ impl TrackturnApp {
                     }
                 }
             });
-            ui.menu_button("View", |ui| {
-                ui.checkbox(&mut self.view.show_numbers, "Numbers panel");
-                ui.checkbox(&mut self.view.presentation, "Presentation (projector)")
-                    .on_hover_text("Larger text, thicker lines and markers, for a class on a projector");
-                ui.horizontal(|ui| {
-                    ui.label("Side view vertical scale ×");
-                    ui.add(egui::DragValue::new(&mut self.view.exaggeration).range(1.0..=20.0).speed(0.1));
-                });
-                ui.separator();
-                // Light or dark, in words (egui's own buttons are emoji a
-                // font may lack).
-                ui.horizontal(|ui| {
-                    ui.label("Theme:");
-                    let now = ui.ctx().options(|o| o.theme_preference);
-                    for (pref, name) in [
-                        (egui::ThemePreference::Dark, "dark"),
-                        (egui::ThemePreference::Light, "light"),
-                        (egui::ThemePreference::System, "as the system"),
-                    ] {
-                        if ui.radio(now == pref, name).clicked() {
-                            ui.ctx().set_theme(pref);
-                        }
-                    }
-                });
-            });
+            ui.menu_button("View", |ui| self.view_menu_ui(ui));
             ui.separator();
             ui.label(RichText::new("trackturn").strong())
                 .on_hover_text("Steady turning of a rigid-suspension tracked vehicle on soft soil (Thai & Muro 1999; MODEL.md)");
+        });
+    }
+
+    /// *File*: presets, measurements, exports, the screenshot.
+    fn file_menu_ui(&mut self, ui: &mut egui::Ui) {
+        if ui.button("Open preset…").clicked() {
+            self.files.open_preset();
+            ui.close();
+        }
+        if ui.button("Save preset…").clicked() {
+            self.save_preset();
+            ui.close();
+        }
+        ui.separator();
+        if page::mark("import-measurements", ui.button("Import measurements…"))
+            .on_hover_text("A CSV of measured values (the columns of trackturn's sweep CSV): drawn on the curves, compared with the model, and fitted in the Data and fit window")
+            .clicked()
+        {
+            self.files.open_measurements();
+            ui.close();
+        }
+        if ui
+            .add_enabled(
+                self.measurements().is_some(),
+                egui::Button::new("Clear measurements"),
+            )
+            .clicked()
+        {
+            self.clear_measurements();
+            ui.close();
+        }
+        ui.separator();
+        if page::mark("export-curves", ui.button("Export curves (CSV)…")).clicked() {
+            let csv = files::curves_csv(&self.session.curves());
+            self.files.save(
+                "trackturn_curves.csv",
+                ("CSV table", "csv"),
+                csv.into_bytes(),
+            );
+            ui.close();
+        }
+        let profiles = self
+            .session
+            .operating_state()
+            .filter(|o| o.solution.converged());
+        if ui
+            .add_enabled(
+                profiles.is_some(),
+                egui::Button::new("Export profiles (CSV)…"),
+            )
+            .clicked()
+        {
+            if let Some(o) = profiles {
+                let csv = files::profiles_csv(&o.solution);
+                self.files.save(
+                    "trackturn_profiles.csv",
+                    ("CSV table", "csv"),
+                    csv.into_bytes(),
+                );
+            }
+            ui.close();
+        }
+        if page::mark("save-screenshot", ui.button("Save screenshot (PNG)…")).clicked() {
+            let tx = self.shots.0.clone();
+            let ctx = ui.ctx().clone();
+            ui.ctx().request_screenshot(move |image| {
+                let _ = tx.send(image);
+                ctx.request_repaint();
+            });
+            ui.close();
+        }
+    }
+
+    /// *Edit*: undo, redo, reset all.
+    fn edit_menu_ui(&mut self, ui: &mut egui::Ui) {
+        let (undo, redo) = (self.can_undo(), self.can_redo());
+        let keys = |m: Modifiers| ui.ctx().format_shortcut(&KeyboardShortcut::new(m, Key::Z));
+        let (undo_keys, redo_keys) = (
+            keys(Modifiers::COMMAND),
+            keys(Modifiers::COMMAND | Modifiers::SHIFT),
+        );
+        if ui
+            .add_enabled(undo, egui::Button::new("Undo").shortcut_text(undo_keys))
+            .on_hover_text(
+                "Back to the inputs before the last change (a whole slider drag is one change)",
+            )
+            .clicked()
+        {
+            self.undo();
+            ui.close();
+        }
+        if ui
+            .add_enabled(redo, egui::Button::new("Redo").shortcut_text(redo_keys))
+            .clicked()
+        {
+            self.redo();
+            ui.close();
+        }
+        ui.separator();
+        if ui
+            .button("Reset all")
+            .on_hover_text("Every input back to the loaded preset's values, the curves to K = 1.6, 2.2, 3.2 (undo brings your case back)")
+            .clicked()
+        {
+            self.reset_all();
+            ui.close();
+        }
+    }
+
+    /// *View*: the numbers panel, presentation, the side views' scale, the
+    /// theme.
+    fn view_menu_ui(&mut self, ui: &mut egui::Ui) {
+        ui.checkbox(&mut self.view.show_numbers, "Numbers panel");
+        ui.checkbox(&mut self.view.presentation, "Presentation (projector)")
+            .on_hover_text("Larger text, thicker lines and markers, for a class on a projector");
+        ui.horizontal(|ui| {
+            ui.label("Side view vertical scale ×");
+            ui.add(
+                egui::DragValue::new(&mut self.view.exaggeration)
+                    .range(1.0..=20.0)
+                    .speed(0.1),
+            );
+        });
+        ui.separator();
+        // Light or dark, in words (egui's own buttons are emoji a
+        // font may lack).
+        ui.horizontal(|ui| {
+            ui.label("Theme:");
+            let now = ui.ctx().options(|o| o.theme_preference);
+            for (pref, name) in [
+                (egui::ThemePreference::Dark, "dark"),
+                (egui::ThemePreference::Light, "light"),
+                (egui::ThemePreference::System, "as the system"),
+            ] {
+                if ui.radio(now == pref, name).clicked() {
+                    ui.ctx().set_theme(pref);
+                }
+            }
         });
     }
 

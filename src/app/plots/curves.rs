@@ -6,6 +6,7 @@ use super::{
     CURRENT, MEASURED_NEUTRAL, PlotData, base_plot, curve_color, curve_name, fmt_k, pin_color,
     title_ui,
 };
+use crate::app::compute::Curve;
 use crate::output::{self, Output, Side};
 use crate::solution::OperatingPoint;
 use egui::Vec2;
@@ -110,7 +111,6 @@ pub fn curve_plot_ui(
     data: &PlotData,
     size: Vec2,
 ) {
-    let d = data.params.vehicle.contact_length_cm;
     ui.vertical(|ui| {
         title_ui(ui, q.title, q.help, size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
@@ -120,91 +120,10 @@ pub fn curve_plot_ui(
             .include_x(0.0)
             .include_x(0.9)
             .show(ui, |plot| {
-                for (pi, pin) in data.pins.iter().enumerate() {
-                    let color = pin_color(pi);
-                    for c in &pin.curves {
-                        let name = format!("{} · K = {}", pin.label, fmt_k(c.steering_ratio));
-                        for (_, seg) in c.segments(d, |p| q.get(p)) {
-                            plot.line(
-                                Line::new(name.clone(), seg)
-                                    .color(color)
-                                    .style(LineStyle::dashed_loose())
-                                    .width(1.5),
-                            );
-                        }
-                        if let Some(s) = second {
-                            for (_, seg) in c.segments(d, |p| s.get(p)) {
-                                plot.line(
-                                    Line::new(name.clone(), seg)
-                                        .color(color)
-                                        .style(LineStyle::dotted_loose())
-                                        .width(1.5),
-                                );
-                            }
-                        }
-                    }
-                    if let Some(pt) = pin.solution.point.as_ref() {
-                        plot.points(
-                            Points::new(pin.label.clone(), vec![[pt.outer_slip, q.get(pt)]])
-                                .shape(MarkerShape::Diamond)
-                                .filled(false)
-                                .radius(6.0)
-                                .color(color),
-                        );
-                    }
-                }
-                for (i, g) in data.ghosts.iter().enumerate() {
-                    let name = format!("K = {} (previous)", fmt_k(g.steering_ratio));
-                    let color = if i == 0 && data.current_ghost {
-                        CURRENT
-                    } else {
-                        curve_color(data, g.steering_ratio)
-                    };
-                    for (_, seg) in g.segments(d, |p| q.get(p)) {
-                        plot.line(
-                            Line::new(name.clone(), seg)
-                                .color(color.gamma_multiply(0.3))
-                                .width(1.5),
-                        );
-                    }
-                }
+                pins_ui(plot, data, q, second);
+                ghosts_ui(plot, data, q);
                 for c in data.curves.iter() {
-                    let color = curve_color(data, c.steering_ratio);
-                    let name = curve_name(data, c);
-                    let width = if color == CURRENT { 2.5 } else { 1.8 };
-                    for (flag, seg) in c.segments(d, |p| q.get(p)) {
-                        match flag {
-                            None => {
-                                plot.line(Line::new(name.clone(), seg).color(color).width(width));
-                            }
-                            Some(why) => {
-                                // Not a physical steady turn: faded, and the
-                                // legend and hover say what is wrong.
-                                let flagged = format!("K = {}: {why}", fmt_k(c.steering_ratio));
-                                plot.line(
-                                    Line::new(flagged, seg)
-                                        .color(color.gamma_multiply(0.35))
-                                        .width(1.0),
-                                );
-                            }
-                        }
-                    }
-                    if let Some(s) = second {
-                        for (_, seg) in c.segments(d, |p| s.get(p)) {
-                            plot.points(
-                                Points::new(name.clone(), seg.clone())
-                                    .shape(MarkerShape::Circle)
-                                    .radius(2.0)
-                                    .color(color),
-                            );
-                            plot.line(
-                                Line::new(name.clone(), seg)
-                                    .color(color)
-                                    .width(1.0)
-                                    .style(LineStyle::dotted_dense()),
-                            );
-                        }
-                    }
+                    set_curve_ui(plot, data, c, q, second);
                 }
                 measured_points(plot, data, q, MarkerShape::Square);
                 if let Some(s) = second {
@@ -228,6 +147,118 @@ pub fn curve_plot_ui(
                 }
             });
     });
+}
+
+/// The pinned curves, dashed (a second quantity dotted), and each pin's
+/// operating point, hollow.
+fn pins_ui(
+    plot: &mut egui_plot::PlotUi<'_>,
+    data: &PlotData,
+    q: &Quantity,
+    second: Option<&Quantity>,
+) {
+    let d = data.params.vehicle.contact_length_cm;
+    for (pi, pin) in data.pins.iter().enumerate() {
+        let color = pin_color(pi);
+        for c in &pin.curves {
+            let name = format!("{} · K = {}", pin.label, fmt_k(c.steering_ratio));
+            for (_, seg) in c.segments(d, |p| q.get(p)) {
+                plot.line(
+                    Line::new(name.clone(), seg)
+                        .color(color)
+                        .style(LineStyle::dashed_loose())
+                        .width(1.5),
+                );
+            }
+            if let Some(s) = second {
+                for (_, seg) in c.segments(d, |p| s.get(p)) {
+                    plot.line(
+                        Line::new(name.clone(), seg)
+                            .color(color)
+                            .style(LineStyle::dotted_loose())
+                            .width(1.5),
+                    );
+                }
+            }
+        }
+        if let Some(pt) = pin.solution.point.as_ref() {
+            plot.points(
+                Points::new(pin.label.clone(), vec![[pt.outer_slip, q.get(pt)]])
+                    .shape(MarkerShape::Diamond)
+                    .filled(false)
+                    .radius(6.0)
+                    .color(color),
+            );
+        }
+    }
+}
+
+/// Each slot's previous curve while its new one is traced, faded.
+fn ghosts_ui(plot: &mut egui_plot::PlotUi<'_>, data: &PlotData, q: &Quantity) {
+    let d = data.params.vehicle.contact_length_cm;
+    for (i, g) in data.ghosts.iter().enumerate() {
+        let name = format!("K = {} (previous)", fmt_k(g.steering_ratio));
+        let color = if i == 0 && data.current_ghost {
+            CURRENT
+        } else {
+            curve_color(data, g.steering_ratio)
+        };
+        for (_, seg) in g.segments(d, |p| q.get(p)) {
+            plot.line(
+                Line::new(name.clone(), seg)
+                    .color(color.gamma_multiply(0.3))
+                    .width(1.5),
+            );
+        }
+    }
+}
+
+/// One curve of the set: its physical stretches in its colour, the others
+/// faded and named by what is wrong; a second quantity as dots.
+fn set_curve_ui(
+    plot: &mut egui_plot::PlotUi<'_>,
+    data: &PlotData,
+    c: &Curve,
+    q: &Quantity,
+    second: Option<&Quantity>,
+) {
+    let d = data.params.vehicle.contact_length_cm;
+    let color = curve_color(data, c.steering_ratio);
+    let name = curve_name(data, c);
+    let width = if color == CURRENT { 2.5 } else { 1.8 };
+    for (flag, seg) in c.segments(d, |p| q.get(p)) {
+        match flag {
+            None => {
+                plot.line(Line::new(name.clone(), seg).color(color).width(width));
+            }
+            Some(why) => {
+                // Not a physical steady turn: faded, and the
+                // legend and hover say what is wrong.
+                let flagged = format!("K = {}: {why}", fmt_k(c.steering_ratio));
+                plot.line(
+                    Line::new(flagged, seg)
+                        .color(color.gamma_multiply(0.35))
+                        .width(1.0),
+                );
+            }
+        }
+    }
+    if let Some(s) = second {
+        for (_, seg) in c.segments(d, |p| s.get(p)) {
+            plot.points(
+                Points::new(name.clone(), seg.clone())
+                    .shape(MarkerShape::Circle)
+                    .radius(2.0)
+                    .color(color),
+            );
+            plot.line(
+                Line::new(name.clone(), seg)
+                    .color(color)
+                    .width(1.0)
+                    .style(LineStyle::dotted_dense()),
+            );
+        }
+    }
 }
 
 /// The measurements of `q` (if any were imported and measure it), at their

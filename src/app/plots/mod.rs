@@ -113,54 +113,10 @@ pub(super) fn curve_name(data: &PlotData, c: &Curve) -> String {
 /// plots' hover read-out names the same entries.
 pub fn legend_strip_ui(ui: &mut egui::Ui, data: &PlotData) {
     let d = data.params.vehicle.contact_length_cm;
-    // One allocation an entry (its mark and name), so the strip wraps
-    // between entries and never widens the panel.
     let small = egui::TextStyle::Small.resolve(ui.style());
     let ink = ui.visuals().text_color();
-    #[derive(PartialEq)]
-    enum Mark {
-        Line,
-        Diamond,
-        /// A hollow square with an error bar (measured points).
-        Square,
-    }
-    let entry = |ui: &mut egui::Ui, color: Color32, mark_kind: Mark, text: &str| {
-        let galley = ui
-            .painter()
-            .layout_no_wrap(text.to_string(), small.clone(), ink);
-        let mark = 18.0;
-        let size = Vec2::new(mark + galley.size().x, galley.size().y.max(10.0));
-        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
-        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, text));
-        let c = egui::pos2(rect.left() + 7.0, rect.center().y);
-        if mark_kind == Mark::Square {
-            let stroke = egui::Stroke::new(1.5, color);
-            ui.painter().rect_stroke(
-                egui::Rect::from_center_size(c, Vec2::splat(7.0)),
-                0.0,
-                stroke,
-                egui::StrokeKind::Middle,
-            );
-            ui.painter()
-                .line_segment([c - Vec2::new(0.0, 6.0), c + Vec2::new(0.0, 6.0)], stroke);
-        } else if mark_kind == Mark::Diamond {
-            let r = 4.5;
-            let pts = vec![
-                c + Vec2::new(0.0, -r),
-                c + Vec2::new(r, 0.0),
-                c + Vec2::new(0.0, r),
-                c + Vec2::new(-r, 0.0),
-            ];
-            ui.painter()
-                .add(egui::Shape::convex_polygon(pts, color, egui::Stroke::NONE));
-        } else {
-            ui.painter().line_segment(
-                [c - Vec2::new(7.0, 0.0), c + Vec2::new(7.0, 0.0)],
-                egui::Stroke::new(2.5, color),
-            );
-        }
-        ui.painter()
-            .galley(egui::pos2(rect.left() + mark, rect.top()), galley, ink);
+    let entry = |ui: &mut egui::Ui, color: Color32, mark: Mark, text: &str| {
+        legend_entry_ui(ui, &small, ink, color, mark, text);
     };
     ui.horizontal_wrapped(|ui| {
         for (i, pin) in data.pins.iter().enumerate() {
@@ -203,6 +159,63 @@ pub fn legend_strip_ui(ui: &mut egui::Ui, data: &PlotData) {
     })
     .response
     .on_hover_text("Faded stretches are not a physical steady turn; the entry says what is wrong. Hover a curve for its values.");
+}
+
+/// The mark of a legend entry.
+#[derive(PartialEq)]
+enum Mark {
+    Line,
+    Diamond,
+    /// A hollow square with an error bar (measured points).
+    Square,
+}
+
+/// One legend entry, its mark and its name in one allocation, so that the
+/// strip wraps between entries and never widens the panel.
+fn legend_entry_ui(
+    ui: &mut egui::Ui,
+    small: &egui::FontId,
+    ink: Color32,
+    color: Color32,
+    mark_kind: Mark,
+    text: &str,
+) {
+    let galley = ui
+        .painter()
+        .layout_no_wrap(text.to_string(), small.clone(), ink);
+    let mark = 18.0;
+    let size = Vec2::new(mark + galley.size().x, galley.size().y.max(10.0));
+    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, text));
+    let c = egui::pos2(rect.left() + 7.0, rect.center().y);
+    if mark_kind == Mark::Square {
+        let stroke = egui::Stroke::new(1.5, color);
+        ui.painter().rect_stroke(
+            egui::Rect::from_center_size(c, Vec2::splat(7.0)),
+            0.0,
+            stroke,
+            egui::StrokeKind::Middle,
+        );
+        ui.painter()
+            .line_segment([c - Vec2::new(0.0, 6.0), c + Vec2::new(0.0, 6.0)], stroke);
+    } else if mark_kind == Mark::Diamond {
+        let r = 4.5;
+        let pts = vec![
+            c + Vec2::new(0.0, -r),
+            c + Vec2::new(r, 0.0),
+            c + Vec2::new(0.0, r),
+            c + Vec2::new(-r, 0.0),
+        ];
+        ui.painter()
+            .add(egui::Shape::convex_polygon(pts, color, egui::Stroke::NONE));
+    } else {
+        ui.painter().line_segment(
+            [c - Vec2::new(7.0, 0.0), c + Vec2::new(7.0, 0.0)],
+            egui::Stroke::new(2.5, color),
+        );
+    }
+    ui.painter()
+        .galley(egui::pos2(rect.left() + mark, rect.top()), galley, ink);
 }
 
 /// K with up to 3 decimals, no trailing zeros.

@@ -300,35 +300,8 @@ pub fn sensitivity_ui(
 ) {
     let top = ui.cursor().top();
     let width = ui.available_width();
-    let Some(state) = state else {
-        ui.label("Not solved yet.");
+    let Some((state, sens, s)) = ready_ui(ui, state, sens, width) else {
         return;
-    };
-    if state.solution.converged_point().is_none() {
-        title_ui(ui, "Sensitivity of the outputs to the inputs", HELP, width);
-        ui.colored_label(
-            ui.visuals().error_fg_color,
-            "The operating point did not converge for these inputs, so there is nothing to differentiate: no sensitivities. Change the inputs back toward a case that solves (Edit, Undo), or try another steering ratio or slip.",
-        );
-        return;
-    }
-    let Some(sens) = sens else {
-        ui.horizontal(|ui| {
-            ui.spinner();
-            ui.label("computing the sensitivities…");
-        });
-        return;
-    };
-    let s = match &sens.result {
-        Ok(s) => s,
-        Err(e) => {
-            title_ui(ui, "Sensitivity of the outputs to the inputs", HELP, width);
-            ui.colored_label(
-                ui.visuals().error_fg_color,
-                format!("The sensitivities could not be computed at this point: {e}"),
-            );
-            return;
-        }
     };
     let k = s
         .outputs
@@ -349,11 +322,98 @@ pub fn sensitivity_ui(
         width,
     );
     let (bars, rest) = ranked(s, k);
+    chooser_ui(ui, s, k, output, show_all, bars.len());
+    let ys = o.symbol();
+    ui.label(
+        RichText::new(format!(
+            "Each bar: the % change of {ys} for 1 % more of that input, at this operating point. Bar to the right (blue): {ys} grows with the input; to the left (orange): it falls."
+        ))
+        .small(),
+    );
+    if bars.is_empty() {
+        ui.label(no_bars_text(s, k, &oname));
+    } else {
+        let shown = if *show_all {
+            bars.len()
+        } else {
+            bars.len().min(DEFAULT_TOP)
+        };
+        // What is left for the chart: its rows and its scale, with the
+        // line under it.
+        let left = height - (ui.cursor().top() - top) - ui.spacing().item_spacing.y;
+        chart_ui(ui, &bars[..shown], &o, k, left);
+    }
+    if *show_all && !rest.is_empty() {
+        rest_ui(ui, &rest, &o, k);
+    }
+    ui.label(
+        RichText::new(format!(
+            "Computed at K = {}, {} in {:.0} ms.",
+            super::fmt_k(state.params.operation.steering_ratio),
+            given_text(state),
+            sens.compute_ms
+        ))
+        .small()
+        .weak(),
+    );
+}
+
+/// The result shown and its sensitivities, if there are any to chart;
+/// else says why not (not solved, not converged, computing, failed).
+fn ready_ui<'a>(
+    ui: &mut egui::Ui,
+    state: Option<&'a OperatingState>,
+    sens: Option<&'a SensitivityState>,
+    width: f32,
+) -> Option<(&'a OperatingState, &'a SensitivityState, &'a Sensitivities)> {
+    let Some(state) = state else {
+        ui.label("Not solved yet.");
+        return None;
+    };
+    if state.solution.converged_point().is_none() {
+        title_ui(ui, "Sensitivity of the outputs to the inputs", HELP, width);
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            "The operating point did not converge for these inputs, so there is nothing to differentiate: no sensitivities. Change the inputs back toward a case that solves (Edit, Undo), or try another steering ratio or slip.",
+        );
+        return None;
+    }
+    let Some(sens) = sens else {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("computing the sensitivities…");
+        });
+        return None;
+    };
+    match &sens.result {
+        Ok(s) => Some((state, sens, s)),
+        Err(e) => {
+            title_ui(ui, "Sensitivity of the outputs to the inputs", HELP, width);
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("The sensitivities could not be computed at this point: {e}"),
+            );
+            None
+        }
+    }
+}
+
+/// The output chooser (it sets `output`, a JSON path), the output's value
+/// here, *show all* and how many bars are left out.
+fn chooser_ui(
+    ui: &mut egui::Ui,
+    s: &Sensitivities,
+    k: usize,
+    output: &mut String,
+    show_all: &mut bool,
+    bars: usize,
+) {
+    let o = s.outputs[k];
     ui.horizontal_wrapped(|ui| {
         let label = ui.label("Output:");
         let mut chosen = k;
         egui::ComboBox::from_id_salt("sensitivity output")
-            .selected_text(oname.clone())
+            .selected_text(output_name(&o))
             .show_ui(ui, |ui| {
                 for (i, out) in s.outputs.iter().enumerate() {
                     ui.selectable_value(&mut chosen, i, output_name(out));
@@ -370,80 +430,53 @@ pub fn sensitivity_ui(
         ui.separator();
         ui.checkbox(show_all, format!("show all {} inputs", s.parameters.len()))
             .on_hover_text("Every input with a bar, then those without one (at zero, drawing only, no derivative here) with their derivatives");
-        if !*show_all && bars.len() > DEFAULT_TOP {
+        if !*show_all && bars > DEFAULT_TOP {
             ui.label(
-                RichText::new(format!(
-                    "(the {DEFAULT_TOP} largest of {} bars)",
-                    bars.len()
-                ))
-                .small(),
+                RichText::new(format!("(the {DEFAULT_TOP} largest of {bars} bars)")).small(),
             );
         }
     });
-    let ys = o.symbol();
-    ui.label(
-        RichText::new(format!(
-            "Each bar: the % change of {ys} for 1 % more of that input, at this operating point. Bar to the right (blue): {ys} grows with the input; to the left (orange): it falls."
-        ))
-        .small(),
-    );
-    if bars.is_empty() {
-        let why = if !s.values[k].is_finite() {
-            format!(
-                "{oname} is infinite here (straight running), so it has no derivatives: choose another output."
-            )
-        } else if s.values[k] == 0.0 {
-            format!(
-                "{oname} is zero here, so a relative change (an elasticity) means nothing; 'show all' lists the derivatives."
-            )
-        } else {
-            "No input changes this output here.".to_string()
-        };
-        ui.label(why);
+}
+
+/// Why output `k` (named `oname`) has no bars.
+fn no_bars_text(s: &Sensitivities, k: usize, oname: &str) -> String {
+    if !s.values[k].is_finite() {
+        format!(
+            "{oname} is infinite here (straight running), so it has no derivatives: choose another output."
+        )
+    } else if s.values[k] == 0.0 {
+        format!(
+            "{oname} is zero here, so a relative change (an elasticity) means nothing; 'show all' lists the derivatives."
+        )
     } else {
-        let shown = if *show_all {
-            bars.len()
-        } else {
-            bars.len().min(DEFAULT_TOP)
+        "No input changes this output here.".to_string()
+    }
+}
+
+/// The inputs without a bar, each with why and its derivative.
+fn rest_ui(ui: &mut egui::Ui, rest: &[(&ParameterSensitivity, NoBar)], o: &Output, k: usize) {
+    let ys = o.symbol();
+    ui.label(RichText::new("Inputs without a bar:").strong());
+    for (p, why) in rest {
+        let name = input_name(&p.parameter.name);
+        let d = p.derivatives[k];
+        let unit = derivative_unit(o.quantity.unit.symbol(), p.parameter.unit);
+        let text = match why {
+            NoBar::AtZero => format!(
+                "{}: 0, so no elasticity; d{ys}/d{} = {}",
+                name.label,
+                name.symbol,
+                with_unit(d, &unit)
+            ),
+            NoBar::NoEffect if p.parameter.drawing_only() => {
+                format!("{}: only draws the vehicle, no effect", name.label)
+            }
+            NoBar::NoEffect => format!("{}: no effect on {ys} here", name.label),
+            NoBar::Undefined => format!("{}: no derivative here", name.label),
         };
-        // What is left for the chart: its rows and its scale, with the
-        // line under it.
-        let left = height - (ui.cursor().top() - top) - ui.spacing().item_spacing.y;
-        chart_ui(ui, &bars[..shown], &o, k, left);
+        ui.label(RichText::new(text).small())
+            .on_hover_text(hover_text(p, o, k));
     }
-    if *show_all && !rest.is_empty() {
-        ui.label(RichText::new("Inputs without a bar:").strong());
-        for (p, why) in &rest {
-            let name = input_name(&p.parameter.name);
-            let d = p.derivatives[k];
-            let unit = derivative_unit(o.quantity.unit.symbol(), p.parameter.unit);
-            let text = match why {
-                NoBar::AtZero => format!(
-                    "{}: 0, so no elasticity; d{ys}/d{} = {}",
-                    name.label,
-                    name.symbol,
-                    with_unit(d, &unit)
-                ),
-                NoBar::NoEffect if p.parameter.drawing_only() => {
-                    format!("{}: only draws the vehicle, no effect", name.label)
-                }
-                NoBar::NoEffect => format!("{}: no effect on {ys} here", name.label),
-                NoBar::Undefined => format!("{}: no derivative here", name.label),
-            };
-            ui.label(RichText::new(text).small())
-                .on_hover_text(hover_text(p, &o, k));
-        }
-    }
-    ui.label(
-        RichText::new(format!(
-            "Computed at K = {}, {} in {:.0} ms.",
-            super::fmt_k(state.params.operation.steering_ratio),
-            given_text(state),
-            sens.compute_ms
-        ))
-        .small()
-        .weak(),
-    );
 }
 
 /// The given quantity as the status says it: "i_o = 0.2" or "T4 = 150 N".
@@ -465,6 +498,26 @@ fn chart_ui(ui: &mut egui::Ui, bars: &[&ParameterSensitivity], o: &Output, k: us
     });
 }
 
+/// Where the chart's parts sit: the label column, the zero line, half the
+/// bars' room, the axis' end, the row height; the fonts and colours.
+struct Chart {
+    width: f32,
+    row_h: f32,
+    label_w: f32,
+    x0: f32,
+    chart_w: f32,
+    zero: f32,
+    half: f32,
+    m: f64,
+    font: egui::FontId,
+    small: egui::FontId,
+    ink: Color32,
+    weak: Color32,
+}
+
+/// The scale's ticks, as fractions of the axis' end.
+const TICKS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
+
 fn chart_rows(
     ui: &mut egui::Ui,
     bars: &[&ParameterSensitivity],
@@ -473,100 +526,116 @@ fn chart_rows(
     height: f32,
 ) {
     let width = ui.available_width();
-    let font = egui::TextStyle::Body.resolve(ui.style());
-    let small = egui::TextStyle::Small.resolve(ui.style());
-    let ink = ui.visuals().text_color();
-    let weak = ui.visuals().weak_text_color();
     let text_h = ui.text_style_height(&egui::TextStyle::Body);
     let small_h = ui.text_style_height(&egui::TextStyle::Small);
     // The rows and the scale (two small lines: its numbers, the line
     // under the chart) in `height`, each row between the text's height
     // and a comfortable one.
     let fit = (height - 2.0 * (small_h + 6.0)) / bars.len().max(1) as f32;
-    let row_h = fit.clamp(text_h + 1.0, text_h + 10.0);
     let label_w = (0.4 * width).clamp(90.0, 300.0);
     let gap = 8.0;
     let chart_w = (width - label_w - gap).max(60.0);
-    let m = nice_max(
-        bars.iter()
-            .map(|p| p.elasticities[k].abs())
-            .fold(0.0, f64::max),
-    );
-    let top = ui.cursor().top();
     let x0 = ui.cursor().left() + label_w + gap;
-    let zero = x0 + 0.5 * chart_w;
-    let half = 0.5 * chart_w - 2.0;
-    let ticks = [-1.0, -0.5, 0.0, 0.5, 1.0];
+    let chart = Chart {
+        width,
+        row_h: fit.clamp(text_h + 1.0, text_h + 10.0),
+        label_w,
+        x0,
+        chart_w,
+        zero: x0 + 0.5 * chart_w,
+        half: 0.5 * chart_w - 2.0,
+        m: nice_max(
+            bars.iter()
+                .map(|p| p.elasticities[k].abs())
+                .fold(0.0, f64::max),
+        ),
+        font: egui::TextStyle::Body.resolve(ui.style()),
+        small: egui::TextStyle::Small.resolve(ui.style()),
+        ink: ui.visuals().text_color(),
+        weak: ui.visuals().weak_text_color(),
+    };
+    let top = ui.cursor().top();
     for p in bars {
-        let e = p.elasticities[k];
-        let name = input_name(&p.parameter.name);
-        let (rect, response) = ui.allocate_exact_size(Vec2::new(width, row_h), Sense::hover());
-        let painter = ui.painter_at(rect.expand2(Vec2::new(0.0, 1.0)));
-        if response.hovered() {
-            painter.rect_filled(rect, 2.0, ui.visuals().widgets.hovered.weak_bg_fill);
-        }
-        let galley = truncated(ui, &name.label, font.clone(), ink, label_w);
-        painter.galley(
-            pos2(rect.left(), rect.center().y - 0.5 * galley.size().y),
-            galley,
-            ink,
-        );
-        let len = (e.abs() / m) as f32 * half;
-        let color = if e > 0.0 { GROWS } else { FALLS };
-        let (l, r) = if e > 0.0 {
-            (zero, zero + len)
-        } else {
-            (zero - len, zero)
-        };
-        let bar = egui::Rect::from_min_max(
-            pos2(l, rect.top() + 3.0),
-            pos2(r.max(l + 1.0), rect.bottom() - 3.0),
-        );
-        painter.rect_filled(bar, 1.0, color);
-        // The number on the bar's other side of the zero line.
-        let number = painter.layout_no_wrap(format!("{e:+.3}"), small.clone(), ink);
-        let y = rect.center().y - 0.5 * number.size().y;
-        let at = if e > 0.0 {
-            pos2(zero - 4.0 - number.size().x, y)
-        } else {
-            pos2(zero + 4.0, y)
-        };
-        painter.galley(at, number, ink);
-        let label = format!("{}: elasticity {e:+.3}", name.label);
-        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, &label));
-        response.on_hover_text(hover_text(p, o, k));
+        bar_row_ui(ui, &chart, p, o, k);
     }
     // The zero line, the grid and the scale.
     let bottom = ui.cursor().top();
     let painter = ui.painter();
-    for t in ticks {
-        let x = zero + t as f32 * half;
+    for t in TICKS {
+        let x = chart.zero + t as f32 * chart.half;
         let stroke = if t == 0.0 {
-            Stroke::new(1.5, ink)
+            Stroke::new(1.5, chart.ink)
         } else {
-            Stroke::new(0.5, weak.gamma_multiply(0.6))
+            Stroke::new(0.5, chart.weak.gamma_multiply(0.6))
         };
         painter.line_segment([pos2(x, top), pos2(x, bottom)], stroke);
     }
-    let (scale, _) = ui.allocate_exact_size(Vec2::new(width, small_h + 4.0), Sense::hover());
-    for t in ticks {
-        let x = zero + t as f32 * half;
-        let v = t * m;
+    scale_ui(ui, &chart, small_h);
+}
+
+/// One input's row: its label, its bar about the zero line, its
+/// elasticity on the bar's other side; a widget with a label and a hover.
+fn bar_row_ui(ui: &mut egui::Ui, c: &Chart, p: &ParameterSensitivity, o: &Output, k: usize) {
+    let e = p.elasticities[k];
+    let name = input_name(&p.parameter.name);
+    let (rect, response) = ui.allocate_exact_size(Vec2::new(c.width, c.row_h), Sense::hover());
+    let painter = ui.painter_at(rect.expand2(Vec2::new(0.0, 1.0)));
+    if response.hovered() {
+        painter.rect_filled(rect, 2.0, ui.visuals().widgets.hovered.weak_bg_fill);
+    }
+    let galley = truncated(ui, &name.label, c.font.clone(), c.ink, c.label_w);
+    painter.galley(
+        pos2(rect.left(), rect.center().y - 0.5 * galley.size().y),
+        galley,
+        c.ink,
+    );
+    let len = (e.abs() / c.m) as f32 * c.half;
+    let color = if e > 0.0 { GROWS } else { FALLS };
+    let (l, r) = if e > 0.0 {
+        (c.zero, c.zero + len)
+    } else {
+        (c.zero - len, c.zero)
+    };
+    let bar = egui::Rect::from_min_max(
+        pos2(l, rect.top() + 3.0),
+        pos2(r.max(l + 1.0), rect.bottom() - 3.0),
+    );
+    painter.rect_filled(bar, 1.0, color);
+    // The number on the bar's other side of the zero line.
+    let number = painter.layout_no_wrap(format!("{e:+.3}"), c.small.clone(), c.ink);
+    let y = rect.center().y - 0.5 * number.size().y;
+    let at = if e > 0.0 {
+        pos2(c.zero - 4.0 - number.size().x, y)
+    } else {
+        pos2(c.zero + 4.0, y)
+    };
+    painter.galley(at, number, c.ink);
+    let label = format!("{}: elasticity {e:+.3}", name.label);
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, &label));
+    response.on_hover_text(hover_text(p, o, k));
+}
+
+/// The scale under the chart: the ticks' values and the axis' name.
+fn scale_ui(ui: &mut egui::Ui, c: &Chart, small_h: f32) {
+    let (scale, _) = ui.allocate_exact_size(Vec2::new(c.width, small_h + 4.0), Sense::hover());
+    for t in TICKS {
+        let x = c.zero + t as f32 * c.half;
+        let v = t * c.m;
         let text = if v == 0.0 {
             "0".to_string()
         } else {
             format!("{v:+}")
         };
-        let g = ui.painter().layout_no_wrap(text, small.clone(), weak);
-        let gx = (x - 0.5 * g.size().x).clamp(x0, x0 + chart_w - g.size().x);
-        ui.painter().galley(pos2(gx, scale.top() + 2.0), g, weak);
+        let g = ui.painter().layout_no_wrap(text, c.small.clone(), c.weak);
+        let gx = (x - 0.5 * g.size().x).clamp(c.x0, c.x0 + c.chart_w - g.size().x);
+        ui.painter().galley(pos2(gx, scale.top() + 2.0), g, c.weak);
     }
-    let g = ui
-        .painter()
-        .layout_no_wrap("elasticity (% per %)".to_string(), small.clone(), weak);
-    let gx = scale.left() + label_w - g.size().x;
+    let g =
+        ui.painter()
+            .layout_no_wrap("elasticity (% per %)".to_string(), c.small.clone(), c.weak);
+    let gx = scale.left() + c.label_w - g.size().x;
     ui.painter()
-        .galley(pos2(gx.max(scale.left()), scale.top() + 2.0), g, weak);
+        .galley(pos2(gx.max(scale.left()), scale.top() + 2.0), g, c.weak);
 }
 
 #[cfg(test)]

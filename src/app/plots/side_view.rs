@@ -85,101 +85,9 @@ pub fn side_view_ui(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2)
                     no_point(plot);
                     return;
                 };
-                let left = -g.half_d - 2.0 * g.r_sprocket;
-                let right = g.half_d + 2.0 * g.r_idler;
-                let s_front = prof.sinkage_cm.first().copied().unwrap_or(0.0);
-                let s_rear = prof.sinkage_cm.last().copied().unwrap_or(0.0);
-                let s_max = prof.sinkage_cm.iter().copied().fold(0.0, f64::max);
-                let depth = -(s_max + 0.15 * (2.0 * g.half_d)) * ez;
-                // Soil: undisturbed ahead, the track's rut under it, the rut
-                // left behind (no elastic rebound drawn).
-                let mut soil: Vec<[f64; 2]> = vec![[right, 0.0], [g.half_d, 0.0]];
-                for (x, s) in prof.x_cm.iter().zip(&prof.sinkage_cm) {
-                    soil.push([*x, -s * ez]);
-                }
-                soil.push([left, -s_rear * ez]);
-                let xs: Vec<f64> = soil.iter().map(|p| p[0]).rev().collect();
-                let top: Vec<f64> = soil.iter().map(|p| p[1]).rev().collect();
-                let bottom = vec![depth; xs.len()];
-                plot.add(
-                    FilledArea::new("soil", &xs, &bottom, &top)
-                        .fill_color(SOIL.gamma_multiply(0.35)),
-                );
-                plot.line(Line::new("soil surface", soil).color(SOIL).width(1.5));
-                // Slip sinkage: the band between the static (pressure only)
-                // sinkage and the total.
-                let xs: Vec<f64> = prof.x_cm.iter().rev().copied().collect();
-                let total: Vec<f64> = prof.sinkage_cm.iter().rev().map(|s| -s * ez).collect();
-                let stat: Vec<f64> = prof
-                    .sinkage_cm
-                    .iter()
-                    .zip(&prof.slip_sinkage_cm)
-                    .rev()
-                    .map(|(s, sl)| -(s - sl) * ez)
-                    .collect();
-                plot.add(
-                    FilledArea::new("slip sinkage S_sl", &xs, &total, &stat)
-                        .fill_color(Color32::from_rgb(230, 80, 40).gamma_multiply(0.7)),
-                );
-                let track: Vec<[f64; 2]> = prof
-                    .x_cm
-                    .iter()
-                    .zip(&prof.sinkage_cm)
-                    .map(|(x, s)| [*x, -s * ez])
-                    .collect();
-                plot.line(Line::new("track (sinkage S)", track).color(ink).width(3.0));
-                // Running gear.
-                let gear = Color32::from_gray(90);
-                let idler_c = -s_front + g.r_idler;
-                let sprocket_c = -s_rear + g.r_sprocket;
-                plot.line(
-                    Line::new(
-                        "idler, rollers, sprocket",
-                        circle(g.half_d, idler_c, g.r_idler, ez),
-                    )
-                    .color(gear)
-                    .width(1.5),
-                );
-                plot.line(
-                    Line::new(
-                        "idler, rollers, sprocket",
-                        circle(-g.half_d, sprocket_c, g.r_sprocket, ez),
-                    )
-                    .color(gear)
-                    .width(1.5),
-                );
-                for &x in &g.rollers {
-                    let s = sinkage_at(&prof, x);
-                    plot.line(
-                        Line::new(
-                            "idler, rollers, sprocket",
-                            circle(x, -s + g.r_roller, g.r_roller, ez),
-                        )
-                        .color(gear)
-                        .width(1.2),
-                    );
-                }
-                plot.line(
-                    Line::new(
-                        "idler, rollers, sprocket",
-                        vec![
-                            [g.half_d, (idler_c + g.r_idler) * ez],
-                            [-g.half_d, (sprocket_c + g.r_sprocket) * ez],
-                        ],
-                    )
-                    .color(gear)
-                    .width(1.5),
-                );
-                plot.text(Text::new(
-                    "labels",
-                    [g.half_d, (idler_c + g.r_idler) * ez + 1.5].into(),
-                    "idler",
-                ));
-                plot.text(Text::new(
-                    "labels",
-                    [-g.half_d, (sprocket_c + g.r_sprocket) * ez + 1.5].into(),
-                    "sprocket",
-                ));
+                soil_ui(plot, &g, &prof, ez);
+                track_ui(plot, &prof, ez, ink);
+                gear_ui(plot, &g, &prof, ez);
                 for (pi, pin) in data.pins.iter().enumerate() {
                     if let Some(pp) = pin.solution.point.as_ref().and_then(track_of) {
                         let line: Vec<[f64; 2]> = pp
@@ -198,6 +106,110 @@ pub fn side_view_ui(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2)
                 }
             });
     });
+}
+
+/// The soil: undisturbed ahead, the track's rut under it, the rut left
+/// behind (no elastic rebound drawn), filled down to below the deepest
+/// sinkage.
+fn soil_ui(plot: &mut egui_plot::PlotUi<'_>, g: &SideGeometry, prof: &Profile, ez: f64) {
+    let left = -g.half_d - 2.0 * g.r_sprocket;
+    let right = g.half_d + 2.0 * g.r_idler;
+    let s_rear = prof.sinkage_cm.last().copied().unwrap_or(0.0);
+    let s_max = prof.sinkage_cm.iter().copied().fold(0.0, f64::max);
+    let depth = -(s_max + 0.15 * (2.0 * g.half_d)) * ez;
+    let mut soil: Vec<[f64; 2]> = vec![[right, 0.0], [g.half_d, 0.0]];
+    for (x, s) in prof.x_cm.iter().zip(&prof.sinkage_cm) {
+        soil.push([*x, -s * ez]);
+    }
+    soil.push([left, -s_rear * ez]);
+    let xs: Vec<f64> = soil.iter().map(|p| p[0]).rev().collect();
+    let top: Vec<f64> = soil.iter().map(|p| p[1]).rev().collect();
+    let bottom = vec![depth; xs.len()];
+    plot.add(FilledArea::new("soil", &xs, &bottom, &top).fill_color(SOIL.gamma_multiply(0.35)));
+    plot.line(Line::new("soil surface", soil).color(SOIL).width(1.5));
+}
+
+/// The slip sinkage (the band between the static, pressure-only sinkage
+/// and the total) and the track's bottom line.
+fn track_ui(plot: &mut egui_plot::PlotUi<'_>, prof: &Profile, ez: f64, ink: Color32) {
+    let xs: Vec<f64> = prof.x_cm.iter().rev().copied().collect();
+    let total: Vec<f64> = prof.sinkage_cm.iter().rev().map(|s| -s * ez).collect();
+    let stat: Vec<f64> = prof
+        .sinkage_cm
+        .iter()
+        .zip(&prof.slip_sinkage_cm)
+        .rev()
+        .map(|(s, sl)| -(s - sl) * ez)
+        .collect();
+    plot.add(
+        FilledArea::new("slip sinkage S_sl", &xs, &total, &stat)
+            .fill_color(Color32::from_rgb(230, 80, 40).gamma_multiply(0.7)),
+    );
+    let track: Vec<[f64; 2]> = prof
+        .x_cm
+        .iter()
+        .zip(&prof.sinkage_cm)
+        .map(|(x, s)| [*x, -s * ez])
+        .collect();
+    plot.line(Line::new("track (sinkage S)", track).color(ink).width(3.0));
+}
+
+/// The running gear: idler, road rollers and sprocket on the track, the
+/// line over them, and their names.
+fn gear_ui(plot: &mut egui_plot::PlotUi<'_>, g: &SideGeometry, prof: &Profile, ez: f64) {
+    let s_front = prof.sinkage_cm.first().copied().unwrap_or(0.0);
+    let s_rear = prof.sinkage_cm.last().copied().unwrap_or(0.0);
+    let gear = Color32::from_gray(90);
+    let idler_c = -s_front + g.r_idler;
+    let sprocket_c = -s_rear + g.r_sprocket;
+    plot.line(
+        Line::new(
+            "idler, rollers, sprocket",
+            circle(g.half_d, idler_c, g.r_idler, ez),
+        )
+        .color(gear)
+        .width(1.5),
+    );
+    plot.line(
+        Line::new(
+            "idler, rollers, sprocket",
+            circle(-g.half_d, sprocket_c, g.r_sprocket, ez),
+        )
+        .color(gear)
+        .width(1.5),
+    );
+    for &x in &g.rollers {
+        let s = sinkage_at(prof, x);
+        plot.line(
+            Line::new(
+                "idler, rollers, sprocket",
+                circle(x, -s + g.r_roller, g.r_roller, ez),
+            )
+            .color(gear)
+            .width(1.2),
+        );
+    }
+    plot.line(
+        Line::new(
+            "idler, rollers, sprocket",
+            vec![
+                [g.half_d, (idler_c + g.r_idler) * ez],
+                [-g.half_d, (sprocket_c + g.r_sprocket) * ez],
+            ],
+        )
+        .color(gear)
+        .width(1.5),
+    );
+    plot.text(Text::new(
+        "labels",
+        [g.half_d, (idler_c + g.r_idler) * ez + 1.5].into(),
+        "idler",
+    ));
+    plot.text(Text::new(
+        "labels",
+        [-g.half_d, (sprocket_c + g.r_sprocket) * ez + 1.5].into(),
+        "sprocket",
+    ));
 }
 
 #[cfg(test)]
