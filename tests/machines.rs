@@ -29,6 +29,20 @@ impl<M: Machine> Stepped<M> {
     fn most_runs(&self) -> u64 {
         self.runs.iter().copied().max().unwrap_or(0)
     }
+    /// Print the counts (`--nocapture` shows them).
+    fn report(&self, what: &str) {
+        report(what, &self.runs);
+    }
+}
+
+/// Print a machine's steps, runs and most runs of one step.
+fn report(what: &str, runs: &[u64]) {
+    let total: u64 = runs.iter().sum();
+    let most = runs.iter().copied().max().unwrap_or(0);
+    println!(
+        "{what}: {} steps, {total} solver runs, at most {most} a step",
+        runs.len()
+    );
 }
 
 /// Step `m` to its end by hand (not through `machine::step`, whose debug
@@ -121,6 +135,7 @@ fn the_paper_closures_start_is_stepped_one_run_at_a_time() {
     p.operation.closure = Closure::Paper;
     let (case, runs, stepped) =
         first_longer_than(&grid_of(&p), 2).expect("a paper-closure case past step 2");
+    report("cold solve, paper closure's start", &runs);
     assert_eq!(runs.iter().max(), Some(&1), "runs per step {runs:?}");
     // `solve_cold` is the same machine run by the executor.
     let model = Model::new(&case);
@@ -138,6 +153,7 @@ fn the_k_homotopy_is_stepped_one_run_at_a_time() {
     let p = load_builtin("rubber_track_tractor_clay").unwrap().params;
     let (_, runs, _) =
         first_longer_than(&grid_of(&p), 2).expect("a cold solve that reaches the homotopy");
+    report("cold solve through the K homotopy", &runs);
     assert_eq!(runs.iter().max(), Some(&1), "runs per step {runs:?}");
     let q = at(&p, 2.2, 0.3);
     let model = Model::new(&q);
@@ -145,6 +161,7 @@ fn the_k_homotopy_is_stepped_one_run_at_a_time() {
     let opts = SolveOptions::default();
     let h = KHomotopy::new(&model, 0.3, &ws);
     let s = drive(Solving::new(h, &model, &mut ws, &opts));
+    s.report("K homotopy alone, K 1 -> 2.2");
     assert_eq!(s.most_runs(), 1, "runs per step {:?}", s.runs);
     assert!(s.steps() > 2, "K from 1 to 2.2 in steps: {:?}", s.runs);
     let out = s.output.expect("the homotopy reaches K = 2.2");
@@ -157,6 +174,7 @@ fn the_tracer_is_stepped_one_run_at_a_time() {
     let p = bulldozer();
     for k in [1.6, 3.2] {
         let s = drive(Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid()));
+        s.report(&format!("tracer, bulldozer K {k}"));
         assert_eq!(s.most_runs(), 1, "K {k}");
         let mut t = Tracer::new(&p, k, SweepVariable::OuterSlip, &slip_grid());
         let mut points = vec![];
@@ -173,6 +191,7 @@ fn the_tracer_is_stepped_one_run_at_a_time() {
 fn the_fallback_is_stepped_one_run_at_a_time_and_finds_the_driver_point() {
     let p = at(&bulldozer(), 2.2, 0.3);
     let s = drive(Fallback::new(&p));
+    s.report("fallback, bulldozer K 2.2 i_o 0.3");
     assert_eq!(s.most_runs(), 1);
     assert!(
         s.steps() > 3,
@@ -200,11 +219,13 @@ fn the_whole_solve_is_stepped_one_run_at_a_time() {
         ..SolveOptions::default()
     };
     let s = drive(Solve::new(&p, &opts));
+    s.report("driver::Solve, tractor on clay K 1.3 i_o 0.1");
     assert_eq!(s.most_runs(), 1, "runs per step {:?}", s.runs);
     assert!(s.steps() > 5, "the search ran: {} steps", s.steps());
     assert_eq!(s.output, trackturn::solve_with(&p, &opts));
     assert!(is_sane(&s.output) && s.output.point.as_ref().unwrap().outer.profile.is_some());
     let display = drive(Solve::new(&p, &opts).with_policy(Policy::Display));
+    display.report("driver::Solve, Policy::Display, same case");
     assert_eq!(display.most_runs(), 1);
     let (a, b) = (
         display.output.point.unwrap(),
@@ -215,6 +236,38 @@ fn the_whole_solve_is_stepped_one_run_at_a_time() {
     let near = at(&p, 1.3, 0.11);
     let prev = s.output.point.as_ref().unwrap();
     let w = drive(Solve::warm(&near, prev, &opts));
+    w.report("driver::Solve::warm, i_o 0.1 -> 0.11");
     assert_eq!(w.most_runs(), 1);
     assert_eq!(w.output, trackturn::solve_warm(&near, prev, &opts));
+}
+
+/// The model's agreement with measured rows (`measured::Comparing`): one
+/// run a step, and each row's point that of the row-by-row rule it
+/// replaces (warm from the row before on the same K, cold where that
+/// fails or there is none).
+#[test]
+fn the_comparison_with_measurements_is_stepped_one_run_at_a_time() {
+    use trackturn::measured::{self, Comparing};
+    let text = include_str!("data/bulldozer_measurements.csv");
+    let data = measured::parse_csv(text).unwrap();
+    let p = bulldozer();
+    let s = drive(Comparing::new(p.clone(), &data));
+    s.report("measured::Comparing, 30 rows");
+    assert_eq!(s.most_runs(), 1, "runs per step {:?}", s.runs);
+    assert!(s.steps() >= data.rows.len());
+    let mut previous: Option<(f64, trackturn::OperatingPoint)> = None;
+    for (row, got) in data.rows.iter().zip(&s.output.points) {
+        let q = measured::row_params(&p, data.given, row);
+        let warm = previous
+            .as_ref()
+            .filter(|(k, _)| *k == row.steering_ratio)
+            .map(|(_, pt)| trackturn::solve_warm(&q, pt, &SolveOptions::default()))
+            .filter(|s| s.converged());
+        let sol = warm.unwrap_or_else(|| trackturn::solve(&q));
+        let want = sol.converged_point().cloned();
+        if let Some(pt) = &want {
+            previous = Some((row.steering_ratio, pt.clone()));
+        }
+        assert_eq!(got, &want, "line {}", row.line);
+    }
 }
