@@ -254,8 +254,11 @@ impl<'a> NodeEquation<'a> {
     }
 
     /// The root of `f` by a bracketed Newton method from `z0`, `first` its
-    /// evaluation there, to full precision on real parts (P3).
-    #[inline]
+    /// evaluation there, to full precision on real parts (P3). Always
+    /// inlined into the march: left to the compiler (it was not inlined),
+    /// a curve took 5.5 % more instructions than with the node solve
+    /// written inline (callgrind, 243 → 257 M; with this, 244 M).
+    #[inline(always)]
     fn root(&self, z0: f64, first: NodeEval) -> NodeRoot {
         let h = &self.h;
         let s = self.s;
