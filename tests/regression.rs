@@ -401,6 +401,38 @@ fn sweep_points_add_up_to_the_curve_work() {
     }
 }
 
+/// The 80 survey curves (the four built-in presets at K = 1.3, 1.6, 2.2,
+/// 3.2, 5 on grids of step 0.02, 0.04, 0.05 and 0.01), each traced and
+/// handed to `each` with its preset id, parameters, K, grid index and grid.
+fn survey_curves(mut each: impl FnMut(&str, &Params, f64, usize, &[f64], trackturn::SweepCurve)) {
+    let grid = |a: f64, b: f64, s: f64| -> Vec<f64> {
+        let n = ((b - a) / s + 1e-9).floor() as usize;
+        (0..=n)
+            .map(|k| ((a + s * k as f64) * 1e6).round() / 1e6)
+            .collect()
+    };
+    let grids = [
+        grid(0.02, 0.9, 0.02),
+        grid(0.03, 0.87, 0.04),
+        grid(0.05, 0.85, 0.05),
+        grid(0.02, 0.9, 0.01),
+    ];
+    for b in trackturn::preset::builtin() {
+        let p = b.load().unwrap().params;
+        for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
+            for (gi, g) in grids.iter().enumerate() {
+                let spec = SweepSpec {
+                    variable: SweepVariable::OuterSlip,
+                    values: g.clone(),
+                    steering_ratios: vec![k],
+                };
+                let curve = trackturn::sweep(&p, &spec).remove(0);
+                each(b.id, &p, k, gi, g, curve);
+            }
+        }
+    }
+}
+
 /// Issue 8, item 2, surveyed on 80 curves (the four built-in presets at
 /// K = 1.3, 1.6, 2.2, 3.2, 5 on grids of step 0.02, 0.04, 0.05 and 0.01):
 /// for every value of a curve without a sane point, a cold `solve` of it.
@@ -418,52 +450,29 @@ fn sweep_points_add_up_to_the_curve_work() {
 #[test]
 #[ignore]
 fn false_gap_survey() {
-    let grid = |a: f64, b: f64, s: f64| -> Vec<f64> {
-        let n = ((b - a) / s + 1e-9).floor() as usize;
-        (0..=n)
-            .map(|k| ((a + s * k as f64) * 1e6).round() / 1e6)
-            .collect()
-    };
-    let grids = [
-        grid(0.02, 0.9, 0.02),
-        grid(0.03, 0.87, 0.04),
-        grid(0.05, 0.85, 0.05),
-        grid(0.02, 0.9, 0.01),
-    ];
     let (mut without, mut false_gaps) = (0, 0);
-    for b in trackturn::preset::builtin() {
-        let p = b.load().unwrap().params;
-        for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
-            for (gi, g) in grids.iter().enumerate() {
-                let spec = SweepSpec {
-                    variable: SweepVariable::OuterSlip,
-                    values: g.clone(),
-                    steering_ratios: vec![k],
-                };
-                let curve = trackturn::sweep(&p, &spec).remove(0);
-                for &v in g {
-                    let at_v = |q: &&trackturn::SweepPoint| (q.given - v).abs() < 1e-12;
-                    let mut points = curve.points.iter().filter(at_v);
-                    if points.any(|q| trackturn::continuation::is_sane(&q.solution)) {
-                        continue;
-                    }
-                    without += 1;
-                    let mut q = p.clone();
-                    q.operation.steering_ratio = k;
-                    q.operation.mode = Mode::OuterSlip(v);
-                    let cold = trackturn::solve(&q);
-                    if trackturn::continuation::is_sane(&cold) {
-                        false_gaps += 1;
-                        let r = cold
-                            .point
-                            .as_ref()
-                            .map_or(f64::NAN, |pt| pt.turning_radius_cm);
-                        println!("false gap: {} K {k} grid {gi} i_o {v}: R {r:.3} cm", b.id);
-                    }
-                }
+    survey_curves(|id, p, k, gi, g, curve| {
+        for &v in g {
+            let at_v = |q: &&trackturn::SweepPoint| (q.given - v).abs() < 1e-12;
+            let mut points = curve.points.iter().filter(at_v);
+            if points.any(|q| trackturn::continuation::is_sane(&q.solution)) {
+                continue;
+            }
+            without += 1;
+            let mut q = p.clone();
+            q.operation.steering_ratio = k;
+            q.operation.mode = Mode::OuterSlip(v);
+            let cold = trackturn::solve(&q);
+            if trackturn::continuation::is_sane(&cold) {
+                false_gaps += 1;
+                let r = cold
+                    .point
+                    .as_ref()
+                    .map_or(f64::NAN, |pt| pt.turning_radius_cm);
+                println!("false gap: {id} K {k} grid {gi} i_o {v}: R {r:.3} cm");
             }
         }
-    }
+    });
     println!("values without a sane point: {without}; a cold solve finds one at {false_gaps}");
     let allowed: usize = std::env::var("TRACKTURN_FALSE_GAPS")
         .ok()
@@ -594,53 +603,30 @@ fn survey_dump() {
         println!("TRACKTURN_SURVEY_OUT not set: nothing written");
         return;
     };
-    let grid = |a: f64, b: f64, s: f64| -> Vec<f64> {
-        let n = ((b - a) / s + 1e-9).floor() as usize;
-        (0..=n)
-            .map(|k| ((a + s * k as f64) * 1e6).round() / 1e6)
-            .collect()
-    };
-    let grids = [
-        grid(0.02, 0.9, 0.02),
-        grid(0.03, 0.87, 0.04),
-        grid(0.05, 0.85, 0.05),
-        grid(0.02, 0.9, 0.01),
-    ];
     let mut text = format!(
         "preset,k,grid,index,path,given,termination,sane,evaluations,work_nodes,{}\n",
         trackturn::output::csv::csv_header()
     );
-    for b in trackturn::preset::builtin() {
-        let p = b.load().unwrap().params;
-        for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
-            for (gi, g) in grids.iter().enumerate() {
-                let spec = SweepSpec {
-                    variable: SweepVariable::OuterSlip,
-                    values: g.clone(),
-                    steering_ratios: vec![k],
-                };
-                let curve = trackturn::sweep(&p, &spec).remove(0);
-                for (i, q) in curve.points.iter().enumerate() {
-                    let r = &q.solution.report;
-                    let _ = writeln!(
-                        text,
-                        "{},{k},{gi},{i},{},{:e},{:?},{},{},{},{}",
-                        b.id,
-                        q.path,
-                        q.given,
-                        format!("{:?}", r.termination)
-                            .split(['(', ' ', '{'])
-                            .next()
-                            .unwrap_or(""),
-                        trackturn::continuation::is_sane(&q.solution),
-                        r.evaluations,
-                        r.work_nodes,
-                        trackturn::output::csv::csv_row(k, q.given, &q.solution)
-                    );
-                }
-            }
+    survey_curves(|id, _, k, gi, _, curve| {
+        for (i, q) in curve.points.iter().enumerate() {
+            let r = &q.solution.report;
+            let _ = writeln!(
+                text,
+                "{},{k},{gi},{i},{},{:e},{:?},{},{},{},{}",
+                id,
+                q.path,
+                q.given,
+                format!("{:?}", r.termination)
+                    .split(['(', ' ', '{'])
+                    .next()
+                    .unwrap_or(""),
+                trackturn::continuation::is_sane(&q.solution),
+                r.evaluations,
+                r.work_nodes,
+                trackturn::output::csv::csv_row(k, q.given, &q.solution)
+            );
         }
-    }
+    });
     std::fs::write(&out, text).unwrap();
     println!("written {out}");
 }
