@@ -126,6 +126,10 @@ struct Common {
     /// Traction (drawbar) angle α in degrees, positive toward the turn centre, |α| < 90
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     traction_angle_deg: Option<f64>,
+    /// Speed of the outer track V_to, 0 to 3000 cm/s: cm/s, or with a unit (15km/h, 4m/s); 0 = the paper's slow turn.
+    /// In `sweep`, a range (0:20:1km/h) sweeps the speed
+    #[arg(long, value_name = "V", value_parser = cli::values::parse_speeds)]
+    speed: Option<Values>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

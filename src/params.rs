@@ -152,6 +152,9 @@ pub struct Operation {
     pub closure: Closure,
     /// `n`, sections per track (MODEL.md §6). In [10, 4000].
     pub sections: usize,
+    /// `V_to`, theoretical (sprocket) speed of the outer track, cm/s. ≥ 0
+    /// (0 = the paper's quasi-static model; MODEL.md §8a).
+    pub outer_track_speed_cm_s: f64,
 }
 
 /// A complete, validated parameter set.

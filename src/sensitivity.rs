@@ -423,7 +423,7 @@ mod tests {
             assert!(names.contains(&n), "{n} missing from {names:?}");
         }
         assert!(!names.contains(&"operation.sections"));
-        assert_eq!(ps.len(), 14 + 2 + 19 + 3);
+        assert_eq!(ps.len(), 14 + 2 + 19 + 4);
         let k1 = ps.iter().find(|p| p.name == "soil.k1").unwrap();
         assert_eq!((k1.value, k1.unit), (0.278, "N/cm^(2+n1)"));
         let phi = ps

@@ -171,6 +171,13 @@ pub struct OperatingPoint {
     pub roll_rad: f64,
     /// `ω/V_to`, yaw rate per unit theoretical outer-track speed, 1/cm.
     pub yaw_rate_per_cm: f64,
+    /// `V_to`, theoretical speed of the outer track, cm/s (MODEL.md §8a).
+    pub outer_track_speed_cm_s: f64,
+    /// `ω = Ω_o·V_to`, yaw rate, rad/s (S1).
+    pub yaw_rate_rad_s: f64,
+    /// `(F_cx, F_cy)`, the centrifugal force at the centre of gravity, N,
+    /// body axes (S3).
+    pub centrifugal_n: [f64; 2],
     pub outer: TrackResult,
     pub inner: TrackResult,
     /// Physical-sanity findings (MODEL.md §10); empty when the point is sane.
@@ -197,5 +204,38 @@ impl Solution {
     /// failed solve).
     pub fn converged_point(&self) -> Option<&OperatingPoint> {
         self.point.as_ref().filter(|_| self.converged())
+    }
+}
+
+impl OperatingPoint {
+    /// `|F_c|`, the centrifugal force, N (MODEL.md S5).
+    pub fn centrifugal_force_n(&self) -> f64 {
+        self.centrifugal_n[0].hypot(self.centrifugal_n[1])
+    }
+
+    /// `ω²·R / g`, the lateral acceleration of the centreline at the pole,
+    /// in g (MODEL.md S5); 0 running straight (ω = 0, R = ∞).
+    pub fn lateral_acceleration_g(&self) -> f64 {
+        if self.yaw_rate_rad_s == 0.0 {
+            0.0
+        } else {
+            self.yaw_rate_rad_s.powi(2) * self.turning_radius_cm / crate::model::GRAVITY_CM_S2
+        }
+    }
+
+    /// `P_o − P_i`, the load the turn moves onto the outer track, N
+    /// (MODEL.md S5).
+    pub fn load_transfer_n(&self) -> f64 {
+        self.outer.normal_force_n - self.inner.normal_force_n
+    }
+
+    /// `ω·R`, the forward speed of the vehicle's centre along its path,
+    /// cm/s (its velocity about O is `ω·(R, −x_p)` in body axes, K6).
+    pub fn vehicle_speed_cm_s(&self) -> f64 {
+        if self.yaw_rate_rad_s == 0.0 {
+            (1.0 - self.outer_slip) * self.outer_track_speed_cm_s
+        } else {
+            self.yaw_rate_rad_s * self.turning_radius_cm
+        }
     }
 }

@@ -8,6 +8,19 @@
 //!   --steering-ratio 1.6,2.2,3.2 --outer-slip 0.02:0.9:0.02` of the model
 //!   bulldozer at n = 100 and n = 400.
 //!
+//! - `operating_points_speed.jsonl`: the same forty solves at each
+//!   preset's own speed (`--speed`: 3.2 cm/s for the model bulldozer, the
+//!   paper's; 150, 250 and 300 cm/s for the dozer, the tractor and the
+//!   M113), written by the release CLI when speed entered the model (issue
+//!   21, MODEL.md §8a). The files above are the quasi-static model, so
+//!   they are checked at `V_to = 0` (C5). The shift from them, on purpose:
+//!   the model bulldozer's R by −2.5e-4 relative at most, its T4 by
+//!   −1.2e-3, its pole by +0.015 cm (the paper's 3.2 cm/s is quasi-static,
+//!   as §8a says); the real vehicles' R by −0.06 % … −5.8 %, their T4 by
+//!   up to +25 % and their pole forward by 0.2–84 cm (the tractor's K 1.6
+//!   i_o 0.3 and K 2.2 i_o 0.5 move to the wide turn, R × 4.7 and × 6.5;
+//!   the M113's paper-closure point is no longer sane).
+//!
 //! Every saved point that converged and passed the sanity check (no
 //! warnings) must be reproduced to 1e-6 relative (with a floor per
 //! quantity for values near zero), and a sweep must reach every such value
@@ -97,6 +110,9 @@ fn saved_residual(p: &Params, k: f64, io: f64, get: impl Fn(&str) -> Option<f64>
 /// The CLI options of a saved solve applied to the preset's parameters.
 fn with_options(mut p: Params, args: &str) -> Params {
     let words: Vec<&str> = args.split_whitespace().collect();
+    // A file written before speed entered the model holds the quasi-static
+    // model (MODEL.md C5: V_to = 0); `--speed` in its args says otherwise.
+    p.operation.outer_track_speed_cm_s = 0.0;
     for pair in words.chunks(2) {
         let value = pair[1];
         let num = || value.parse::<f64>().expect("a number");
@@ -106,6 +122,7 @@ fn with_options(mut p: Params, args: &str) -> Params {
             "--drawbar-pull" => p.operation.mode = Mode::DrawbarPull(num()),
             "--traction-angle-deg" => p.operation.traction_angle_rad = num().to_radians(),
             "--sections" => p.operation.sections = num() as usize,
+            "--speed" => p.operation.outer_track_speed_cm_s = num(),
             "--closure" => {
                 p.operation.closure = if value == "paper" {
                     Closure::Paper
@@ -121,7 +138,17 @@ fn with_options(mut p: Params, args: &str) -> Params {
 
 #[test]
 fn saved_operating_points_are_reproduced() {
-    let text = include_str!("regression/operating_points.jsonl");
+    check_operating_points(include_str!("regression/operating_points.jsonl"));
+}
+
+/// The same forty cases at each preset's own speed (`--speed` in the
+/// args), saved when speed entered the model (issue 21).
+#[test]
+fn saved_operating_points_at_speed_are_reproduced() {
+    check_operating_points(include_str!("regression/operating_points_speed.jsonl"));
+}
+
+fn check_operating_points(text: &str) {
     let mut checked = 0;
     let mut failures = vec![];
     for line in text.lines() {
@@ -199,6 +226,8 @@ fn saved_sweep(text: &str) -> Vec<SavedPoint> {
 fn check_figure_set(text: &str, sections: usize) {
     let mut p = load_builtin("model_bulldozer").unwrap().params;
     p.operation.sections = sections;
+    // Saved before speed entered the model: the quasi-static model (C5).
+    p.operation.outer_track_speed_cm_s = 0.0;
     let saved = saved_sweep(text);
     let spec = SweepSpec {
         variable: SweepVariable::OuterSlip,

@@ -54,6 +54,7 @@ fn option_for(field: &str) -> Option<&'static str> {
         "operation.mode.OuterSlip" => "--outer-slip",
         "operation.mode.DrawbarPull" => "--drawbar-pull",
         "operation.sections" => "--sections",
+        "operation.outer_track_speed_cm_s" => "--speed",
         _ => return None,
     })
 }
@@ -79,8 +80,14 @@ pub(crate) fn validate_operation(
 }
 
 /// Apply the options shared by `solve` and `sweep` to the raw operating
-/// point (checked later, together, by [`validate_operation`]).
-pub(crate) fn apply_common(raw: &mut RawOperation, c: &Common) {
+/// point (checked later, together, by [`validate_operation`]). `--speed`
+/// is one value here (`sweep` takes a range of it first).
+pub(crate) fn apply_common(raw: &mut RawOperation, c: &Common) -> Result<()> {
+    match c.speed.as_ref().map(|v| v.0.as_slice()) {
+        None => {}
+        Some([v]) => raw.outer_track_speed_cm_s = *v,
+        Some(_) => bail!("--speed takes one speed here (a range only in `sweep`)"),
+    }
     if let Some(closure) = c.closure {
         raw.closure = closure.into();
     }
@@ -90,6 +97,17 @@ pub(crate) fn apply_common(raw: &mut RawOperation, c: &Common) {
     if let Some(a) = c.traction_angle_deg {
         raw.traction_angle_deg = a;
     }
+    Ok(())
+}
+
+/// [`load_case`] with the shared options applied and re-validated (the
+/// commands without an operating point of their own: `fit`).
+pub(crate) fn common_case(c: &Common) -> Result<preset::Preset> {
+    let mut preset = load_case(c)?;
+    let mut raw = RawOperation::from(&preset.params.operation);
+    apply_common(&mut raw, c)?;
+    preset.params.operation = validate_operation(&preset.params, &raw)?;
+    Ok(preset)
 }
 
 /// The preset's operating point with the common options, then K and the
@@ -102,7 +120,7 @@ pub(crate) fn operation_with(
     drawbar_pull: Option<f64>,
 ) -> Result<trackturn::Operation> {
     let mut raw = RawOperation::from(&params.operation);
-    apply_common(&mut raw, common);
+    apply_common(&mut raw, common)?;
     if let Some(k) = k {
         raw.steering_ratio = k;
     }

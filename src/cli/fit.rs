@@ -10,7 +10,7 @@ use trackturn::fit::{self, Fit};
 use trackturn::measured;
 use trackturn::preset::{self, Preset};
 
-use super::case::load_case;
+use super::case::common_case;
 use super::emit;
 use crate::{FitArgs, SolveFormat};
 use trackturn::output::json::num;
@@ -156,7 +156,7 @@ fn fit_text(f: &Fit) -> String {
 /// Fit the `--free` parameters of the case to `--data`; exit code 1 if the
 /// optimiser did not converge (the result is still printed).
 pub(crate) fn cmd_fit(args: &FitArgs) -> Result<ExitCode> {
-    let base = load_case(&args.common)?;
+    let base = common_case(&args.common)?;
     let text = std::fs::read_to_string(&args.data)
         .with_context(|| format!("cannot read the data file `{}`", args.data))?;
     let data = measured::parse_csv(&text).map_err(|e| anyhow!("{}: {e}", args.data))?;

@@ -59,7 +59,7 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let preset = load_case(&args.common)?;
     let mut params = preset.params.clone();
     let mut base = RawOperation::from(&params.operation);
-    apply_common(&mut base, &args.common);
+    apply_common(&mut base, &args.common)?;
 
     let (variable, values, option) = match (&args.outer_slip, &args.drawbar_pull) {
         (Some(Values(v)), None) => (SweepVariable::OuterSlip, v.clone(), "--outer-slip"),

@@ -72,9 +72,52 @@ pub(crate) fn parse_values(s: &str) -> Result<Values, String> {
     Ok(Values(out))
 }
 
+/// The units a speed may be given in, with their factor to cm/s.
+/// Longest first where one ends another (`cm/s` before `m/s`).
+const SPEED_UNITS: &[(&str, f64)] = &[
+    ("km/h", 100_000.0 / 3600.0),
+    ("kmh", 100_000.0 / 3600.0),
+    ("cm/s", 1.0),
+    ("m/s", 100.0),
+];
+
+/// Parse speeds (`--speed`): a number, a comma list or a `START:STOP:STEP`
+/// range as [`parse_values`], in cm/s, or with one unit for the whole
+/// list at its end: `15km/h`, `0:20:2km/h`, `1.5m/s`, `320cm/s`.
+pub(crate) fn parse_speeds(s: &str) -> Result<Values, String> {
+    let t = s.trim();
+    let lower = t.to_ascii_lowercase();
+    let (body, factor) = SPEED_UNITS
+        .iter()
+        .find_map(|(u, f)| lower.strip_suffix(u).map(|b| (&t[..b.len()], *f)))
+        .unwrap_or((t, 1.0));
+    let Values(v) = parse_values(body).map_err(|e| {
+        if body.chars().any(char::is_alphabetic) {
+            format!("{e} (a speed is in cm/s, or ends in km/h or m/s: 15km/h, 4m/s, 320)")
+        } else {
+            e
+        }
+    })?;
+    Ok(Values(v.into_iter().map(|x| x * factor).collect()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn speeds_take_a_unit() {
+        assert_eq!(parse_speeds("320").unwrap(), Values(vec![320.0]));
+        assert_eq!(parse_speeds("320cm/s").unwrap(), Values(vec![320.0]));
+        assert_eq!(parse_speeds("1.5 m/s").unwrap(), Values(vec![150.0]));
+        let Values(v) = parse_speeds("36km/h").unwrap();
+        assert!((v[0] - 1000.0).abs() < 1e-9);
+        let Values(v) = parse_speeds("0:18:9KM/H").unwrap();
+        assert_eq!(v.len(), 3);
+        assert!((v[2] - 500.0).abs() < 1e-9);
+        let e = parse_speeds("15mph").unwrap_err();
+        assert!(e.contains("km/h"), "{e}");
+    }
 
     #[test]
     fn ranges_include_stop() {

@@ -453,4 +453,15 @@ pub static INPUTS: &[Input] = &[
         rule: Some(Rule::DrawbarPull),
         ..DRAWBAR_PULL
     },
+    Input {
+        label: "outer track speed V_to",
+        symbol: "V_to",
+        unit: "cm/s",
+        meaning: "speed at which the outer sprocket drives its track (0: the paper's slow, quasi-static turn)",
+        tag: "§2, §8a S1",
+        group: Group::Operation,
+        // Up to 108 km/h: beyond any tracked vehicle's top speed.
+        range: Some(Limit::new(0.0, 3000.0)),
+        ..plain!(operation.outer_track_speed_cm_s)
+    },
 ];

@@ -36,6 +36,19 @@ pub enum Given {
     DrawbarPull,
 }
 
+/// What the parameter λ of [`Model::residuals`] is: the given quantity
+/// (the slip curves, every single solve) or the outer track's speed
+/// `V_to`, cm/s, with the given quantity held at the parameters' value
+/// (the curves against speed, MODEL.md §8a).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Swept {
+    Given,
+    Speed,
+}
+
+/// MODEL.md S1: the acceleration of gravity, cm/s².
+pub const GRAVITY_CM_S2: f64 = 981.0;
+
 impl Given {
     pub fn of(mode: Mode) -> (Given, f64) {
         match mode {
@@ -61,6 +74,9 @@ pub struct Decoded<T> {
     pub outer_slip_pow: T,
     pub inner_slip_pow: T,
     pub pole_x_cm: T,
+    /// `V_to`, cm/s: λ when the model sweeps speed ([`Swept::Speed`]),
+    /// else the parameters' value.
+    pub speed_cm_s: T,
 }
 
 /// MODEL.md §10 numerics: slip from the transformed unknown, `sgn(w)|w|^(1/c2L)`.
@@ -101,6 +117,9 @@ pub struct Detail {
     pub outer_rear_cm: f64,
     pub turning_moment_ncm: f64,
     pub omega_outer_per_cm: f64,
+    /// The centrifugal force `(F_cx, F_cy)`, N (MODEL.md S3; zero at rest
+    /// and in straight running).
+    pub centrifugal_n: [f64; 2],
     pub deflection_outer_cm: Vec<f64>,
     pub deflection_inner_cm: Vec<f64>,
     pub profile_outer: Profile,
@@ -215,6 +234,8 @@ impl Workspace {
 pub struct Model {
     pub params: Params,
     pub given: Given,
+    /// What λ is ([`Swept`]).
+    pub swept: Swept,
     pub track: TrackContext,
 }
 
@@ -224,8 +245,67 @@ impl Model {
         Model {
             params: params.clone(),
             given,
+            swept: Swept::Given,
             track: TrackContext::new(&params.vehicle, &params.soil, params.operation.sections),
         }
+    }
+
+    /// The model of `params` with λ the outer track's speed `V_to`, cm/s,
+    /// and the given quantity held at its value in `params`.
+    pub fn over_speed(params: &Params) -> Model {
+        Model {
+            swept: Swept::Speed,
+            ..Model::new(params)
+        }
+    }
+
+    /// The same model for other parameters (`p`), λ meaning the same.
+    pub fn with_params(&self, p: &Params) -> Model {
+        Model {
+            swept: self.swept,
+            ..Model::new(p)
+        }
+    }
+
+    /// The value of the given quantity (`i_o` or `T4`, N) at λ.
+    pub fn given_at(&self, lambda: f64) -> f64 {
+        match self.swept {
+            Swept::Given => lambda,
+            Swept::Speed => Given::of(self.params.operation.mode).1,
+        }
+    }
+
+    /// The outer track's speed `V_to`, cm/s, at λ.
+    pub fn speed_at(&self, lambda: f64) -> f64 {
+        match self.swept {
+            Swept::Given => self.params.operation.outer_track_speed_cm_s,
+            Swept::Speed => lambda,
+        }
+    }
+
+    /// The parameters of the point at λ: the given quantity or the speed
+    /// set to λ.
+    pub fn params_at(&self, lambda: f64) -> Params {
+        let mut p = self.params.clone();
+        match self.swept {
+            Swept::Given => {
+                p.operation.mode = match self.given {
+                    Given::OuterSlip => Mode::OuterSlip(lambda),
+                    Given::DrawbarPull => Mode::DrawbarPull(lambda),
+                }
+            }
+            Swept::Speed => p.operation.outer_track_speed_cm_s = lambda,
+        }
+        p
+    }
+
+    /// Whether the centrifugal terms (MODEL.md §8a) can be non-zero: a
+    /// turn (K > 1) with a speed that is swept or not zero. Where they
+    /// cannot, they are not evaluated, so `V_to = 0` is the quasi-static
+    /// model to the last bit (C5).
+    fn has_speed(&self) -> bool {
+        !self.straight()
+            && (self.swept == Swept::Speed || self.params.operation.outer_track_speed_cm_s != 0.0)
     }
 
     pub fn workspace(&self) -> Workspace {
@@ -265,9 +345,13 @@ impl Model {
     pub fn decode<T: Scalar>(&self, u: &[T; N_UNKNOWNS], lambda: T) -> Decoded<T> {
         let c2l = self.params.soil.slip_sinkage_long.c2;
         let w = self.params.vehicle.weight_n;
+        let (given, speed) = match self.swept {
+            Swept::Given => (lambda, T::cst(self.params.operation.outer_track_speed_cm_s)),
+            Swept::Speed => (T::cst(Given::of(self.params.operation.mode).1), lambda),
+        };
         let (t4, io, io_pow) = match self.given {
-            Given::OuterSlip => (u[3] * w, lambda, lambda.abs().powf(c2l)),
-            Given::DrawbarPull => (lambda, slip_from_w(u[3], c2l), u[3].abs()),
+            Given::OuterSlip => (u[3] * w, given, given.abs().powf(c2l)),
+            Given::DrawbarPull => (given, slip_from_w(u[3], c2l), u[3].abs()),
         };
         Decoded {
             front_inner_cm: u[0],
@@ -279,6 +363,7 @@ impl Model {
             outer_slip_pow: io_pow,
             inner_slip_pow: u[4].abs(),
             pole_x_cm: u[5],
+            speed_cm_s: speed,
         }
     }
 
@@ -300,7 +385,7 @@ impl Model {
         let eq = self.equilibrium(&pose, &tracks);
         let residuals = self.scaled_residuals(u, lambda, &pose, &tracks, &eq);
         if let Some(det) = detail {
-            fill_detail(det, &pose, tracks, eq.turning_moment_ncm, ws);
+            fill_detail(det, &pose, tracks, &eq, ws);
         }
         Ok(Evaluation {
             residuals,
@@ -439,6 +524,7 @@ impl Model {
         let f_sum = outer.lateral_n + inner.lateral_n;
         let m = outer.moment_ncm + inner.moment_ncm;
         let half_c = 0.5 * c;
+        let centrifugal = self.centrifugal(pose);
 
         // Eq. 1: longitudinal force.
         let e1 = t3_sum * c_t - t2_sum - p_sum * s_t - t4 * cos_a;
@@ -468,11 +554,67 @@ impl Model {
             + inner.compaction_n * ((s_t * d + pose.dec.front_inner_cm) * 0.5)
             + outer.first_moment_ncm
             + inner.first_moment_ncm;
-        Equilibrium {
+        let mut eq = Equilibrium {
             forces: [e1, e2, e3, e4, e5],
             pitch_ncm: e6b,
             turning_moment_ncm: m,
+            centrifugal_n: [T::cst(0.0); 2],
+        };
+        if let Some(fc) = centrifugal {
+            self.add_centrifugal(&mut eq, pose, &fc);
         }
+        eq
+    }
+
+    /// MODEL.md S1–S3: the centrifugal force of the turn at the centre of
+    /// gravity, `F_c = (W/g)·ω²·(x_G − x_p, y_G − R)`, N, with
+    /// `ω = Ω_o·V_to`; `None` where it is zero by construction (at rest or
+    /// running straight, [`Model::has_speed`]).
+    fn centrifugal<T: Scalar>(&self, pose: &Pose<T>) -> Option<Centrifugal<T>> {
+        if !self.has_speed() {
+            return None;
+        }
+        let v = &self.params.vehicle;
+        let k = self.params.operation.steering_ratio;
+        let dec = &pose.dec;
+        // K3: R = (C/2)(a + b)/(a − b), a = K(1−i_o), b = 1−i_i; finite
+        // inside the domain that `pose` checked.
+        let a = (-dec.outer_slip + 1.0) * k;
+        let b = -dec.inner_slip + 1.0;
+        let radius = (a + b) / (a - b) * (0.5 * v.track_gauge_cm);
+        let omega = pose.om_o * dec.speed_cm_s;
+        let mass = v.weight_n / GRAVITY_CM_S2;
+        // S2: the CG's horizontal position in the body frame.
+        let x_g = pose.c_t * v.cg_offset_cm - pose.s_t * v.cg_height_cm;
+        let y_g = -(pose.s_l * v.cg_height_cm);
+        let f = omega * omega * mass;
+        Some(Centrifugal {
+            x_g,
+            y_g,
+            force: [f * (x_g - dec.pole_x_cm), f * (y_g - radius)],
+        })
+    }
+
+    /// MODEL.md S4: the centrifugal force's terms in eqs. 1, 3, 4, 5 and
+    /// 6b (eq. 2 has none: the force is horizontal).
+    fn add_centrifugal<T: Scalar>(
+        &self,
+        eq: &mut Equilibrium<T>,
+        pose: &Pose<T>,
+        fc: &Centrifugal<T>,
+    ) {
+        let v = &self.params.vehicle;
+        let [fx, fy] = fc.force;
+        let xp = pose.dec.pole_x_cm;
+        let [e1, _, e3, e4, e5] = &mut eq.forces;
+        *e1 = *e1 + fx;
+        *e3 = *e3 + fy;
+        *e4 = *e4 + fy * (pose.c_l * v.cg_height_cm);
+        *e5 = *e5 - (fc.x_g - xp) * fy + fc.y_g * fx;
+        // The CG's height above mid-contact: x_g sin θt + Hg cos θt.
+        let z_g = pose.s_t * v.cg_offset_cm + pose.c_t * v.cg_height_cm;
+        eq.pitch_ncm = eq.pitch_ncm - fx * z_g;
+        eq.centrifugal_n = fc.force;
     }
 
     /// The residuals scaled for the solver (MODEL.md §8: eqs. 1–3 by `W`,
@@ -553,6 +695,15 @@ struct Tracks<T> {
     profile_inner: Profile,
 }
 
+/// The centrifugal force at one point (MODEL.md S2, S3).
+struct Centrifugal<T> {
+    /// `x_G`, `y_G`: the CG's horizontal position in the body frame, cm.
+    x_g: T,
+    y_g: T,
+    /// `(F_cx, F_cy)`, N.
+    force: [T; 2],
+}
+
 /// The equilibrium equations at one point, unscaled (MODEL.md §8).
 struct Equilibrium<T> {
     /// Eqs. 1–3 (N) and 4–5 (N·cm).
@@ -561,6 +712,8 @@ struct Equilibrium<T> {
     pitch_ncm: T,
     /// `M` (R2), N·cm.
     turning_moment_ncm: T,
+    /// `(F_cx, F_cy)` (S3), N; zero where [`Model::has_speed`] is not.
+    centrifugal_n: [T; 2],
 }
 
 /// The real parts of one evaluation into `det` (its `profiles_wanted`
@@ -569,7 +722,7 @@ fn fill_detail<T: Scalar>(
     det: &mut Detail,
     pose: &Pose<T>,
     tracks: Tracks<T>,
-    turning_moment_ncm: T,
+    eq: &Equilibrium<T>,
     ws: &Workspace,
 ) {
     let re = |x: T| x.re();
@@ -594,14 +747,16 @@ fn fill_detail<T: Scalar>(
             outer_slip_pow: re(dec.outer_slip_pow),
             inner_slip_pow: re(dec.inner_slip_pow),
             pole_x_cm: re(dec.pole_x_cm),
+            speed_cm_s: re(dec.speed_cm_s),
         },
         pitch_rad: re(pose.s_t).atan2(re(pose.c_t)),
         outer: tf(&tracks.outer),
         inner: tf(&tracks.inner),
         outer_front_cm: re(pose.front_o),
         outer_rear_cm: re(pose.rear_o),
-        turning_moment_ncm: re(turning_moment_ncm),
+        turning_moment_ncm: re(eq.turning_moment_ncm),
         omega_outer_per_cm: re(pose.om_o),
+        centrifugal_n: eq.centrifugal_n.map(re),
         deflection_outer_cm: ws.deflection_outer_cm.clone(),
         deflection_inner_cm: ws.deflection_inner_cm.clone(),
         profile_outer: tracks.profile_outer,

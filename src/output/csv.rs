@@ -215,13 +215,16 @@ mod tests {
         assert_eq!(profile_csv(&failed()).lines().count(), 1);
     }
 
-    /// Today's columns, byte for byte (scripts and users parse them).
+    /// Today's columns, byte for byte (scripts and users parse them; the
+    /// six of speed, MODEL.md §8a, came after the yaw rate in issue 21).
     #[test]
     fn csv_columns_are_as_before_and_come_from_the_table() {
         let want = "steering_ratio,given,converged,reason,iterations,evaluations,\
             residual_norm,pitch_residual_ncm,closure,traction_angle_deg,outer_slip,\
             inner_slip,drawbar_pull_n,turning_radius_cm,pole_x_cm,turning_moment_ncm,\
-            pitch_deg,roll_deg,yaw_rate_per_cm,outer_sinkage_front_cm,\
+            pitch_deg,roll_deg,yaw_rate_per_cm,outer_track_speed_cm_s,vehicle_speed_cm_s,\
+            yaw_rate_deg_s,centrifugal_force_n,lateral_acceleration_g,load_transfer_n,\
+            outer_sinkage_front_cm,\
             outer_sinkage_rear_cm,outer_normal_force_n,outer_thrust_n,\
             outer_compaction_resistance_n,outer_lateral_force_n,outer_eccentricity,\
             inner_sinkage_front_cm,inner_sinkage_rear_cm,inner_normal_force_n,\

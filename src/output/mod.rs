@@ -48,6 +48,11 @@ pub enum Unit {
     /// Degrees, from the model's radians.
     Degree,
     PerCm,
+    CmPerS,
+    /// Degrees per second, from the model's rad/s.
+    DegreePerS,
+    /// Acceleration in units of g (dimensionless, shown "g").
+    Gee,
 }
 
 impl Unit {
@@ -60,6 +65,9 @@ impl Unit {
             Unit::NewtonCm => "N·cm",
             Unit::Degree => "°",
             Unit::PerCm => "1/cm",
+            Unit::CmPerS => "cm/s",
+            Unit::DegreePerS => "°/s",
+            Unit::Gee => "g",
         }
     }
 
@@ -68,6 +76,7 @@ impl Unit {
         match self {
             Unit::One => "-",
             Unit::Degree => "deg",
+            Unit::DegreePerS => "deg/s",
             u => u.symbol(),
         }
     }
@@ -75,7 +84,7 @@ impl Unit {
     /// A model value (radians for angles) in this unit.
     pub fn from_model(self, x: f64) -> f64 {
         match self {
-            Unit::Degree => x.to_degrees(),
+            Unit::Degree | Unit::DegreePerS => x.to_degrees(),
             _ => x,
         }
     }
@@ -365,6 +374,72 @@ pub const YAW_RATE: Quantity = Quantity {
     in_csv: true,
     of: Of::Point(|p| p.yaw_rate_per_cm),
 };
+pub const OUTER_TRACK_SPEED: Quantity = Quantity {
+    key: "outer_track_speed_cm_s",
+    name: "outer track speed",
+    symbol: "V_to",
+    unit: Unit::CmPerS,
+    meaning: "The speed at which the outer sprocket drives its track (given): 0 is the paper's slow, quasi-static turn.",
+    tag: "§2, §8a S1",
+    decimals: 1,
+    in_csv: true,
+    of: Of::Point(|p| p.outer_track_speed_cm_s),
+};
+pub const VEHICLE_SPEED: Quantity = Quantity {
+    key: "vehicle_speed_cm_s",
+    name: "vehicle speed",
+    symbol: "V",
+    unit: Unit::CmPerS,
+    meaning: "How fast the vehicle's centre moves along its circle, ω·R.",
+    tag: "§8a S1, K3",
+    decimals: 1,
+    in_csv: true,
+    of: Of::Point(|p| p.vehicle_speed_cm_s()),
+};
+pub const YAW_RATE_TIME: Quantity = Quantity {
+    key: "yaw_rate_deg_s",
+    name: "turning rate",
+    symbol: "ω",
+    unit: Unit::DegreePerS,
+    meaning: "How fast the vehicle turns: degrees of heading per second.",
+    tag: "§8a S1",
+    decimals: 2,
+    in_csv: true,
+    of: Of::Point(|p| p.yaw_rate_rad_s),
+};
+pub const CENTRIFUGAL_FORCE: Quantity = Quantity {
+    key: "centrifugal_force_n",
+    name: "centrifugal force",
+    symbol: "F_c",
+    unit: Unit::Newton,
+    meaning: "The outward force of the turn at the centre of gravity, (W/g)·ω²·|O→CG|: zero at rest, growing with the square of the speed.",
+    tag: "§8a S3, S5",
+    decimals: 1,
+    in_csv: true,
+    of: Of::Point(|p| p.centrifugal_force_n()),
+};
+pub const LATERAL_ACCELERATION: Quantity = Quantity {
+    key: "lateral_acceleration_g",
+    name: "lateral acceleration",
+    symbol: "a_y",
+    unit: Unit::Gee,
+    meaning: "The sideways acceleration of the turn, ω²·R, in units of g (9.81 m/s²).",
+    tag: "§8a S5",
+    decimals: 3,
+    in_csv: true,
+    of: Of::Point(|p| p.lateral_acceleration_g()),
+};
+pub const LOAD_TRANSFER: Quantity = Quantity {
+    key: "load_transfer_n",
+    name: "load transfer",
+    symbol: "P_o−P_i",
+    unit: Unit::Newton,
+    meaning: "How much more load the outer track carries than the inner one: the turn's centrifugal force tips the vehicle outward.",
+    tag: "§8a S5, eq. 4",
+    decimals: 1,
+    in_csv: true,
+    of: Of::Point(|p| p.load_transfer_n()),
+};
 pub const TRACK_SLIP: Quantity = Quantity {
     key: "slip",
     name: "slip",
@@ -466,6 +541,12 @@ pub const QUANTITIES: &[&Quantity] = &[
     &PITCH,
     &ROLL,
     &YAW_RATE,
+    &OUTER_TRACK_SPEED,
+    &VEHICLE_SPEED,
+    &YAW_RATE_TIME,
+    &CENTRIFUGAL_FORCE,
+    &LATERAL_ACCELERATION,
+    &LOAD_TRANSFER,
     &TRACK_SLIP,
     &SINKAGE_FRONT,
     &SINKAGE_REAR,
@@ -553,7 +634,7 @@ mod tests {
     #[test]
     fn names_are_unique_and_found() {
         let all: Vec<Output> = outputs().collect();
-        assert_eq!(all.len(), 9 + 2 * 8);
+        assert_eq!(all.len(), 15 + 2 * 8);
         for o in &all {
             let path = o.json_path();
             assert_eq!(quantity(&path).map(|q| q.json_path()), Some(path.clone()));
@@ -642,6 +723,9 @@ pub(crate) mod fixtures {
                 pitch_rad: 0.01,
                 roll_rad: -0.005,
                 yaw_rate_per_cm: 0.013,
+                outer_track_speed_cm_s: 100.0,
+                yaw_rate_rad_s: 1.3,
+                centrifugal_n: [3.0, -4.0],
                 outer: track(0.2, 5),
                 inner: track(-0.05, 5),
                 warnings: vec!["pole, outside".into()],

@@ -137,6 +137,16 @@ pub struct RawOperation {
     /// `n`, sections per track. In [10, 4000]. Optional, default 100. (MODEL.md §6)
     #[serde(default = "default_sections")]
     pub sections: usize,
+    /// `V_to`, theoretical (sprocket) speed of the outer track, cm/s. In
+    /// [0, 3000]. Optional, default 0: the paper's quasi-static model, so
+    /// files written before speed entered the model load unchanged (and a
+    /// quasi-static case is written without it). (MODEL.md §8a)
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub outer_track_speed_cm_s: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn default_sections() -> usize {

@@ -205,7 +205,11 @@ impl Algorithm for KHomotopy {
 ///    the full-closure solution of the same point (that cold solve stepped
 ///    one run at a time on its own workspace, then one run); otherwise the
 ///    homotopy in K from straight running ([`KHomotopy`], one Newton run a
-///    step).
+///    step); at a speed (MODEL.md §8a), first the ramp in speed
+///    ([`SpeedRamp`]): the cold solve of the same point at rest, then
+///    Newton in steps of speed up to it (at speed the static guess lies
+///    farther from the root: the tractor's i_o = 0.15 converges from it at
+///    rest and up to 30 cm/s, not from 40 cm/s on).
 ///
 /// If all fail, the result is the first run's outcome (or the second's, if
 /// only that one converged).
@@ -226,7 +230,75 @@ enum ColdStage {
     PaperStart(Box<PaperStart>),
     /// Then Newton under the paper closure from its solution.
     PaperFinal(Vector),
+    /// Step 3 at a speed: the ramp in speed from rest.
+    Speed(Box<SpeedRamp>),
+    /// Then Newton at the caller's λ from the ramp's point.
+    SpeedFinal(Vector),
     Homotopy(Box<KHomotopy>),
+}
+
+/// Speed steps of the ramp ([`SpeedRamp`]), equal in `V²` (the
+/// centrifugal force's measure).
+const SPEED_STEPS: usize = 4;
+
+/// The ramp in speed of a cold solve at `V_to > 0` (step 3 of
+/// [`ColdSolve`]): the cold solve of the same point at rest (its own model
+/// and workspace, stepped one run at a time and charged to the caller's),
+/// then one Newton run at each of [`SPEED_STEPS`] speeds up to `V_to`, on
+/// the model with λ the speed; the caller's final run is at its own λ.
+pub struct SpeedRamp {
+    rest: Model,
+    ramp: Model,
+    ws: Workspace,
+    cold: ColdSolve,
+    charged: (u64, u64, u64),
+    speed_cm_s: f64,
+    /// The ramp's last point and its step (0 while the rest solve runs).
+    at: Option<(Vector, usize)>,
+}
+
+impl SpeedRamp {
+    fn new(model: &Model, lambda: f64, parent: &Workspace) -> SpeedRamp {
+        let p = model.params_at(lambda);
+        let mut still = p.clone();
+        still.operation.outer_track_speed_cm_s = 0.0;
+        let rest = Model::new(&still);
+        let (_, given) = crate::model::Given::of(p.operation.mode);
+        SpeedRamp {
+            ws: sub_workspace(&rest, parent),
+            rest,
+            ramp: Model::over_speed(&p),
+            cold: ColdSolve::new(given),
+            charged: (0, 0, 0),
+            speed_cm_s: p.operation.outer_track_speed_cm_s,
+            at: None,
+        }
+    }
+
+    /// One run: `Some(Some(u))` with the unknowns at full speed, `Some(None)`
+    /// where the ramp failed.
+    fn step(&mut self, parent: &mut Workspace, opts: &SolveOptions) -> Option<Option<Vector>> {
+        let out = match self.at.take() {
+            None => {
+                let out = self.cold.step(&self.rest, &mut self.ws, opts)?;
+                (out.converged() && plausible(&self.rest, &out.u)).then_some((out.u, 0))
+            }
+            Some((u, k)) => {
+                let v = self.speed_cm_s * ((k + 1) as f64 / SPEED_STEPS as f64).sqrt();
+                let out = newton(&self.ramp, u, v, &mut self.ws, opts);
+                out.converged().then_some((out.u, k + 1))
+            }
+        };
+        charge_since(parent, &self.ws, &mut self.charged);
+        match out {
+            None => Some(None),
+            Some((u, k)) if k == SPEED_STEPS => Some(Some(u)),
+            Some(next) => {
+                self.at = Some(next);
+                None
+            }
+        }
+    }
 }
 
 /// The full-closure cold solve that starts the paper closure's (step 3 of
@@ -315,6 +387,8 @@ impl ColdSolve {
                 }
                 self.stage = if model.params.operation.closure == Closure::Paper {
                     ColdStage::PaperStart(Box::new(PaperStart::new(model, lambda, ws)))
+                } else if model.speed_at(lambda) != 0.0 {
+                    ColdStage::Speed(Box::new(SpeedRamp::new(model, lambda, ws)))
                 } else if !self.homotopy {
                     return Some(self.fallback.take().expect("a first run"));
                 } else {
@@ -342,10 +416,37 @@ impl ColdSolve {
                 }
                 Some(first)
             }
+            ColdStage::Speed(ramp) => match ramp.step(ws, opts)? {
+                Some(u) => {
+                    self.stage = ColdStage::SpeedFinal(u);
+                    None
+                }
+                None => self.after_speed(model, lambda, ws),
+            },
+            ColdStage::SpeedFinal(u) => {
+                let out = newton(model, *u, lambda, ws, opts);
+                if sane(&out) {
+                    return Some(out);
+                }
+                self.after_speed(model, lambda, ws)
+            }
             ColdStage::Homotopy(h) => match h.step(model, ws, opts)? {
                 Some(o) if o.converged() => Some(o),
                 _ => Some(self.fallback.take().expect("a first run")),
             },
+        }
+    }
+}
+
+impl ColdSolve {
+    /// After a ramp in speed that found nothing sane: the homotopy in K
+    /// next where allowed (`None`: not done), else the fallback outcome.
+    fn after_speed(&mut self, model: &Model, lambda: f64, ws: &Workspace) -> Option<NewtonOutcome> {
+        if self.homotopy {
+            self.stage = ColdStage::Homotopy(Box::new(KHomotopy::new(model, lambda, ws)));
+            None
+        } else {
+            Some(self.fallback.take().expect("a first run"))
         }
     }
 }
