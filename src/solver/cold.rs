@@ -280,16 +280,18 @@ impl SpeedRamp {
     fn step(&mut self, parent: &mut Workspace, opts: &SolveOptions) -> Option<Option<Vector>> {
         let out = match self.at.take() {
             None => {
-                let out = self.cold.step(&self.rest, &mut self.ws, opts)?;
+                let out = self.cold.step(&self.rest, &mut self.ws, opts);
+                charge_since(parent, &self.ws, &mut self.charged);
+                let out = out?;
                 (out.converged() && plausible(&self.rest, &out.u)).then_some((out.u, 0))
             }
             Some((u, k)) => {
                 let v = self.speed_cm_s * ((k + 1) as f64 / SPEED_STEPS as f64).sqrt();
                 let out = newton(&self.ramp, u, v, &mut self.ws, opts);
+                charge_since(parent, &self.ws, &mut self.charged);
                 out.converged().then_some((out.u, k + 1))
             }
         };
-        charge_since(parent, &self.ws, &mut self.charged);
         match out {
             None => Some(None),
             Some((u, k)) if k == SPEED_STEPS => Some(Some(u)),
