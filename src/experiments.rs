@@ -19,6 +19,8 @@ pub enum Focus {
     Curves,
     /// The side views and the pressure and shear along the tracks.
     Tracks,
+    /// The curves against speed (MODEL.md §8a).
+    Speed,
 }
 
 /// The starting case of an experiment: a built-in preset, optionally with
@@ -31,6 +33,8 @@ pub struct Case {
     pub steering_ratio: f64,
     pub outer_slip: f64,
     pub traction_angle_deg: f64,
+    /// The outer track's speed, cm/s; `None` keeps the preset's.
+    pub speed_cm_s: Option<f64>,
 }
 
 /// One guided experiment.
@@ -59,6 +63,9 @@ impl Case {
         raw.operation.steering_ratio = self.steering_ratio;
         raw.operation.mode = Mode::OuterSlip(self.outer_slip);
         raw.operation.traction_angle_deg = self.traction_angle_deg;
+        if let Some(v) = self.speed_cm_s {
+            raw.operation.outer_track_speed_cm_s = v;
+        }
         Ok(raw)
     }
 }
@@ -71,6 +78,7 @@ const fn bulldozer(steering_ratio: f64, outer_slip: f64) -> Case {
         steering_ratio,
         outer_slip,
         traction_angle_deg: 0.0,
+        speed_cm_s: None,
     }
 }
 
@@ -152,6 +160,7 @@ static EXPERIMENTS: &[Experiment] = &[
             steering_ratio: 1.6,
             outer_slip: 0.2,
             traction_angle_deg: 0.0,
+            speed_cm_s: None,
         },
         change: "Pick another soil from the soil library: dry sand, then LETE sand, then the clayey soil at 55 % moisture.",
         watch: "On dry sand the dozer sinks several times deeper than on the firm LETE sand and pulls less at the same slip; watch the sinkage and drawbar-pull curves.",
@@ -168,6 +177,26 @@ static EXPERIMENTS: &[Experiment] = &[
         departs: None,
         finding: "Traction angle α (MODEL.md §1, eq. 1, 3)",
         focus: Focus::Curves,
+    },
+    Experiment {
+        id: "speed",
+        title: "How fast can it turn?",
+        case: Case {
+            preset: "m113_dry_sand",
+            vehicle: None,
+            soil: None,
+            steering_ratio: 1.8,
+            outer_slip: 0.2,
+            traction_angle_deg: 0.0,
+            speed_cm_s: Some(0.0),
+        },
+        change: "Drag the speed from 0 to 18 km/h, and watch the curves against speed.",
+        watch: "The turning centre moves forward with speed, from 18 cm behind the middle of the track at rest to about 1 m ahead of it at 17 km/h, and the outer track takes the load: it carries 0.9 kN more than the inner one at rest, 23 kN more at 17 km/h. A little above 17 km/h the turning centre reaches the front of the track: faster, no steady turn is left and the vehicle skids sideways.",
+        departs: Some(
+            "The paper's model turns at 3.2 cm/s, where none of this shows: its finding that the inner track carries and sinks less becomes, at speed, the centrifugal force tipping the load onto the outer track. The turn here is the steady one (MODEL.md §8a); the skid itself, past the limit, is not modelled.",
+        ),
+        finding: "MODEL.md §8a: the centrifugal force of the turn (F1 at speed)",
+        focus: Focus::Speed,
     },
 ];
 

@@ -227,3 +227,65 @@ fn traction_angle_experiment() {
     assert!(minus.turning_radius_cm < 0.5 * zero.turning_radius_cm);
     assert!(minus.inner_slip > 3.0 * zero.inner_slip);
 }
+
+/// "How fast can it turn?": the M113 at K = 1.8, i_o = 0.2 from rest to
+/// 18 km/h: the pole moves forward and the outer track takes the load,
+/// steadily; sane up to 17 km/h, the pole past the front from 18 km/h.
+#[test]
+fn speed_experiment() {
+    let e = experiment("speed");
+    let base = params(e);
+    assert_eq!(base.operation.outer_track_speed_cm_s, 0.0, "starts at rest");
+    let at = |kmh: f64| {
+        let mut p = base.clone();
+        p.operation.outer_track_speed_cm_s = kmh / 0.036;
+        p
+    };
+    let mut last: Option<OperatingPoint> = None;
+    for kmh in [0.0, 3.0, 6.0, 9.0, 12.0, 15.0, 17.0] {
+        let p = at(kmh);
+        let pt = point(&p, 1.8, 0.2);
+        if let Some(prev) = &last {
+            assert!(
+                pt.pole_x_cm > prev.pole_x_cm,
+                "{kmh} km/h: the pole moves forward"
+            );
+            assert!(
+                pt.load_transfer_n() > prev.load_transfer_n(),
+                "{kmh} km/h: load outward"
+            );
+        }
+        // F1 at every speed: the outer track deeper.
+        assert!(pt.outer.sinkage_rear_cm > pt.inner.sinkage_rear_cm, "{kmh}");
+        last = Some(pt);
+    }
+    let rest = point(&at(0.0), 1.8, 0.2);
+    let fast = last.unwrap();
+    assert!(
+        (rest.pole_x_cm + 18.0).abs() < 1.0,
+        "x_p at rest {}",
+        rest.pole_x_cm
+    );
+    assert!(
+        (fast.pole_x_cm - 100.0).abs() < 10.0,
+        "x_p at 17 km/h {}",
+        fast.pole_x_cm
+    );
+    assert!(
+        (rest.load_transfer_n() - 900.0).abs() < 100.0,
+        "{}",
+        rest.load_transfer_n()
+    );
+    assert!(
+        (fast.load_transfer_n() - 23_000.0).abs() < 1_000.0,
+        "{}",
+        fast.load_transfer_n()
+    );
+    // "A little above 17 km/h … skids sideways": at 18 km/h the pole has
+    // passed the front of the contact.
+    let p = at(18.0);
+    let sol = solve(&p);
+    let pt = sol.converged_point().expect("a converged point");
+    let half = 0.5 * p.vehicle.contact_length_cm;
+    assert!(pt.pole_x_cm > half, "x_p {} within ±{half}", pt.pole_x_cm);
+}

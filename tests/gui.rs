@@ -822,6 +822,7 @@ fn each_experiment_opens_and_shows_its_case() {
         let want = match e.focus {
             trackturn::experiments::Focus::Curves => Tab::Curves,
             trackturn::experiments::Focus::Tracks => Tab::Tracks,
+            trackturn::experiments::Focus::Speed => Tab::Curves,
         };
         assert_eq!(app.view.tab, want, "{}", e.id);
         let params = trackturn::preset::Preset::try_from(raw).unwrap().params;
@@ -919,7 +920,7 @@ fn the_sensitivity_tab_shows_the_elasticities_of_r_largest_first() {
     h.run_steps(5);
     assert_eq!(h.state().sensitivity_runs(), 1);
     // Show all: every bar, then the inputs without one, and why.
-    h.get_by_label("show all 38 inputs").click();
+    h.get_by_label("show all 39 inputs").click();
     h.run_steps(2);
     let all = shown_bars(&h);
     assert_eq!(all.len(), direct.len());

@@ -150,7 +150,10 @@ fn the_paper_closures_start_is_stepped_one_run_at_a_time() {
 /// a step.
 #[test]
 fn the_k_homotopy_is_stepped_one_run_at_a_time() {
-    let p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    // At rest: at 250 cm/s the homotopy alone does not reach
+    // K = 2.2, i_o = 0.3 (the ramp in speed is the cold solve's way there).
+    let mut p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    p.operation.outer_track_speed_cm_s = 0.0;
     let (_, runs, _) =
         first_longer_than(&grid_of(&p), 2).expect("a cold solve that reaches the homotopy");
     report("cold solve through the K homotopy", &runs);
@@ -166,6 +169,27 @@ fn the_k_homotopy_is_stepped_one_run_at_a_time() {
     assert!(s.steps() > 2, "K from 1 to 2.2 in steps: {:?}", s.runs);
     let out = s.output.expect("the homotopy reaches K = 2.2");
     assert!(out.converged());
+}
+
+/// The cold solve at a speed, through its ramp in speed from rest (the
+/// tractor at i_o = 0.15 and 250 cm/s, where Newton from the static guess
+/// fails): one run a step, all its runs counted, a sane point at the end.
+#[test]
+fn the_ramp_in_speed_is_stepped_one_run_at_a_time() {
+    let p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    let mut q = at(&p, 1.3, 0.15);
+    q.operation.outer_track_speed_cm_s = 250.0;
+    let model = Model::new(&q);
+    let mut ws = model.workspace();
+    let opts = SolveOptions::default();
+    let s = drive(Solving::new(ColdSolve::new(0.15), &model, &mut ws, &opts));
+    s.report("cold solve through the ramp in speed");
+    assert_eq!(s.most_runs(), 1, "runs per step {:?}", s.runs);
+    // Two starts at speed, one at rest (it converges), four ramp steps, the final run.
+    assert_eq!(s.steps(), 2 + 1 + 4 + 1, "{:?}", s.runs);
+    let (out, runs) = (s.output, s.runs);
+    assert!(out.converged() && solver::plausible(&model, &out.u));
+    assert_eq!(ws.solves, runs.iter().sum::<u64>());
 }
 
 /// A curve's tracer: one run a step, its points those of `next_point`.

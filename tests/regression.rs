@@ -8,12 +8,12 @@
 //!   --steering-ratio 1.6,2.2,3.2 --outer-slip 0.02:0.9:0.02` of the model
 //!   bulldozer at n = 100 and n = 400.
 //!
-//! - `operating_points_speed.jsonl`: the same forty solves at each
-//!   preset's own speed (`--speed`: 3.2 cm/s for the model bulldozer, the
-//!   paper's; 150, 250 and 300 cm/s for the dozer, the tractor and the
-//!   M113), written by the release CLI when speed entered the model (issue
-//!   21, MODEL.md §8a). The files above are the quasi-static model, so
-//!   they are checked at `V_to = 0` (C5). The shift from them, on purpose:
+//! - `operating_points_speed.jsonl`: the same forty solves at a speed
+//!   typical of each vehicle (`--speed` in the args: 3.2 cm/s for the
+//!   model bulldozer, the paper's; 150, 250 and 300 cm/s for the dozer,
+//!   the tractor and the M113), written by the release CLI when speed
+//!   entered the model (issue 21, MODEL.md §8a). The files above are the
+//!   quasi-static model, checked at `V_to = 0` (C5). The shift from them:
 //!   the model bulldozer's R by −2.5e-4 relative at most, its T4 by
 //!   −1.2e-3, its pole by +0.015 cm (the paper's 3.2 cm/s is quasi-static,
 //!   as §8a says); the real vehicles' R by −0.06 % … −5.8 %, their T4 by

@@ -144,15 +144,10 @@ fn each_centrifugal_term_has_the_sign_of_the_hand_worked_case() {
     ];
     // The pole lies behind the CG (x_p < x_G): F_c pulls forward, outward.
     assert!(fx > 0.0 && fy < 0.0, "F_c = ({fx}, {fy})");
-    for k in 0..N_UNKNOWNS {
+    for (k, w) in want.iter().enumerate() {
         let got = r1.residuals[k] - r0.residuals[k];
-        let tol = 1e-9 * want[k].abs().max(1e-9);
-        assert!(
-            (got - want[k]).abs() <= tol,
-            "eq {}: {got:e} vs {:e}",
-            k + 1,
-            want[k]
-        );
+        let tol = 1e-9 * w.abs().max(1e-9);
+        assert!((got - w).abs() <= tol, "eq {}: {got:e} vs {w:e}", k + 1);
     }
     // Signs a student can check: the roll moment (eq. 4) loads the outer
     // track, the yaw moment (eq. 5) is that of an outward force ahead of

@@ -944,7 +944,7 @@ mod tests {
 
     #[test]
     fn warm_operating_point_matches_cold() {
-        // At rest: at the preset's 3.2 cm/s, K = 1.7 has two roots 0.1 %
+        // At rest: at 3.2 cm/s (the paper's speed), K = 1.7 has two roots 0.1 %
         // apart in R (57.81 and 57.87 cm, the outer track's first span
         // deflected 0.726 or 0.730 cm); the cold solve finds the second
         // from 2 cm/s up, the warm one the first (continuous with 0 cm/s).

@@ -365,6 +365,8 @@ fn operation_ui(ui: &mut egui::Ui, inputs: &mut Inputs, request: &mut Option<Req
     let weight = inputs.raw.vehicle.weight_n;
     let op = &mut inputs.raw.operation;
     given_ui(ui, &mut op.mode, weight);
+    speed_ui(ui, &mut op.outer_track_speed_cm_s, weight);
+    let op = &mut inputs.raw.operation;
     ui.add(
         Slider::new(&mut op.traction_angle_deg, -45.0..=45.0)
             .text("Traction angle α")
@@ -431,6 +433,47 @@ fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64) {
             .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)");
         }
     }
+}
+
+/// Lab models (the paper's 582 N bulldozer) and real vehicles differ in
+/// speed by a factor of 100: the slider's top, cm/s, by the vehicle's
+/// `weight`, N (the number box beside takes any speed of the input's range).
+fn speed_slider_top_cm_s(weight: f64) -> f64 {
+    if weight < 10_000.0 {
+        250.0
+    } else {
+        40.0 / 0.036
+    }
+}
+
+/// The outer track's speed `V_to` (MODEL.md §8a): a slider in km/h with
+/// the number in cm/s beside it, both editing the same value.
+fn speed_ui(ui: &mut egui::Ui, speed_cm_s: &mut f64, weight: f64) {
+    let top_kmh = speed_slider_top_cm_s(weight) * 0.036;
+    let mut kmh = *speed_cm_s * 0.036;
+    let tip = "V_to, the speed at which the outer sprocket drives its track. 0 is the paper's                slow, quasi-static turn; at speed the turn's centrifugal force moves load onto                the outer track and the turning centre forward (MODEL.md §8a)";
+    ui.horizontal(|ui| {
+        let slider = ui
+            .add(
+                Slider::new(&mut kmh, 0.0..=top_kmh)
+                    .text("Speed")
+                    .suffix(" km/h")
+                    .max_decimals(2)
+                    .clamping(SliderClamping::Edits),
+            )
+            .on_hover_text(tip);
+        if slider.changed() {
+            *speed_cm_s = (kmh / 0.036).clamp(0.0, 3000.0);
+        }
+        ui.add(
+            egui::DragValue::new(speed_cm_s)
+                .range(0.0..=3000.0)
+                .speed(0.5)
+                .max_decimals(1)
+                .suffix(" cm/s"),
+        )
+        .on_hover_text(tip);
+    });
 }
 
 /// The steering-ratio set of the curves, as text (kept while typed, taken

@@ -410,6 +410,7 @@ impl TrackturnApp {
                 self.view.tab = match e.focus {
                     Focus::Curves => Tab::Curves,
                     Focus::Tracks => Tab::Tracks,
+                    Focus::Speed => Tab::Curves,
                 };
                 self.experiment = Some(e);
                 self.message = None;

@@ -607,13 +607,13 @@ impl Model {
         let [fx, fy] = fc.force;
         let xp = pose.dec.pole_x_cm;
         let [e1, _, e3, e4, e5] = &mut eq.forces;
-        *e1 = *e1 + fx;
-        *e3 = *e3 + fy;
-        *e4 = *e4 + fy * (pose.c_l * v.cg_height_cm);
+        *e1 += fx;
+        *e3 += fy;
+        *e4 += fy * (pose.c_l * v.cg_height_cm);
         *e5 = *e5 - (fc.x_g - xp) * fy + fc.y_g * fx;
         // The CG's height above mid-contact: x_g sin θt + Hg cos θt.
         let z_g = pose.s_t * v.cg_offset_cm + pose.c_t * v.cg_height_cm;
-        eq.pitch_ncm = eq.pitch_ncm - fx * z_g;
+        eq.pitch_ncm -= fx * z_g;
         eq.centrifugal_n = fc.force;
     }
 

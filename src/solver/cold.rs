@@ -206,7 +206,7 @@ impl Algorithm for KHomotopy {
 ///    one run at a time on its own workspace, then one run); otherwise the
 ///    homotopy in K from straight running ([`KHomotopy`], one Newton run a
 ///    step); at a speed (MODEL.md §8a), first the ramp in speed
-///    ([`SpeedRamp`]): the cold solve of the same point at rest, then
+///    ([`SpeedRamp`]): steps 1 and 2 of the same point at rest, then
 ///    Newton in steps of speed up to it (at speed the static guess lies
 ///    farther from the root: the tractor's i_o = 0.15 converges from it at
 ///    rest and up to 30 cm/s, not from 40 cm/s on).
@@ -242,10 +242,11 @@ enum ColdStage {
 const SPEED_STEPS: usize = 4;
 
 /// The ramp in speed of a cold solve at `V_to > 0` (step 3 of
-/// [`ColdSolve`]): the cold solve of the same point at rest (its own model
-/// and workspace, stepped one run at a time and charged to the caller's),
-/// then one Newton run at each of [`SPEED_STEPS`] speeds up to `V_to`, on
-/// the model with λ the speed; the caller's final run is at its own λ.
+/// [`ColdSolve`]): the first two starts of the cold solve of the same
+/// point at rest (its own model and workspace, stepped one run at a time
+/// and charged to the caller's), then one Newton run at each of
+/// [`SPEED_STEPS`] speeds up to `V_to`, on the model with λ the speed; the
+/// caller's final run is at its own λ.
 pub struct SpeedRamp {
     rest: Model,
     ramp: Model,
@@ -268,7 +269,9 @@ impl SpeedRamp {
             ws: sub_workspace(&rest, parent),
             rest,
             ramp: Model::over_speed(&p),
-            cold: ColdSolve::new(given),
+            // Without the homotopy in K: the caller's own follows at speed
+            // if the ramp fails (a nested one would spend its work twice).
+            cold: ColdSolve::new(given).without_homotopy(),
             charged: (0, 0, 0),
             speed_cm_s: p.operation.outer_track_speed_cm_s,
             at: None,
