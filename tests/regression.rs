@@ -446,8 +446,14 @@ fn survey_curves(mut each: impl FnMut(&str, &Params, f64, usize, &[f64], tracktu
         grid(0.05, 0.85, 0.05),
         grid(0.02, 0.9, 0.01),
     ];
+    // At rest (the surveys' baselines are), or with
+    // `TRACKTURN_SURVEY_AT=preset` at each preset's own speed.
+    let own_speed = std::env::var("TRACKTURN_SURVEY_AT").is_ok_and(|v| v == "preset");
     for b in trackturn::preset::builtin() {
-        let p = b.load().unwrap().params;
+        let mut p = b.load().unwrap().params;
+        if !own_speed {
+            p.operation.outer_track_speed_cm_s = 0.0;
+        }
         for k in [1.3, 1.6, 2.2, 3.2, 5.0] {
             for (gi, g) in grids.iter().enumerate() {
                 let spec = SweepSpec {
@@ -581,7 +587,10 @@ fn warm_span_roots_give_the_bracketed_points_for_less_work() {
 /// same points.
 #[test]
 fn a_branch_reached_by_a_restart_is_mended_below_it() {
-    let p = load_builtin("m113_dry_sand").unwrap().params;
+    // At rest, where the branch is (at the preset's 300 cm/s the values
+    // 0.66–0.70 have no sane point, for a cold solve either).
+    let mut p = load_builtin("m113_dry_sand").unwrap().params;
+    p.operation.outer_track_speed_cm_s = 0.0;
     let grid: Vec<f64> = (2..=90).map(|k| k as f64 / 100.0).collect();
     let mut tracer = trackturn::continuation::Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &grid);
     let mut points = vec![];

@@ -24,6 +24,14 @@ pub(super) const RESTART: SolveOptions = SolveOptions {
     warm_spans: true,
 };
 
+/// Newton iterations of a try from a converged neighbour
+/// ([`Curve::neighbour_newton`]): more than a restart's 20, as a warm
+/// solve's. The model bulldozer's K = 1.6 at i_o = 0.02 at 3.2 cm/s (the
+/// inner slip crosses 0 there, where slip sinkage has an infinite slope)
+/// converges from i_o = 0.04 in 24 iterations, still cutting the residual
+/// at 20; a try that stops making progress still ends at the stall window.
+pub(super) const NEIGHBOUR_ITERATIONS: usize = 30;
+
 /// A try of the curve (a step, a restart, a start) that has not cut its
 /// residual by 1 % in this many Newton iterations is given up
 /// ([`SolveOptions::stall_window`]); the next start or a smaller step
@@ -158,6 +166,7 @@ impl Curve {
         let mut ws = solver::sub_workspace(&self.model, &self.ws);
         let opts = SolveOptions {
             min_step,
+            max_iterations: NEIGHBOUR_ITERATIONS,
             ..RESTART
         };
         let out = solver::newton(&self.model, guess, lambda, &mut ws, &opts);
