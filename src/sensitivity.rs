@@ -113,6 +113,14 @@ impl Parameter {
     pub fn drawing_only(&self) -> bool {
         DRAWING_ONLY.contains(&self.name.as_str())
     }
+    /// Whether the model is even in it and it is 0, so that every
+    /// derivative in it is 0 exactly: the outer track's speed at rest
+    /// (MODEL.md S1–S4: the centrifugal force goes with ω² = (Ω_o·V_to)²).
+    /// A difference there, one-sided (a speed is ≥ 0) with the step's
+    /// floor, is the re-solves' noise over a step of 6e-7 cm/s.
+    pub fn even_at_zero(&self) -> bool {
+        self.name == "operation.outer_track_speed_cm_s" && self.value == 0.0
+    }
     /// Whether it is the given quantity λ of the operation.
     pub fn is_given(&self) -> bool {
         self.name.starts_with("operation.mode.")
@@ -366,7 +374,7 @@ pub fn sensitivities_of(
 
     let mut out = Vec::new();
     for par in parameters(raw).into_iter().filter(|p| wanted(&p.name)) {
-        let (f_p, g_p) = if par.drawing_only() {
+        let (f_p, g_p) = if par.drawing_only() || par.even_at_zero() {
             (Some(Residuals::zeros()), Outs::zeros())
         } else if par.is_given() {
             (Some(f_l), g_l)

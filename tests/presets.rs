@@ -806,7 +806,10 @@ fn the_table_keeps_the_ranges_of_issue_8() {
     let ranged = trackturn::inputs::INPUTS
         .iter()
         .filter(|i| i.range.is_some());
-    assert_eq!(ranged.count(), want.len() + 6);
+    // The outer track's speed (issue 21): up to 108 km/h.
+    let speed = limits::of_path("operation.outer_track_speed_cm_s").map(|l| (l.lo, l.hi));
+    assert_eq!(speed, Some((0.0, 3000.0)));
+    assert_eq!(ranged.count(), want.len() + 7);
 }
 
 /// Every row's range is the validator's: a value just outside it is the

@@ -347,6 +347,8 @@ mod tests {
         }
         for id in crate::preset::builtin_ids() {
             let mut raw = load_builtin(id).unwrap().to_raw();
+            // Written only when not 0 (files without it are at rest).
+            raw.operation.outer_track_speed_cm_s = 5.0;
             for slip in [false, true] {
                 if slip {
                     raw.operation.mode = crate::params::Mode::DrawbarPull(10.0);
