@@ -17,7 +17,7 @@ fn harness(app: TrackturnApp) -> Harness<'static, TrackturnApp> {
         .build_ui_state(|ui, app: &mut TrackturnApp| app.ui_root(ui), app)
 }
 
-/// The turning radius as the status line shows it ("Turning radius R = 65.73 cm").
+/// The turning radius as the status line shows it ("Turning radius R = 65.71 cm", at the paper's 3.2 cm/s).
 fn shown_radius(h: &Harness<'_, TrackturnApp>) -> f64 {
     let text = text_of(&h.get_by_label_contains("Turning radius R = "));
     let number = text
@@ -59,7 +59,7 @@ fn steering_ratio_slider_changes_the_turning_radius_shown() {
     h.run_steps(2);
     let before = shown_radius(&h);
     assert!(
-        (before - 65.73).abs() < 0.01,
+        (before - 65.71).abs() < 0.01,
         "model bulldozer at K = 1.6: {before}"
     );
     h.get_by_role_and_label(Role::Slider, "Steering ratio K")
@@ -242,7 +242,7 @@ fn pin_then_clear() {
         .as_ref()
         .unwrap()
         .turning_radius_cm;
-    assert!((pinned_r - 65.73).abs() < 0.01);
+    assert!((pinned_r - 65.71).abs() < 0.01);
     assert!(shown_radius(&h) < 50.0);
     h.get_by_role_and_label(Role::Button, "Clear pins").click();
     h.run_steps(2);

@@ -103,7 +103,8 @@ fn table1() -> Params {
             mode: Mode::OuterSlip(0.2),
             closure: Closure::Full,
             sections: 100,
-            outer_track_speed_cm_s: 0.0,
+            // The paper's model ran at 3.2 cm/s (MODEL.md §8a).
+            outer_track_speed_cm_s: 3.2,
         },
     }
 }

@@ -202,6 +202,8 @@ fn a_cold_solve_without_the_homotopy_stops_after_its_two_newton_runs() {
     use trackturn::model::Model;
     use trackturn::solver::{ColdSolve, SolveOptions};
     let mut p = load_builtin("m113_dry_sand").unwrap().params;
+    // At rest (at a speed the cheap cold solve keeps its ramp in speed).
+    p.operation.outer_track_speed_cm_s = 0.0;
     p.operation.steering_ratio = 5.0;
     let lambda = 0.2; // no sane point at K = 5 here
     p.operation.mode = SweepVariable::OuterSlip.mode(lambda);
@@ -236,7 +238,10 @@ fn a_cold_solve_without_the_homotopy_stops_after_its_two_newton_runs() {
 #[test]
 fn the_last_search_finds_sane_points_beside_a_rolled_branch() {
     use trackturn::Mode;
-    let p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    // At rest: at the preset's 250 cm/s the branch the curve follows down
+    // is not the rolled one.
+    let mut p = load_builtin("rubber_track_tractor_clay").unwrap().params;
+    p.operation.outer_track_speed_cm_s = 0.0;
     let grid: Vec<f64> = (1..=45).map(|i| i as f64 * 0.02).collect();
     let mut t = Tracer::new(&p, 1.6, SweepVariable::OuterSlip, &grid);
     let mut points = vec![];

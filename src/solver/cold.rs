@@ -353,9 +353,14 @@ impl ColdSolve {
         }
     }
 
-    /// The same cold solve without the homotopy in K (steps 1 and 2, and
-    /// the paper closure's start): for a caller that has seen the homotopy
-    /// fail at neighbouring values of the same curve.
+    /// The same cold solve without the homotopy in K (steps 1 and 2, the
+    /// paper closure's start, and at a speed the ramp in speed): for a
+    /// caller that has seen the homotopy fail at neighbouring values of the
+    /// same curve. The ramp stays: a curve's cold starts at speed need it
+    /// (the tractor at K 1.3 and 250 cm/s, whose first cold start fails,
+    /// starts its curve over i_o 0.09–0.21 by the ramp of a later one).
+    /// Without a homotopy nor a ramp's rest solve to fall back on, a gap
+    /// costs 2 runs at rest and at most 2 + 2 + 4 + 1 at speed.
     pub fn without_homotopy(mut self) -> ColdSolve {
         self.homotopy = false;
         self
