@@ -54,6 +54,7 @@ pub mod experiments;
 pub mod fit;
 pub mod inputs;
 pub mod library;
+pub mod limit;
 pub mod limits;
 pub mod machine;
 pub mod measured;
@@ -70,6 +71,7 @@ pub mod web;
 
 pub use continuation::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};
 pub use driver::{solve, solve_warm, solve_with};
+pub use limit::{LimitReason, LimitSearch, LimitSpeed, limit_speed};
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};
 pub use solution::{OperatingPoint, Solution, SolveReport, Termination, TrackResult};
 pub use solver::SolveOptions;

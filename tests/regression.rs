@@ -91,7 +91,7 @@ const NEAR: f64 = 1e-3;
 fn saved_residual(p: &Params, k: f64, io: f64, get: impl Fn(&str) -> Option<f64>) -> f64 {
     let mut p = p.clone();
     p.operation.steering_ratio = k;
-    p.operation.mode = SweepVariable::OuterSlip.mode(io);
+    p.operation.mode = Mode::OuterSlip(io);
     let model = trackturn::model::Model::new(&p);
     let c2l = p.soil.slip_sinkage_long.c2;
     let v = |name: &str| get(name).expect(name);

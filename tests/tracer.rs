@@ -6,7 +6,7 @@
 //! and `continuation::step::corrector`) — and so no more residual
 //! evaluations than one run with its line searches.
 
-use trackturn::SweepVariable;
+use trackturn::{Mode, SweepVariable};
 use trackturn::continuation::{SweepPoint, Tracer, slip_grid};
 use trackturn::machine::{Machine, Step};
 use trackturn::preset::{builtin, load_builtin};
@@ -151,7 +151,7 @@ fn a_stalled_try_stops_at_the_first_flat_stretch() {
     let mut p = load_builtin("model_bulldozer").unwrap().params;
     p.operation.steering_ratio = 3.2;
     let lambda = 0.12; // in the K = 3.2 gap
-    p.operation.mode = SweepVariable::OuterSlip.mode(lambda);
+    p.operation.mode = Mode::OuterSlip(lambda);
     let model = Model::new(&p);
     let guess = solver::initial_guess(&model, lambda);
     let run = |opts: &SolveOptions| {
@@ -204,7 +204,7 @@ fn a_cold_solve_without_the_homotopy_stops_after_its_two_newton_runs() {
     let mut p = load_builtin("m113_dry_sand").unwrap().params;
     p.operation.steering_ratio = 5.0;
     let lambda = 0.2; // no sane point at K = 5 here
-    p.operation.mode = SweepVariable::OuterSlip.mode(lambda);
+    p.operation.mode = Mode::OuterSlip(lambda);
     let model = Model::new(&p);
     let opts = SolveOptions {
         max_iterations: 25,

@@ -88,6 +88,12 @@ pub(crate) fn apply_common(raw: &mut RawOperation, c: &Common) -> Result<()> {
         Some([v]) => raw.outer_track_speed_cm_s = *v,
         Some(_) => bail!("--speed takes one speed here (a range only in `sweep`)"),
     }
+    apply_common_but_speed(raw, c);
+    Ok(())
+}
+
+/// [`apply_common`] but for `--speed` (a speed sweep takes its range).
+pub(crate) fn apply_common_but_speed(raw: &mut RawOperation, c: &Common) {
     if let Some(closure) = c.closure {
         raw.closure = closure.into();
     }
@@ -97,7 +103,6 @@ pub(crate) fn apply_common(raw: &mut RawOperation, c: &Common) -> Result<()> {
     if let Some(a) = c.traction_angle_deg {
         raw.traction_angle_deg = a;
     }
-    Ok(())
 }
 
 /// [`load_case`] with the shared options applied and re-validated (the

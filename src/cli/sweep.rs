@@ -1,5 +1,6 @@
 //! `sweep`: curves over outer slip or drawbar pull, one per steering ratio,
-//! traced on up to one thread per core.
+//! or over the outer track's speed at one K, traced on up to one thread
+//! per core.
 
 use std::process::ExitCode;
 
@@ -9,7 +10,7 @@ use trackturn::output;
 use trackturn::preset::RawOperation;
 use trackturn::{Mode, SweepSpec, SweepVariable};
 
-use super::case::{apply_common, load_case, validate_operation};
+use super::case::{apply_common, apply_common_but_speed, load_case, validate_operation};
 use super::emit;
 use super::values::Values;
 use crate::{SweepArgs, SweepFormat};
@@ -54,31 +55,43 @@ fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<tracktu
 }
 
 /// `trackturn sweep`: the curves over the swept values, one per steering
-/// ratio, as CSV or JSON.
+/// ratio, as CSV or JSON; with a range of `--speed`, one curve over the
+/// speed at one K and one given value.
 pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let preset = load_case(&args.common)?;
     let mut params = preset.params.clone();
     let mut base = RawOperation::from(&params.operation);
-    apply_common(&mut base, &args.common)?;
 
-    let (variable, values, option) = match (&args.outer_slip, &args.drawbar_pull) {
+    let (given, values, option) = match (&args.outer_slip, &args.drawbar_pull) {
         (Some(Values(v)), None) => (SweepVariable::OuterSlip, v.clone(), "--outer-slip"),
         (None, Some(Values(v))) => (SweepVariable::DrawbarPull, v.clone(), "--drawbar-pull"),
         _ => unreachable!("clap requires exactly one of --outer-slip, --drawbar-pull"),
     };
-    let mode = |x: f64| sweep_mode(variable, x);
     let steering_ratios = match &args.steering_ratio {
         Some(Values(ks)) => ks.clone(),
         None => vec![base.steering_ratio],
     };
-    validate_sweep(
-        &params,
-        &mut base,
-        variable,
-        &values,
-        &steering_ratios,
-        option,
-    )?;
+    let speeds = args.common.speed.as_ref().map(|v| v.0.as_slice());
+    let (variable, values) = match speeds {
+        Some(speeds) if speeds.len() > 1 => {
+            apply_common_but_speed(&mut base, &args.common);
+            validate_speed_sweep(
+                &params,
+                &mut base,
+                given,
+                &values,
+                &steering_ratios,
+                option,
+                speeds,
+            )?;
+            (SweepVariable::Speed, speeds.to_vec())
+        }
+        _ => {
+            apply_common(&mut base, &args.common)?;
+            validate_sweep(&params, &mut base, given, &values, &steering_ratios, option)?;
+            (given, values)
+        }
+    };
     params.operation = validate_operation(&params, &base)?;
     // The tracer of the base K starts next to the base operating value
     // (`Tracer::new`'s anchor). A sweep has none of its own: the middle of
@@ -87,8 +100,14 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     // to start (a start search there settled on a rolled-over branch where
     // a solve in mid-range finds the physical one); nor the preset's own
     // value, which may lie in a gap of the curve (the bulldozer's K = 3.2 at
-    // i_o = 0.2: eight cold solves in the gap spent the curve's work).
-    params.operation.mode = mode(values[values.len() / 2]);
+    // i_o = 0.2: eight cold solves in the gap spent the curve's work). A
+    // speed sweep starts at its lowest speed (`base` keeps it): the turn
+    // nearest the quasi-static one, while the middle of a range up to the
+    // limit speed and beyond may have no steady turn at all.
+    if variable != SweepVariable::Speed {
+        variable.apply(&mut params.operation, values[values.len() / 2]);
+    }
+    let held = params.operation.mode;
 
     let spec = SweepSpec {
         variable,
@@ -99,18 +118,66 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
 
     let text = match args.format {
         SweepFormat::Csv => sweep_csv(&curves),
-        SweepFormat::Json => sweep_json(&curves, variable)?,
+        SweepFormat::Json => sweep_json(&curves, variable, held)?,
     };
     emit(&text)?;
     Ok(ExitCode::SUCCESS)
 }
 
-/// The operating mode of the swept variable at `x`.
+/// The operating mode of the given variable (outer slip or drawbar pull) at `x`.
 fn sweep_mode(variable: SweepVariable, x: f64) -> Mode {
     match variable {
-        SweepVariable::OuterSlip => Mode::OuterSlip(x),
         SweepVariable::DrawbarPull => Mode::DrawbarPull(x),
+        SweepVariable::OuterSlip | SweepVariable::Speed => Mode::OuterSlip(x),
     }
+}
+
+/// A speed sweep's case: exactly one K and one value of the given quantity
+/// (of `option`), each speed passing the preset's rules (on `base`, which
+/// keeps the K, the given value and the first speed), the speeds strictly
+/// increasing.
+fn validate_speed_sweep(
+    params: &trackturn::Params,
+    base: &mut RawOperation,
+    given: SweepVariable,
+    values: &[f64],
+    steering_ratios: &[f64],
+    option: &str,
+    speeds: &[f64],
+) -> Result<()> {
+    let (&[k], &[x]) = (steering_ratios, values) else {
+        bail!(
+            "--speed with several speeds sweeps the speed: it needs one --steering-ratio \
+             (got {}) and one {option} value (got {})",
+            steering_ratios.len(),
+            values.len()
+        );
+    };
+    base.steering_ratio = k;
+    base.mode = sweep_mode(given, x);
+    for &v in speeds {
+        validate_operation(
+            params,
+            &RawOperation {
+                outer_track_speed_cm_s: v,
+                ..*base
+            },
+        )?;
+    }
+    base.outer_track_speed_cm_s = speeds[0];
+    increasing(speeds, "--speed")
+}
+
+/// The swept values (of `option`) are strictly increasing.
+fn increasing(values: &[f64], option: &str) -> Result<()> {
+    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
+        bail!(
+            "{option}: the swept values must be strictly increasing ({} is followed by {})",
+            w[0],
+            w[1]
+        );
+    }
+    Ok(())
 }
 
 /// Every K and every swept value passes the preset's rules (checked on
@@ -145,14 +212,7 @@ fn validate_sweep(
             },
         )?;
     }
-    if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
-        bail!(
-            "{option}: the swept values must be strictly increasing ({} is followed by {})",
-            w[0],
-            w[1]
-        );
-    }
-    Ok(())
+    increasing(values, option)
 }
 
 /// The curves as the sweep CSV: the header, then one row per point.
@@ -172,23 +232,61 @@ fn sweep_csv(curves: &[trackturn::SweepCurve]) -> String {
     s
 }
 
-/// The curves as JSON: one record per curve with its points.
-fn sweep_json(curves: &[trackturn::SweepCurve], variable: SweepVariable) -> Result<String> {
-    let mode = |x: f64| sweep_mode(variable, x);
-    let given_name = output::given_key(mode(0.0)).0;
+/// The curves as JSON: one record per curve with its points. In a speed
+/// sweep `given` names the speed and `held` the given quantity's value.
+fn sweep_json(
+    curves: &[trackturn::SweepCurve],
+    variable: SweepVariable,
+    held: Mode,
+) -> Result<String> {
+    let (given_name, held_json) = match variable {
+        SweepVariable::Speed => {
+            let (key, x) = output::given_key(held);
+            (output::OUTER_TRACK_SPEED.key, serde_json::json!({ key: x }))
+        }
+        _ => (
+            output::given_key(sweep_mode(variable, 0.0)).0,
+            serde_json::Value::Null,
+        ),
+    };
     let v: Vec<serde_json::Value> = curves
         .iter()
         .map(|c| {
-            serde_json::json!({
+            let mut curve = serde_json::json!({
                 "steering_ratio": c.steering_ratio,
                 "given": given_name,
                 "points": c.points.iter()
-                    .map(|p| output::solution_json_given(&p.solution, mode(p.given), false))
+                    .map(|p| point_json(p, variable, held))
                     .collect::<Vec<_>>(),
-            })
+            });
+            if !held_json.is_null() {
+                curve["held"] = held_json.clone();
+            }
+            curve
         })
         .collect();
     let mut s = serde_json::to_string_pretty(&v)?;
     s.push('\n');
     Ok(s)
+}
+
+/// One point's record, with the swept value (and in a speed sweep the
+/// held given value) filled where the point did not converge.
+fn point_json(p: &trackturn::SweepPoint, variable: SweepVariable, held: Mode) -> serde_json::Value {
+    match variable {
+        SweepVariable::Speed => {
+            let mut v = output::solution_json_given(&p.solution, held, false);
+            if let serde_json::Value::Object(m) = &mut v
+                && m.get(output::OUTER_TRACK_SPEED.key)
+                    .is_none_or(serde_json::Value::is_null)
+            {
+                m.insert(
+                    output::OUTER_TRACK_SPEED.key.into(),
+                    output::json::num(p.given),
+                );
+            }
+            v
+        }
+        _ => output::solution_json_given(&p.solution, sweep_mode(variable, p.given), false),
+    }
 }

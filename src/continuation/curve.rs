@@ -10,7 +10,7 @@ use super::SweepVariable;
 use super::step::{Frame, Frontier, OnCurve};
 use super::stepper::StepControl;
 use crate::model::{LAMBDA, Model, Workspace};
-use crate::params::{Mode, Params};
+use crate::params::Params;
 use crate::solver::{self, NewtonOutcome, SolveOptions, Vector};
 
 /// Solver options of a restart past a gap.
@@ -77,19 +77,16 @@ impl Curve {
         grid.dedup();
         // The base operating point anchors the start of its own curve, so the
         // curve of the current K passes through the current solve.
-        let anchor = match (variable, base.operation.mode) {
-            (SweepVariable::OuterSlip, Mode::OuterSlip(v))
-            | (SweepVariable::DrawbarPull, Mode::DrawbarPull(v))
-                if k == base.operation.steering_ratio =>
-            {
-                Some(v)
-            }
-            _ => None,
-        };
+        let anchor = variable
+            .value_in(&base.operation)
+            .filter(|_| k == base.operation.steering_ratio);
         let mut p = base.clone();
         p.operation.steering_ratio = k;
-        p.operation.mode = variable.mode(grid.first().copied().unwrap_or(0.0));
-        let model = Model::new(&p);
+        variable.apply(&mut p.operation, grid.first().copied().unwrap_or(0.0));
+        let model = match variable {
+            SweepVariable::Speed => Model::over_speed(&p),
+            SweepVariable::OuterSlip | SweepVariable::DrawbarPull => Model::new(&p),
+        };
         let mut ws = model.workspace();
         // A safety net, not a target: 4 solves' work plus one per 5 values.
         ws.budget = (4 + grid.len() as u64 / 5) * model.solve_budget();
@@ -97,7 +94,7 @@ impl Curve {
         let coarse = (p.operation.sections > 2 * COARSE_SECTIONS).then(|| {
             let mut c = p.clone();
             c.operation.sections = COARSE_SECTIONS;
-            Model::new(&c)
+            model.with_params(&c)
         });
         let curve = Curve {
             coarse,

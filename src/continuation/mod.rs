@@ -1,6 +1,6 @@
-//! Curves over outer slip or drawbar pull for several steering ratios, by
-//! pseudo-arclength continuation (Keller) in the swept quantity λ
-//! (MODEL.md §10).
+//! Curves over outer slip, drawbar pull or the outer track's speed for
+//! several steering ratios, by pseudo-arclength continuation (Keller) in
+//! the swept quantity λ (MODEL.md §10, §8a).
 //!
 //! - [`step`]: the algorithm of one continuation step, pure: the curve's
 //!   frame (scales, grid, bounds), the tangent, the step plan (a natural
@@ -44,7 +44,7 @@ pub mod tracer;
 pub use tracer::Tracer;
 
 use crate::machine::{self, Machine, Step};
-use crate::params::{Mode, Params};
+use crate::params::{Mode, Operation, Params};
 use crate::solution::Solution;
 
 /// The swept (given) quantity.
@@ -54,13 +54,33 @@ pub enum SweepVariable {
     OuterSlip,
     /// Sweep `T4` (N); `i_o` is solved at each point.
     DrawbarPull,
+    /// Sweep the outer track's speed `V_to` (cm/s, MODEL.md §8a) with the
+    /// given quantity (outer slip or drawbar pull) held at the base
+    /// parameters' value; the model's λ is the speed
+    /// ([`crate::model::Swept::Speed`]).
+    Speed,
 }
 
 impl SweepVariable {
-    pub fn mode(self, value: f64) -> Mode {
+    /// Set the swept quantity of `op` to `value`: the given quantity, or
+    /// the outer track's speed, cm/s.
+    pub fn apply(self, op: &mut Operation, value: f64) {
         match self {
-            SweepVariable::OuterSlip => Mode::OuterSlip(value),
-            SweepVariable::DrawbarPull => Mode::DrawbarPull(value),
+            SweepVariable::OuterSlip => op.mode = Mode::OuterSlip(value),
+            SweepVariable::DrawbarPull => op.mode = Mode::DrawbarPull(value),
+            SweepVariable::Speed => op.outer_track_speed_cm_s = value,
+        }
+    }
+
+    /// The base parameters' value of the swept quantity, if it is the one
+    /// swept (outer slip or drawbar pull as the given quantity, or the
+    /// speed).
+    pub fn value_in(self, op: &Operation) -> Option<f64> {
+        match (self, op.mode) {
+            (SweepVariable::OuterSlip, Mode::OuterSlip(v))
+            | (SweepVariable::DrawbarPull, Mode::DrawbarPull(v)) => Some(v),
+            (SweepVariable::Speed, _) => Some(op.outer_track_speed_cm_s),
+            _ => None,
         }
     }
 }

@@ -41,8 +41,9 @@ pub fn initial_guess(model: &Model, lambda: f64) -> Vector {
     let (v, soil, op) = (&p.vehicle, &p.soil, &p.operation);
     let d = v.contact_length_cm;
     let s0 = soil::uniform_static_sinkage_cm(soil, v.weight_n, v.track_width_cm, d);
+    // λ is the given slip, or the speed with the slip held (`given_at`).
     let io = match op.mode {
-        Mode::OuterSlip(_) => lambda,
+        Mode::OuterSlip(_) => model.given_at(lambda),
         Mode::DrawbarPull(_) => 0.15,
     };
     let p0 = v.weight_n / (2.0 * v.track_width_cm * d);
@@ -318,7 +319,8 @@ impl PaperStart {
     fn new(model: &Model, lambda: f64, parent: &Workspace) -> PaperStart {
         let mut p = model.params.clone();
         p.operation.closure = Closure::Full;
-        let full = Model::new(&p);
+        // λ keeps its meaning (the given quantity or the speed).
+        let full = model.with_params(&p);
         let ws = sub_workspace(&full, parent);
         PaperStart {
             full,
@@ -511,7 +513,8 @@ impl KHomotopy {
         let k_target = model.params.operation.steering_ratio;
         let mut p = model.params.clone();
         p.operation.steering_ratio = 1.0 + (k_target - 1.0) * s;
-        Model::new(&p)
+        // λ keeps its meaning (the given quantity or the speed).
+        model.with_params(&p)
     }
 
     /// One Newton run; `Some` when the homotopy has ended: the outcome at
