@@ -3,6 +3,8 @@
 //! ```text
 //! trackturn solve   [--preset FILE|NAME] [--steering-ratio K] [--outer-slip I | --drawbar-pull N] ...
 //! trackturn sweep   [--preset FILE|NAME] [--steering-ratio LIST] (--outer-slip RANGE | --drawbar-pull RANGE) ...
+//! trackturn sweep   ... --speed RANGE --steering-ratio K (--outer-slip I | --drawbar-pull N)
+//! trackturn limit-speed [same options as solve] [--format text|json]
 //! trackturn sensitivity [same options as solve] [--format json|csv]
 //! trackturn presets
 //! trackturn link    [--preset FILE|NAME] [--steering-ratio K] ... [--base-url URL]
@@ -12,7 +14,8 @@
 //! Errors are one line, `trackturn: <message>`, on stderr. Exit codes: 0
 //! success (a sweep succeeds even if some points failed: they are printed
 //! with `converged=false` and the reason); 1 a `solve` that did not converge
-//! (its record is still printed); 2 bad input (unknown preset, preset parse
+//! or a `limit-speed` that located no limit (the record is still printed);
+//! 2 bad input (unknown preset, preset parse
 //! error, value out of range, malformed range, bad usage).
 //!
 //! This file holds only the clap definitions and the dispatch
@@ -54,8 +57,12 @@ struct Cli {
 enum Command {
     /// Solve one operating point and print it (JSON or a table).
     Solve(SolveArgs),
-    /// Sweep outer slip or drawbar pull for one or more steering ratios.
+    /// Sweep outer slip or drawbar pull for one or more steering ratios, or
+    /// the speed (a range of --speed) at one K and one given value.
     Sweep(SweepArgs),
+    /// The largest speed with a sane steady turn at the case's K and slip
+    /// (or drawbar pull), why the turn ends there, and the point at the limit.
+    LimitSpeed(LimitArgs),
     /// Derivatives and elasticities of the main outputs in every input at
     /// the solved operating point (JSON or CSV).
     Sensitivity(SensitivityArgs),
@@ -91,6 +98,18 @@ struct PointArgs {
     /// Given drawbar pull T4 in N (|T4| at most 10 W); the outer slip is solved for
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     drawbar_pull: Option<f64>,
+}
+
+/// Options of `limit-speed`.
+#[derive(Debug, Args)]
+struct LimitArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    point: PointArgs,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
+    format: SolveFormat,
 }
 
 /// Options of `link`.
@@ -256,6 +275,7 @@ fn run() -> Result<ExitCode> {
     match cli.command {
         Some(Command::Solve(args)) => cli::solve::cmd_solve(&args),
         Some(Command::Sweep(args)) => cli::sweep::cmd_sweep(&args),
+        Some(Command::LimitSpeed(args)) => cli::limit::cmd_limit_speed(&args),
         Some(Command::Sensitivity(args)) => cli::sensitivity::cmd_sensitivity(&args),
         Some(Command::Fit(args)) => cli::fit::cmd_fit(&args),
         Some(Command::Presets) => cli::presets::cmd_presets(),

@@ -271,3 +271,38 @@ fn the_comparison_with_measurements_is_stepped_one_run_at_a_time() {
         assert_eq!(got, &want, "line {}", row.line);
     }
 }
+
+/// A curve over speed (the tracer with λ = V_to): one run a step, beyond
+/// the limit speed too, where its cold solves ramp in speed.
+#[test]
+fn the_speed_tracer_is_stepped_one_run_at_a_time() {
+    let p = at(&bulldozer(), 1.6, 0.2);
+    let speeds: Vec<f64> = (0..=8).map(|k| k as f64 * 20.0).collect();
+    let s = drive(Tracer::new(&p, 1.6, SweepVariable::Speed, &speeds));
+    s.report("speed tracer, bulldozer K 1.6 i_o 0.2");
+    assert_eq!(s.most_runs(), 1);
+    assert!(
+        s.items
+            .iter()
+            .any(|q| q.given == 100.0 && is_sane(&q.solution))
+    );
+}
+
+/// The limit speed's search (its start solves, the continuation in speed
+/// and the bisection): one run a step, and what `limit_speed` gives.
+#[test]
+fn the_limit_search_is_stepped_one_run_at_a_time() {
+    use trackturn::limit::{LimitSearch, limit_speed};
+    for (k, io, v) in [(1.6, 0.2, 3.2), (1.6, 0.2, 1000.0)] {
+        let mut p = at(&bulldozer(), k, io);
+        p.operation.outer_track_speed_cm_s = v;
+        let s = drive(LimitSearch::new(&p));
+        s.report(&format!(
+            "limit speed, bulldozer K {k} i_o {io} from {v} cm/s"
+        ));
+        assert_eq!(s.most_runs(), 1);
+        assert!(s.steps() > 10, "{} steps", s.steps());
+        assert_eq!(s.output, limit_speed(&p));
+        assert!(s.output.reason.located());
+    }
+}

@@ -6,10 +6,10 @@
 //! and `continuation::step::corrector`) — and so no more residual
 //! evaluations than one run with its line searches.
 
-use trackturn::{Mode, SweepVariable};
 use trackturn::continuation::{SweepPoint, Tracer, slip_grid};
 use trackturn::machine::{Machine, Step};
 use trackturn::preset::{builtin, load_builtin};
+use trackturn::{Mode, SweepVariable};
 
 /// What driving a tracer by `poll` gave.
 struct Polled {

@@ -6,13 +6,14 @@
 //! - `case`: `--preset` (built-in id or RON file), `--vehicle`/`--soil`,
 //!   and the options applied onto the operating point and re-validated;
 //! - `values`: comma lists and `START:STOP:STEP` ranges;
-//! - `solve`, `sweep` (its curves on threads), `sensitivity`, `fit`, `link`,
-//!   `presets`, `gui`, `bench`: the commands, each returning the process's exit code.
+//! - `solve`, `sweep` (its curves on threads), `limit` (`limit-speed`),
+//!   `sensitivity`, `fit`, `link`, `presets`, `gui`, `bench`: the commands, each returning the process's exit code.
 
 pub(crate) mod bench;
 pub(crate) mod case;
 pub(crate) mod fit;
 pub(crate) mod gui;
+pub(crate) mod limit;
 pub(crate) mod link;
 pub(crate) mod presets;
 pub(crate) mod sensitivity;

@@ -2,6 +2,10 @@
 //! the paper's figure set, K = 1.6, 2.2, 3.2 × 45 outer-slip points at
 //! n = 100, as one warm-started sweep < 16 ms, on one core).
 //!
+//! Issue 21's targets: a speed curve of 40 values 0 → the limit speed at
+//! most one slip curve's cost; the limit speed ≤ 50 ms; the residuals at
+//! speed no more than 2 % slower than at rest.
+//!
 //! `cargo bench` runs them; the numbers measured are in README.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -123,7 +127,42 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    // Issue 21: a curve over speed, 40 speeds from rest to the limit
+    // speed, against the slip curve above; and the limit speed itself.
+    let limit = trackturn::limit_speed(&p).limit_speed_cm_s.unwrap();
+    let speeds = SweepSpec {
+        variable: SweepVariable::Speed,
+        values: (0..40).map(|k| limit * k as f64 / 39.0).collect(),
+        steering_ratios: vec![1.6],
+    };
+    g.bench_function(
+        "speed curve (K=1.6, i_o=0.2 × 40 speeds 0 → limit)",
+        |b| b.iter(|| trackturn::sweep(black_box(&p), &speeds)),
+    );
+    g.bench_function("limit speed (model bulldozer, K=1.6, i_o=0.2)", |b| {
+        b.iter(|| trackturn::limit_speed(black_box(&p)))
+    });
     g.finish();
+    speed_residuals(c);
+}
+
+/// Issue 21: the residuals at speed (the centrifugal terms evaluated)
+/// against at rest (skipped), each at its own solved point.
+fn speed_residuals(c: &mut Criterion) {
+    let mut p = load_builtin("model_bulldozer").unwrap().params;
+    for (name, v) in [
+        ("at rest, V_to = 0", 0.0),
+        ("at speed, V_to = 100 cm/s", 100.0),
+    ] {
+        p.operation.outer_track_speed_cm_s = v;
+        let model = Model::new(&p);
+        let pt = trackturn::solve(&p).point.unwrap();
+        let u = solver::unknowns_from(&model, &pt);
+        let mut ws = model.workspace();
+        c.bench_function(&format!("residuals (f64, n=100), {name}"), |b| {
+            b.iter(|| solver::residuals(&model, black_box(&u), 0.2, &mut ws))
+        });
+    }
 }
 
 criterion_group!(benches, bench);

@@ -1,0 +1,100 @@
+//! `limit-speed`: the largest outer track speed with a sane steady turn at
+//! the case's K and given slip (or drawbar pull), why the turn ends there,
+//! and the operating point at the limit ([`trackturn::limit`]).
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+use serde_json::json;
+
+use trackturn::limit::{self, LimitSpeed};
+use trackturn::output;
+
+use super::case::point_case;
+use super::emit;
+use crate::{LimitArgs, SolveFormat};
+
+/// cm/s per km/h.
+const CM_S_PER_KM_H: f64 = 100_000.0 / 3600.0;
+
+/// Find the case's limit speed and print it; exit code 1 where no limit
+/// was located (no sane turn at rest, still sane at the top of the range,
+/// or the search gave up): the record is still printed.
+pub(crate) fn cmd_limit_speed(args: &LimitArgs) -> Result<ExitCode> {
+    let preset = point_case(&args.common, &args.point)?;
+    let params = preset.params.clone();
+    let lim = limit::limit_speed(&params);
+    let text = match args.format {
+        SolveFormat::Json => {
+            let mut s = serde_json::to_string_pretty(&limit_json(&params, &lim))?;
+            s.push('\n');
+            s
+        }
+        SolveFormat::Text => limit_text(&preset.name, &params, &lim),
+    };
+    emit(&text)?;
+    Ok(if lim.reason.located() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// The limit as JSON: the speed (cm/s and km/h), the first speed beyond
+/// it, the reason (code and words), the case's K and given value, and the
+/// operating point at the limit under `point` (the record of `solve
+/// --format json`).
+fn limit_json(params: &trackturn::Params, lim: &LimitSpeed) -> serde_json::Value {
+    let (given_key, given) = output::given_key(params.operation.mode);
+    let num = |x: Option<f64>| x.map_or(serde_json::Value::Null, output::json::num);
+    json!({
+        "limit_speed_cm_s": num(lim.limit_speed_cm_s),
+        "limit_speed_km_h": num(lim.limit_speed_cm_s.map(|v| v / CM_S_PER_KM_H)),
+        "beyond_speed_cm_s": num(lim.beyond_cm_s),
+        "tolerance_cm_s": limit::TOLERANCE_CM_S,
+        "reason": lim.reason.code(),
+        "message": lim.message(),
+        "steering_ratio": params.operation.steering_ratio,
+        given_key: given,
+        "point": lim.point.as_ref().map_or(serde_json::Value::Null, |s| {
+            output::solution_json_given(s, params.operation.mode, false)
+        }),
+    })
+}
+
+/// The limit as a short table: the speed in cm/s and km/h, the reason,
+/// and the main numbers of the turn at the limit.
+fn limit_text(name: &str, params: &trackturn::Params, lim: &LimitSpeed) -> String {
+    let op = &params.operation;
+    let given = match op.mode {
+        trackturn::Mode::OuterSlip(i) => format!("outer slip i_o = {i}"),
+        trackturn::Mode::DrawbarPull(t) => format!("drawbar pull T4 = {t} N"),
+    };
+    let mut s = format!(
+        "Limit speed of {name}, steering ratio K = {}, {given}\n",
+        op.steering_ratio
+    );
+    match lim.limit_speed_cm_s {
+        Some(v) => s.push_str(&format!(
+            "  limit speed      {v:.1} cm/s ({:.2} km/h), located to {} cm/s\n",
+            v / CM_S_PER_KM_H,
+            limit::TOLERANCE_CM_S
+        )),
+        None => s.push_str("  limit speed      none\n"),
+    }
+    s.push_str(&format!("  reason           {}\n", lim.reason.code()));
+    s.push_str(&format!("  {}\n", lim.message()));
+    if let Some(pt) = lim.point.as_ref().and_then(|p| p.converged_point()) {
+        s.push_str(&format!(
+            "  at the limit     turning radius {:.2} cm, pole x_p {:.2} cm, drawbar pull {:.2} N, outer slip {:.4},\n                   lateral acceleration {:.3} g, load transfer {:.1} N, roll {:.2}°\n",
+            pt.turning_radius_cm,
+            pt.pole_x_cm,
+            pt.drawbar_pull_n,
+            pt.outer_slip,
+            pt.lateral_acceleration_g(),
+            pt.load_transfer_n(),
+            pt.roll_rad.to_degrees()
+        ));
+    }
+    s
+}
