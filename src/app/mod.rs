@@ -34,6 +34,7 @@ pub mod numbers;
 pub mod page;
 pub mod plots;
 pub mod session;
+pub mod speed;
 pub mod tabs;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod worker;

@@ -7,6 +7,7 @@
 //! advances the rescue and then the curves within the frame's budget.
 //! Pins keep a result as a reference. Nothing runs when nothing changed.
 
+use super::speed::SpeedCurve;
 use super::compute::{self, Curve, CurveSet, OperatingState, Pin};
 use super::plots::fmt_k;
 use crate::driver::Solve;
@@ -61,6 +62,8 @@ pub struct Session {
     slow: Option<(super::worker::Worker<Solve>, u64, Option<Params>)>,
     curves: CurveSet,
     curves_for: Option<(Params, Vec<f64>)>,
+    /// The turn against speed: its limit and its curve (after the curves).
+    speed: SpeedCurve,
     pins: Vec<Pin>,
     pin_counter: usize,
     /// When the current curve computation started.
@@ -108,6 +111,7 @@ impl Session {
             slow: None,
             curves: CurveSet::new(),
             curves_for: None,
+            speed: SpeedCurve::default(),
             pins: vec![],
             pin_counter: 0,
             curves_started: None,
@@ -166,6 +170,11 @@ impl Session {
         &self.curves
     }
 
+    /// The turn against speed (the limit speed and the curve).
+    pub fn speed(&self) -> &SpeedCurve {
+        &self.speed
+    }
+
     /// The curves wanted now.
     pub fn curves(&self) -> Vec<&Curve> {
         self.curves.curves()
@@ -183,7 +192,7 @@ impl Session {
 
     /// Whether anything is left to compute (another frame is wanted).
     pub fn busy(&self) -> bool {
-        self.curves.pending() > 0 || self.searching()
+        self.curves.pending() > 0 || self.speed.pending() || self.searching()
     }
 
     /// Whether a search for a sane operating point is running (over frames
@@ -231,6 +240,9 @@ impl Session {
                 self.curves_started = Some(Instant::now());
             }
             self.curves_for = Some(want);
+        }
+        if let Some(op) = &self.op {
+            self.speed.request(&op.params);
         }
     }
 
@@ -319,6 +331,10 @@ impl Session {
             && let Some(t) = self.curves_started.take()
         {
             self.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+        }
+        // The turn against speed after the curves (on threads, beside them).
+        if (self.curves.pending() == 0 || self.curves.is_threaded()) && !out_of_time() {
+            return points + self.speed.work(&mut out_of_time);
         }
         points
     }
