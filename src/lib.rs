@@ -20,6 +20,7 @@
 //! - [`share`]: a parameter set in a URL fragment (share links of the web build);
 //! - [`output`]: JSON / CSV rows of solutions with units in the names;
 //! - [`sensitivity`]: derivatives of the outputs in every input at a solved point;
+//! - [`units`]: display units (the paper's N, cm or SI kN, m) for what is shown;
 //! - `app` (feature `gui`): the interactive eframe/egui app on top of all this.
 //!
 //! ```
@@ -65,6 +66,7 @@ pub mod sensitivity;
 pub mod share;
 pub mod solution;
 pub mod solver;
+pub mod units;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;
 

@@ -159,6 +159,9 @@ struct SolveArgs {
     /// Output format
     #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
     format: SolveFormat,
+    /// Units of the text table: si (kN, m, kPa, km/h) or paper (N, cm, the file units); default: paper below 10 kN of vehicle weight, else si. JSON keeps the file units
+    #[arg(long, value_name = "si|paper")]
+    units: Option<trackturn::units::UnitSystem>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -195,6 +198,9 @@ struct FitArgs {
     /// Output format
     #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
     format: SolveFormat,
+    /// Units of the text table: si (kN, m, kPa, km/h) or paper (N, cm, the file units); default: paper below 10 kN of vehicle weight, else si. JSON keeps the file units
+    #[arg(long, value_name = "si|paper")]
+    units: Option<trackturn::units::UnitSystem>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

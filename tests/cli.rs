@@ -393,6 +393,75 @@ fn solve_text_is_a_table_with_units() {
     assert!(out.contains("N·cm"), "{out}");
 }
 
+/// The number of the text table's row that starts with `label`, and its unit.
+fn text_row(text: &str, label: &str) -> (String, f64) {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(label))
+        .unwrap_or_else(|| panic!("no row {label}:\n{text}"));
+    let cells: Vec<&str> = line[label.len()..].split_whitespace().collect();
+    let value = cells[1].parse().unwrap_or_else(|_| panic!("{line}"));
+    (cells[0].to_string(), value)
+}
+
+/// A real vehicle's table is in SI by default (kN, kN·m, m, km/h), each
+/// number the JSON's file value converted; `--units paper` gives the file
+/// units back, and JSON ignores `--units`.
+#[test]
+fn solve_text_of_a_real_vehicle_is_in_si() {
+    let case = ["solve", "--preset", "m113_dry_sand"];
+    let json = |extra: &[&str]| {
+        let o = trackturn(&[&case[..], &["--format", "json"], extra].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str::<serde_json::Value>(&stdout(&o)).unwrap()
+    };
+    let v = json(&[]);
+    assert_eq!(json(&["--units", "si"]), v, "JSON keeps the file units");
+    let o = trackturn(&case);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let si = stdout(&o);
+    let rows = [
+        ("turning moment M", "turning_moment_ncm", "kN·m", 1e-5),
+        ("drawbar pull T4", "drawbar_pull_n", "kN", 1e-3),
+        ("turning radius R", "turning_radius_cm", "m", 1e-2),
+        ("vehicle speed V", "vehicle_speed_cm_s", "km/h", 0.036),
+    ];
+    for (label, key, unit, factor) in rows {
+        let (u, shown) = text_row(&si, label);
+        let file = v[key].as_f64().unwrap();
+        assert_eq!(u, unit, "{label}:\n{si}");
+        assert!(
+            (shown - file * factor).abs() <= 6e-5 * (file * factor).abs().max(1.0),
+            "{label}: {shown} vs {file}"
+        );
+    }
+    assert!(!si.contains("N·cm"), "{si}");
+    let o = trackturn(&[&case[..], &["--units", "paper"]].concat());
+    let paper = stdout(&o);
+    let (u, shown) = text_row(&paper, "turning moment M");
+    assert_eq!(u, "N·cm");
+    assert!(
+        (shown - v["turning_moment_ncm"].as_f64().unwrap()).abs() < 1e-3,
+        "{paper}"
+    );
+    assert_bad_input(
+        &[&case[..], &["--units", "imperial"]].concat(),
+        &["units", "imperial"],
+    );
+}
+
+/// The paper's model (582 N) is shown in the paper's units by default.
+#[test]
+fn solve_text_of_the_paper_model_is_in_the_papers_units() {
+    let o = trackturn(&["solve", "--preset", "model_bulldozer"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(text_row(&out, "turning moment M").0, "N·cm", "{out}");
+    assert_eq!(text_row(&out, "turning radius R").0, "cm", "{out}");
+    let o = trackturn(&["solve", "--preset", "model_bulldozer", "--units", "si"]);
+    assert_eq!(text_row(&stdout(&o), "turning radius R").0, "m");
+}
+
 #[test]
 fn sweep_csv_has_one_row_per_point() {
     let o = trackturn(&[

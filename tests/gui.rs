@@ -1246,3 +1246,50 @@ fn at_phone_size_the_data_window_fits_the_screen() {
     let fit = h.get_by_role_and_label(Role::Button, "Fit").rect();
     assert!(fit.left() >= 0.0 && fit.right() <= 390.0, "{fit:?}");
 }
+
+/// Issue 21, item 5: *View → SI (kN, m)* shows every number in SI: the
+/// numbers panel's moment in kN·m, the status line's radius in m (the
+/// file's cm / 100), and a slider of the inputs edits the SI value and
+/// writes the file value back; the paper's model starts in the paper's
+/// units, a real vehicle in SI (the default follows the vehicle).
+#[test]
+fn the_view_menu_switches_the_units_to_si() {
+    use trackturn::units::{UnitChoice, UnitSystem};
+    let mut h = harness(TrackturnApp::default());
+    h.run_steps(2);
+    assert_eq!(h.state().units(), UnitSystem::Paper, "the paper's model");
+    assert!(
+        h.query_by_label("kN·m").is_none(),
+        "the paper's units first"
+    );
+    h.get_by_label("N·cm");
+    h.get_by_label("View").click();
+    h.run_steps(2);
+    h.get_by_label("SI (kN, m)").click();
+    h.run_steps(3);
+    assert_eq!(h.state().view.units, UnitChoice::Fixed(UnitSystem::Si));
+    h.get_by_label("kN·m");
+    assert!(h.query_by_label("N·cm").is_none());
+    let r_cm = converged_point(h.state()).turning_radius_cm;
+    let text = text_of(&h.get_by_label_contains("Turning radius R = "));
+    let r_m: f64 = text
+        .trim_start_matches("Turning radius R = ")
+        .trim_end_matches(" m")
+        .parse()
+        .unwrap_or_else(|_| panic!("not a radius in m: {text:?}"));
+    assert!((r_m - r_cm / 100.0).abs() <= 5e-5, "{text} vs {r_cm} cm");
+    // The weight's slider edits kN and writes N.
+    h.get_by_label("Vehicle").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "W")
+        .set_value_accesskit(0.6);
+    h.run_steps(3);
+    assert!((h.state().inputs.raw.vehicle.weight_n - 600.0).abs() < 1e-9);
+    // Following the vehicle: the M113 is shown in SI.
+    let mut app = TrackturnApp::default();
+    app.load_builtin("m113_dry_sand");
+    let mut h = harness(app);
+    h.run_steps(3);
+    assert_eq!(h.state().units(), UnitSystem::Si);
+    h.get_by_label("kN·m");
+}

@@ -17,6 +17,7 @@ use crate::measured::{Agreement, Comparison, GivenKind, Measurements};
 use crate::output::Output;
 use crate::params::Params;
 use crate::preset::RawPreset;
+use crate::units::{self, UnitSystem};
 use egui::RichText;
 use std::sync::Arc;
 
@@ -197,6 +198,7 @@ impl DataWindow {
         ctx: &egui::Context,
         raw: &RawPreset,
         params: Option<&Params>,
+        units: UnitSystem,
     ) -> Option<DataRequest> {
         if !self.open {
             return None;
@@ -204,7 +206,7 @@ impl DataWindow {
         let mut open = true;
         let mut request = None;
         self.window(ctx, &mut open)
-            .show(ctx, |ui| request = self.contents_ui(ui, raw, params));
+            .show(ctx, |ui| request = self.contents_ui(ui, raw, params, units));
         if !open {
             self.open = false;
         }
@@ -248,6 +250,7 @@ impl DataWindow {
         ui: &mut egui::Ui,
         raw: &RawPreset,
         params: Option<&Params>,
+        units: UnitSystem,
     ) -> Option<DataRequest> {
         let Some(data) = self.data.as_ref() else {
             ui.label("No measurements yet. Import a CSV of measured values: one row per test, the columns of trackturn's sweep CSV (steering_ratio, outer_slip or drawbar_pull_n, and what you measured, e.g. turning_radius_cm, with sigma_turning_radius_cm for its uncertainty).");
@@ -262,8 +265,11 @@ impl DataWindow {
             data.name,
             m.rows.len(),
             match m.given {
-                GivenKind::OuterSlip => "outer slip i_o",
-                GivenKind::DrawbarPull => "drawbar pull T4 (N)",
+                GivenKind::DrawbarPull => format!(
+                    "drawbar pull T4 ({})",
+                    units::of_output(crate::output::Unit::Newton, units).symbol
+                ),
+                GivenKind::OuterSlip => "outer slip i_o".to_string(),
             }
         ));
         let comparison = params.and_then(|p| data.comparison_for(p));
@@ -276,18 +282,23 @@ impl DataWindow {
                         ui.label("computing… (the model is solved at every measured row)");
                     });
                 }
-                Some(c) => agreement_ui(ui, m, &c.agreement, c.failed_lines.as_slice()),
+                Some(c) => agreement_ui(ui, m, &c.agreement, c.failed_lines.as_slice(), units),
             });
         egui::CollapsingHeader::new("Fit")
             .default_open(true)
-            .show(ui, |ui| self.fit_ui(ui, raw))
+            .show(ui, |ui| self.fit_ui(ui, raw, units))
             .body_returned
             .flatten()
     }
 
     /// The free parameters, Fit, the running fit's progress and the last
     /// fit's results.
-    fn fit_ui(&mut self, ui: &mut egui::Ui, raw: &RawPreset) -> Option<DataRequest> {
+    fn fit_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        raw: &RawPreset,
+        units: UnitSystem,
+    ) -> Option<DataRequest> {
         ui.label(RichText::new("Tick the inputs the fit may change; it looks for the values that bring the model closest to the measurements (weighted by σ), each kept within its input's range.").small());
         self.free_ui(ui);
         let mut request = None;
@@ -319,7 +330,7 @@ impl DataWindow {
                         .parameters
                         .iter()
                         .all(|e| field_of(&e.name).is_none_or(|f| *(f.get)(&mut now) == e.value));
-                    if fit_result_ui(ui, fit, done, applied) {
+                    if fit_result_ui(ui, fit, done, applied, units) {
                         request = Some(DataRequest::Apply);
                     }
                 }
@@ -388,7 +399,13 @@ pub fn fit_progress_text(seconds: f64, progress: Option<fit::Progress>) -> Strin
 }
 
 /// The agreement per quantity: n, RMSD with its unit, R², mean relative error.
-fn agreement_ui(ui: &mut egui::Ui, m: &Measurements, a: &[Agreement], failed: &[usize]) {
+fn agreement_ui(
+    ui: &mut egui::Ui,
+    m: &Measurements,
+    a: &[Agreement],
+    failed: &[usize],
+    units: UnitSystem,
+) {
     egui::Grid::new("agreement")
         .striped(true)
         .num_columns(5)
@@ -401,7 +418,8 @@ fn agreement_ui(ui: &mut egui::Ui, m: &Measurements, a: &[Agreement], failed: &[
                 ui.label(q.label_with_side())
                     .on_hover_text(q.quantity.meaning);
                 ui.label(format!("{}", ag.n));
-                ui.label(fmt_value(ag.rmsd, unit_of(q)))
+                let (rmsd, unit) = shown_value(q, ag.rmsd, units);
+                ui.label(fmt_value(rmsd, unit))
                     .on_hover_text("root-mean-square deviation of the model from the measurements");
                 ui.label(ag.r2.map_or("–".into(), |r| format!("{r:.3}")))
                     .on_hover_text("coefficient of determination: 1 = the model explains all the spread of the measurements, 0 = no better than their mean");
@@ -426,7 +444,13 @@ fn agreement_ui(ui: &mut egui::Ui, m: &Measurements, a: &[Agreement], failed: &[
 }
 
 /// The fit's results; whether *Apply* was clicked.
-fn fit_result_ui(ui: &mut egui::Ui, fit: &Fit, done: &FitDone, applied: bool) -> bool {
+fn fit_result_ui(
+    ui: &mut egui::Ui,
+    fit: &Fit,
+    done: &FitDone,
+    applied: bool,
+    units: UnitSystem,
+) -> bool {
     let color = if fit.converged {
         ui.visuals().text_color()
     } else {
@@ -442,11 +466,11 @@ fn fit_result_ui(ui: &mut egui::Ui, fit: &Fit, done: &FitDone, applied: bool) ->
     if let Some(w) = fit.poor_words() {
         ui.colored_label(ui.visuals().warn_fg_color, capitalised(&w));
     }
-    estimates_ui(ui, fit);
+    estimates_ui(ui, fit, units);
     if fit.parameters.len() > 1 {
         correlation_ui(ui, fit);
     }
-    fit_agreement_ui(ui, fit);
+    fit_agreement_ui(ui, fit, units);
     if !fit.left_out.is_empty() {
         let cols: Vec<String> = fit.left_out.iter().map(|o| o.symbol()).collect();
         ui.label(format!(
@@ -472,9 +496,14 @@ fn param_name(path: &str) -> String {
 }
 
 /// The estimates: initial and fitted value, standard error, unit.
-fn estimates_ui(ui: &mut egui::Ui, fit: &Fit) {
+fn estimates_ui(ui: &mut egui::Ui, fit: &Fit, units: UnitSystem) {
     let name = param_name;
-    let unit = |path: &str| field_of(path).map_or("", |f| f.unit.trim());
+    let shown = |path: &str| field_of(path).map(|f| (f.unit, f.shown(units)));
+    let unit = |path: &str| match shown(path) {
+        Some((u, s)) if !u.is_empty() => s.symbol,
+        _ => "",
+    };
+    let factor = |path: &str| shown(path).map_or(1.0, |(_, s)| s.factor);
     egui::Grid::new("fit estimates")
         .striped(true)
         .num_columns(5)
@@ -487,10 +516,11 @@ fn estimates_ui(ui: &mut egui::Ui, fit: &Fit) {
             ui.end_row();
             for e in &fit.parameters {
                 ui.label(name(&e.name)).on_hover_text(&e.name);
-                ui.label(fmt_value(e.initial, ""));
-                ui.label(fmt_value(e.value, ""));
+                let f = factor(&e.name);
+                ui.label(fmt_value(e.initial * f, ""));
+                ui.label(fmt_value(e.value * f, ""));
                 if e.std_error.is_finite() {
-                    ui.label(format!("± {}", fmt_value(e.std_error, "")));
+                    ui.label(format!("± {}", fmt_value(e.std_error * f, "")));
                 } else {
                     ui.label("not identified").on_hover_text(
                         "The measurements do not pin this value down: changing it (together with the others) leaves the fit as good.",
@@ -534,7 +564,7 @@ fn correlation_ui(ui: &mut egui::Ui, fit: &Fit) {
 }
 
 /// The agreement per quantity before and after the fit: RMSD and R².
-fn fit_agreement_ui(ui: &mut egui::Ui, fit: &Fit) {
+fn fit_agreement_ui(ui: &mut egui::Ui, fit: &Fit, units: UnitSystem) {
     egui::Grid::new("fit agreement")
         .striped(true)
         .num_columns(5)
@@ -551,15 +581,28 @@ fn fit_agreement_ui(ui: &mut egui::Ui, fit: &Fit) {
             ui.end_row();
             let r2 = |a: &Agreement| a.r2.map_or("–".into(), |r| format!("{r:.3}"));
             for q in &fit.quantities {
-                let u = unit_of(&q.output);
+                let (before, u) = shown_value(&q.output, q.before.rmsd, units);
+                let (after, _) = shown_value(&q.output, q.after.rmsd, units);
                 ui.label(q.output.label_with_side());
-                ui.label(fmt_value(q.before.rmsd, u));
-                ui.label(fmt_value(q.after.rmsd, u));
+                ui.label(fmt_value(before, u));
+                ui.label(fmt_value(after, u));
                 ui.label(r2(&q.before));
                 ui.label(r2(&q.after));
                 ui.end_row();
             }
         });
+}
+
+/// A file value (or a deviation) of output `out` in `units`, and its unit
+/// ("" for a pure number).
+pub fn shown_value(out: &Output, x: f64, units: UnitSystem) -> (f64, &'static str) {
+    let s = units::of_output(out.quantity.unit, units);
+    let unit = if unit_of(out).is_empty() {
+        ""
+    } else {
+        s.symbol
+    };
+    (s.value(x), unit)
 }
 
 fn capitalised(s: &str) -> String {

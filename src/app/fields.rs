@@ -13,6 +13,7 @@
 
 use crate::inputs::{Access, Group, INPUTS, Input};
 use crate::preset::RawPreset;
+use crate::units::{Shown, UnitSystem};
 use std::ops::RangeInclusive;
 
 pub use crate::inputs::Scale;
@@ -24,8 +25,10 @@ pub struct Field {
     /// The symbol in MODEL.md / the paper.
     pub symbol: &'static str,
     /// Unit shown after the number ("" for dimensionless, or where the
-    /// meaning gives it).
+    /// meaning gives it), in file units.
     pub unit: &'static str,
+    /// The unit in file units, long or not (what [`crate::units`] converts).
+    pub file_unit: &'static str,
     /// What it means, for the tooltip.
     pub meaning: &'static str,
     /// Where MODEL.md defines or uses it.
@@ -58,6 +61,7 @@ impl Field {
             label: input.label,
             symbol: input.symbol,
             unit: input.shown_unit(),
+            file_unit: input.unit,
             meaning: input.meaning,
             tag: input.tag,
             range: limit.lo..=limit.hi,
@@ -67,13 +71,26 @@ impl Field {
         }
     }
 
-    /// The unit as the number box's suffix: a space, then the unit.
-    pub fn suffix(&self) -> String {
+    /// How the field's number is shown in `units` (a slider edits the
+    /// shown value and writes back the file value, [`Shown::to_file`]).
+    pub fn shown(&self, units: UnitSystem) -> Shown {
+        crate::units::of_input(self.file_unit, units)
+    }
+
+    /// The unit as the number box's suffix in `units`: a space, then the
+    /// unit ("" where the unit is too long to show).
+    pub fn suffix(&self, units: UnitSystem) -> String {
         if self.unit.is_empty() {
             String::new()
         } else {
-            format!(" {}", self.unit)
+            self.shown(units).suffix()
         }
+    }
+
+    /// The field's range in `units`.
+    pub fn shown_range(&self, units: UnitSystem) -> RangeInclusive<f64> {
+        let s = self.shown(units);
+        s.value(*self.range.start())..=s.value(*self.range.end())
     }
 
     /// The travel of the field's slider for a loaded value `reference`:
@@ -101,19 +118,23 @@ impl Field {
         if lo > 0.0 { lo } else { hi * LOG_FLOOR }
     }
 
-    /// The tooltip: symbol, meaning, unit and tag.
-    pub fn tooltip(&self) -> String {
+    /// The tooltip in `units`: symbol, meaning, unit, range and tag, and
+    /// why a unit stays the paper's in SI ([`Shown::note`]).
+    pub fn tooltip(&self, units: UnitSystem) -> String {
+        let shown = self.shown(units);
         let unit = if self.unit.is_empty() {
             "dimensionless".to_string()
         } else {
-            self.unit.trim().to_string()
+            shown.symbol.to_string()
         };
+        let range = self.shown_range(units);
+        let note = shown.note.map_or(String::new(), |n| format!("\n{n}"));
         format!(
-            "{} — {}\nUnit: {unit}. Allowed here: {} … {}.\nMODEL.md {}",
+            "{} — {}\nUnit: {unit}. Allowed here: {} … {}.{note}\nMODEL.md {}",
             self.symbol,
             self.meaning,
-            self.range.start(),
-            self.range.end(),
+            range.start(),
+            range.end(),
             self.tag
         )
     }
@@ -137,6 +158,7 @@ const fn fields<const N: usize>(group: Group) -> [Field; N] {
         label: "",
         symbol: "",
         unit: "",
+        file_unit: "",
         meaning: "",
         tag: "",
         range: 0.0..=0.0,
@@ -335,5 +357,49 @@ mod tests {
                 let _ = Preset::try_from(raw);
             }
         }
+    }
+
+    /// In SI every field shows its file value converted (its unit's SI
+    /// form and factor, written out here), its range too, and a value
+    /// shown is written back as the file value; the paper's units show the
+    /// file's number itself. The soil moduli whose SI form needs an
+    /// exponent stay in file units and say so.
+    #[test]
+    fn every_input_row_in_si_is_the_file_value_converted() {
+        use crate::units::UnitSystem::{Paper, Si};
+        let si = |unit: &'static str| match unit {
+            "N" => ("kN", 1e-3),
+            "cm" => ("m", 1e-2),
+            "N/cm²" => ("kPa", 10.0),
+            "N/cm³" => ("kN/m³", 1e3),
+            "1/cm" => ("1/m", 1e2),
+            "cm/s" => ("km/h", 0.036),
+            u => (u, 1.0),
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        for b in builtin() {
+            let mut raw = b.load().unwrap().to_raw();
+            for f in all_tables().iter().flat_map(|t| t.iter()) {
+                let file = *(f.get)(&mut raw);
+                let (symbol, factor) = si(f.file_unit);
+                let shown = f.shown(Si);
+                assert_eq!(shown.symbol, symbol, "{}", f.path);
+                assert!(close(shown.value(file), file * factor), "{}", f.path);
+                assert!(close(shown.to_file(shown.value(file)), file), "{}", f.path);
+                let range = f.shown_range(Si);
+                assert!(close(*range.end(), f.range.end() * factor), "{}", f.path);
+                assert_eq!(f.shown(Paper).value(file), file, "{}", f.path);
+                assert_eq!(f.shown(Paper).to_file(file), file, "{}", f.path);
+                if factor == 1.0 && !f.file_unit.is_empty() && f.file_unit != "°" {
+                    assert!(f.tooltip(Si).contains("paper's units"), "{}", f.path);
+                }
+            }
+        }
+        let w = VEHICLE
+            .iter()
+            .find(|f| f.path == "vehicle.weight_n")
+            .unwrap();
+        assert_eq!(w.suffix(Si), " kN");
+        assert!(w.tooltip(Si).contains("Unit: kN."), "{}", w.tooltip(Si));
     }
 }

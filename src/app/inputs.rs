@@ -10,6 +10,7 @@ use super::plots::fmt_k;
 use crate::library::{self, Estimate, SoilEntry};
 use crate::params::{Closure, Mode};
 use crate::preset::{MAX_SECTIONS, MIN_SECTIONS, RawPreset, RawSoil};
+use crate::units::UnitSystem;
 use egui::{RichText, Slider, SliderClamping};
 use serde::{Deserialize, Serialize};
 
@@ -131,45 +132,59 @@ fn fmt_ks(ks: &[f64]) -> String {
 /// over [`Field::slider_range`] around the loaded value `reference`) with
 /// the number box beside it (any value of the field's range), or the number
 /// box alone ([`Scale::NumberOnly`]). Dragging either re-solves live, as
-/// the steering ratio does.
+/// the steering ratio does. Both edit the value shown in `units`; a change
+/// is written back to the raw preset in file units.
 fn number_row(
     ui: &mut egui::Ui,
     raw: &mut RawPreset,
     reference: f64,
     f: &Field,
     estimate: Option<&Estimate>,
+    units: UnitSystem,
 ) {
-    let value = (f.get)(raw);
-    let label = ui.label(f.label).on_hover_text(f.tooltip());
+    let file = (f.get)(raw);
+    let shown = f.shown(units);
+    let mut value = shown.value(*file);
+    let tooltip = f.tooltip(units);
+    let label = ui.label(f.label).on_hover_text(&tooltip);
+    let mut changed = false;
     ui.horizontal(|ui| {
         if f.scale != Scale::NumberOnly {
             let range = f.slider_range(reference);
-            ui.add(
-                Slider::new(value, range.clone())
-                    .logarithmic(f.scale == Scale::Log)
-                    .smallest_positive(Field::log_floor(&range))
-                    .clamping(SliderClamping::Edits)
-                    .smart_aim(false)
-                    .show_value(false),
+            let range = shown.value(*range.start())..=shown.value(*range.end());
+            changed |= ui
+                .add(
+                    Slider::new(&mut value, range.clone())
+                        .logarithmic(f.scale == Scale::Log)
+                        .smallest_positive(Field::log_floor(&range))
+                        .clamping(SliderClamping::Edits)
+                        .smart_aim(false)
+                        .show_value(false),
+                )
+                .labelled_by(label.id)
+                .on_hover_text(&tooltip)
+                .changed();
+        }
+        let speed = (value.abs() * 0.005).max(1e-4 * shown.factor);
+        changed |= ui
+            .add(
+                egui::DragValue::new(&mut value)
+                    .range(f.shown_range(units))
+                    .speed(speed)
+                    .max_decimals(4 + shown.extra_decimals)
+                    .suffix(f.suffix(units)),
             )
             .labelled_by(label.id)
-            .on_hover_text(f.tooltip());
-        }
-        let speed = (value.abs() * 0.005).max(1e-4);
-        ui.add(
-            egui::DragValue::new(value)
-                .range(f.range.clone())
-                .speed(speed)
-                .max_decimals(4)
-                .suffix(f.suffix()),
-        )
-        .labelled_by(label.id)
-        .on_hover_text(f.tooltip());
+            .on_hover_text(&tooltip)
+            .changed();
         if let Some(e) = estimate {
             ui.label(RichText::new("estimate").small().italics())
                 .on_hover_text(e.rule);
         }
     });
+    if changed {
+        *file = shown.to_file(value);
+    }
     ui.end_row();
 }
 
@@ -192,6 +207,7 @@ fn table(
     inputs: &mut Inputs,
     library_soil: Option<&(&'static SoilEntry, RawPreset)>,
     table: &[Field],
+    units: UnitSystem,
 ) {
     egui::Grid::new(id)
         .num_columns(2)
@@ -200,7 +216,7 @@ fn table(
             for f in table {
                 let reference = *(f.get)(&mut inputs.reference);
                 let estimate = estimate_of(library_soil, &mut inputs.raw, f);
-                number_row(ui, &mut inputs.raw, reference, f, estimate);
+                number_row(ui, &mut inputs.raw, reference, f, estimate, units);
             }
         });
 }
@@ -290,6 +306,7 @@ pub fn inputs_ui(
     inputs: &mut Inputs,
     state: &mut PanelState,
     validation_error: Option<&str>,
+    units: UnitSystem,
 ) -> Option<Request> {
     let mut request = None;
     ui.heading("Inputs");
@@ -306,7 +323,7 @@ pub fn inputs_ui(
     operation_ui(ui, inputs, &mut request);
     curve_ks_ui(ui, inputs, state);
     ui.separator();
-    sections_ui(ui, inputs);
+    sections_ui(ui, inputs, units);
     request
 }
 
@@ -462,7 +479,7 @@ fn curve_ks_ui(ui: &mut egui::Ui, inputs: &mut Inputs, state: &mut PanelState) {
 }
 
 /// The collapsible soil, vehicle and numerics sections, scrolled.
-fn sections_ui(ui: &mut egui::Ui, inputs: &mut Inputs) {
+fn sections_ui(ui: &mut egui::Ui, inputs: &mut Inputs, units: UnitSystem) {
     let library_soil = inputs.library_soil().map(|(entry, soil)| {
         let mut raw = inputs.raw.clone();
         raw.soil = soil;
@@ -472,17 +489,17 @@ fn sections_ui(ui: &mut egui::Ui, inputs: &mut Inputs) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         egui::CollapsingHeader::new("Soil").default_open(false).show(ui, |ui| {
             ui.label(RichText::new("Pressure–sinkage").italics());
-            table(ui, "soil_sinkage", inputs, library_soil, fields::SOIL_SINKAGE);
+            table(ui, "soil_sinkage", inputs, library_soil, fields::SOIL_SINKAGE, units);
             ui.label(RichText::new("Shear (longitudinal L, lateral T)").italics());
-            table(ui, "soil_shear", inputs, library_soil, fields::SOIL_SHEAR);
+            table(ui, "soil_shear", inputs, library_soil, fields::SOIL_SHEAR, units);
             ui.label(RichText::new("Slip sinkage").italics());
-            table(ui, "soil_slip", inputs, library_soil, fields::SOIL_SLIP_SINKAGE);
+            table(ui, "soil_slip", inputs, library_soil, fields::SOIL_SLIP_SINKAGE, units);
             ui.label(RichText::new("Bulldozing").italics());
-            table(ui, "soil_bull", inputs, library_soil, fields::SOIL_BULLDOZING);
+            table(ui, "soil_bull", inputs, library_soil, fields::SOIL_BULLDOZING, units);
         });
         egui::CollapsingHeader::new("Vehicle").default_open(false).show(ui, |ui| {
-            table(ui, "vehicle", inputs, library_soil, fields::VEHICLE);
-            rollers_ui(ui, &mut inputs.raw);
+            table(ui, "vehicle", inputs, library_soil, fields::VEHICLE, units);
+            rollers_ui(ui, &mut inputs.raw, units);
         });
         egui::CollapsingHeader::new("Numerics").default_open(false).show(ui, |ui| {
             let sections = &mut inputs.raw.operation.sections;
@@ -497,22 +514,35 @@ fn sections_ui(ui: &mut egui::Ui, inputs: &mut Inputs) {
     });
 }
 
-/// Road roller positions: one number each, add and remove.
-fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset) {
+/// Road roller positions: one number each (in `units`, written back in
+/// cm), add and remove.
+fn rollers_ui(ui: &mut egui::Ui, raw: &mut RawPreset, units: UnitSystem) {
     let half_d = raw.vehicle.contact_length_cm / 2.0;
-    ui.label("Road rollers X_j (cm from mid-contact, forward +, front to rear)")
-        .on_hover_text("X_1 > … > X_m, strictly inside (−D/2, D/2). MODEL.md §2, G4");
+    let len = crate::units::of_input("cm", units);
+    ui.label(format!(
+        "Road rollers X_j ({} from mid-contact, forward +, front to rear)",
+        len.symbol
+    ))
+    .on_hover_text("X_1 > … > X_m, strictly inside (−D/2, D/2). MODEL.md §2, G4");
     let mut remove = None;
     for (j, x) in raw.vehicle.road_roller_x_cm.iter_mut().enumerate() {
         ui.horizontal(|ui| {
             let label = ui.label(format!("X{}", j + 1));
-            ui.add(
-                egui::DragValue::new(x)
-                    .range(-half_d..=half_d)
-                    .speed(0.1)
-                    .suffix(" cm"),
-            )
-            .labelled_by(label.id);
+            let mut shown = len.value(*x);
+            let half = len.value(half_d);
+            if ui
+                .add(
+                    egui::DragValue::new(&mut shown)
+                        .range(-half..=half)
+                        .speed(0.1 * len.factor)
+                        .max_decimals(2 + len.extra_decimals)
+                        .suffix(len.suffix()),
+                )
+                .labelled_by(label.id)
+                .changed()
+            {
+                *x = len.to_file(shown);
+            }
             if ui
                 .small_button("✖")
                 .on_hover_text("Remove this roller")

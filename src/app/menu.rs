@@ -4,6 +4,7 @@
 
 use super::{TrackturnApp, files, page, tabs};
 use crate::preset::{self, Preset};
+use crate::units::{UnitChoice, UnitSystem};
 use egui::{Key, KeyboardShortcut, Modifiers, RichText};
 
 impl TrackturnApp {
@@ -156,10 +157,11 @@ impl TrackturnApp {
         }
     }
 
-    /// *View*: the numbers panel, presentation, the side views' scale, the
-    /// theme.
+    /// *View*: the numbers panel, presentation, the units, the side views'
+    /// scale, the theme.
     fn view_menu_ui(&mut self, ui: &mut egui::Ui) {
         ui.checkbox(&mut self.view.show_numbers, "Numbers panel");
+        units_menu_ui(ui, &mut self.view.units);
         ui.checkbox(&mut self.view.presentation, "Presentation (projector)")
             .on_hover_text("Larger text, thicker lines and markers, for a class on a projector");
         ui.horizontal(|ui| {
@@ -239,4 +241,35 @@ impl TrackturnApp {
             }
         });
     }
+}
+
+/// The units of every number shown (*View → Units*): follow the vehicle
+/// (the paper's below 10 kN, SI above), or one system always. Files,
+/// JSON and CSV keep the paper's units.
+fn units_menu_ui(ui: &mut egui::Ui, choice: &mut UnitChoice) {
+    ui.separator();
+    ui.label("Units:");
+    {
+        let options = [
+            (
+                UnitChoice::FollowVehicle,
+                "Follow the vehicle",
+                "The paper's units for a laboratory model under 10 kN, SI for a real vehicle",
+            ),
+            (
+                UnitChoice::Fixed(UnitSystem::Paper),
+                "Paper's (N, cm)",
+                "N, cm, N·cm, N/cm², cm/s: the units of the paper and of the preset files",
+            ),
+            (
+                UnitChoice::Fixed(UnitSystem::Si),
+                "SI (kN, m)",
+                "kN, m, kN·m, kPa, km/h; the soil moduli k1, k2, c0 stay in the paper's units",
+            ),
+        ];
+        for (value, name, tip) in options {
+            ui.radio_value(choice, value, name).on_hover_text(tip);
+        }
+    }
+    ui.separator();
 }

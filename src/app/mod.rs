@@ -41,6 +41,7 @@ pub mod worker;
 use crate::experiments::{self, Experiment, Focus};
 use crate::params::Mode;
 use crate::preset::{self, RawPreset};
+use crate::units::{UnitChoice, UnitSystem};
 use compute::{OperatingState, Pin};
 use data_window::{DataRequest, DataWindow};
 use egui::util::undoer::{Settings as UndoSettings, Undoer};
@@ -92,6 +93,10 @@ pub struct View {
     /// The *Sensitivity* view shows every input, not only the largest.
     #[serde(default)]
     pub sensitivity_all: bool,
+    /// *View → Units*: the display units, following the vehicle by
+    /// default ([`crate::units`]); the inputs stay in file units.
+    #[serde(default)]
+    pub units: UnitChoice,
 }
 
 fn default_sensitivity_output() -> String {
@@ -107,6 +112,7 @@ impl Default for View {
             presentation: false,
             sensitivity_output: default_sensitivity_output(),
             sensitivity_all: false,
+            units: UnitChoice::default(),
         }
     }
 }
@@ -562,8 +568,9 @@ impl TrackturnApp {
 
     /// The *Data and fit* window, and what it asked for.
     fn data_window_ui(&mut self, ctx: &egui::Context) {
+        let units = self.units();
         let params = self.session.operating_state().map(|o| &o.params);
-        match self.data_window.ui(ctx, &self.inputs.raw, params) {
+        match self.data_window.ui(ctx, &self.inputs.raw, params, units) {
             Some(DataRequest::Import) => self.files.open_measurements(),
             Some(DataRequest::Apply) => self.apply_fit(),
             Some(DataRequest::Error(e)) => self.error(e),
@@ -720,6 +727,12 @@ impl TrackturnApp {
         }
     }
 
+    /// The display units now: the View menu's choice, for the vehicle of
+    /// the inputs where it follows the vehicle.
+    pub fn units(&self) -> UnitSystem {
+        self.view.units.system(self.inputs.raw.vehicle.weight_n)
+    }
+
     /// One line: solver status, the turning radius, curve progress.
     fn status_ui(&self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
@@ -741,16 +754,24 @@ impl TrackturnApp {
                     }
                     if let Some(pt) = sol.converged_point() {
                         ui.separator();
+                        let units = self.units();
                         ui.label(
                             RichText::new(format!(
                                 "Turning radius R = {}",
-                                plots::fmt_radius(pt.turning_radius_cm)
+                                plots::fmt_radius(pt.turning_radius_cm, units)
                             ))
                             .strong(),
                         );
                         ui.label(format!(
-                            "i_o = {:.3}, i_i = {:.3}, T4 = {:.1} N",
-                            pt.outer_slip, pt.inner_slip, pt.drawbar_pull_n
+                            "i_o = {:.3}, i_i = {:.3}, T4 = {}",
+                            pt.outer_slip,
+                            pt.inner_slip,
+                            crate::units::output_text(
+                                crate::output::Unit::Newton,
+                                pt.drawbar_pull_n,
+                                1,
+                                units
+                            )
                         ));
                     }
                 }
@@ -785,7 +806,14 @@ impl TrackturnApp {
             });
         }
         let error = self.input_error().map(str::to_string);
-        let request = inputs::inputs_ui(ui, &mut self.inputs, &mut self.panel, error.as_deref());
+        let units = self.units();
+        let request = inputs::inputs_ui(
+            ui,
+            &mut self.inputs,
+            &mut self.panel,
+            error.as_deref(),
+            units,
+        );
         if let Some(r) = request {
             self.handle(r);
         }
@@ -804,7 +832,7 @@ impl TrackturnApp {
             egui::CollapsingHeader::new("Numbers")
                 .default_open(false)
                 .show(ui, |ui| {
-                    numbers::numbers_ui(ui, self.session.operating_state())
+                    numbers::numbers_ui(ui, self.session.operating_state(), self.units())
                 });
         }
     }
@@ -842,6 +870,7 @@ impl TrackturnApp {
             exaggeration: self.view.exaggeration,
             scrolls_column: false,
             measured: self.data_window.measurements(),
+            units: self.units(),
         }
     }
 
@@ -855,6 +884,7 @@ impl TrackturnApp {
     /// The *Sensitivity* view, with its choices (output, show all) in the
     /// persisted view; the numbers below it in the one-column layout.
     fn sensitivity_ui(&mut self, ui: &mut egui::Ui, narrow: bool, height: f32) {
+        let units = self.units();
         plots::sensitivity::sensitivity_ui(
             ui,
             &mut self.view.sensitivity_output,
@@ -862,12 +892,13 @@ impl TrackturnApp {
             self.session.operating_state(),
             self.session.sensitivities(),
             height,
+            units,
         );
         if narrow && self.view.show_numbers {
             egui::CollapsingHeader::new("Numbers")
                 .default_open(false)
                 .show(ui, |ui| {
-                    numbers::numbers_ui(ui, self.session.operating_state())
+                    numbers::numbers_ui(ui, self.session.operating_state(), self.units())
                 });
         }
     }
@@ -934,7 +965,7 @@ impl TrackturnApp {
                 .default_size(270.0)
                 .show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| {
-                        numbers::numbers_ui(ui, self.session.operating_state());
+                        numbers::numbers_ui(ui, self.session.operating_state(), self.units());
                         self.perf_ui(ui);
                     });
                 });

@@ -2,11 +2,12 @@
 //! operating point (MODEL.md §10) with units, per-track resultants, and
 //! the six equilibrium residuals, for the classroom. The outputs are the
 //! rows of [`crate::output::QUANTITIES`] (name, symbol, unit, tooltip), all
-//! of them.
+//! of them, in the chosen display units ([`crate::units`]).
 
 use super::compute::OperatingState;
 use crate::output::{self, Output, Side};
 use crate::solution::{OperatingPoint, Solution};
+use crate::units::{self, UnitSystem};
 use egui::{Color32, RichText};
 
 /// One line of the solver status, e.g. "converged in 4 iterations, |f| = 3e-12".
@@ -25,19 +26,17 @@ pub fn status_text(sol: &Solution) -> String {
     }
 }
 
-/// A value for the panel with the row's decimals; "∞ (straight)" for an
-/// infinite turning radius (straight running).
-fn fmt_value(o: &Output, x: f64) -> String {
-    if x == f64::INFINITY {
-        "∞ (straight)".to_string()
-    } else {
-        format!("{x:.*}", o.quantity.decimals)
-    }
+/// One row of the panel as it is shown: the number (the row's decimals
+/// and the unit's; "∞ (straight)" for an infinite turning radius) and the
+/// unit, in `system`.
+pub fn row_text(o: &Output, pt: &OperatingPoint, system: UnitSystem) -> (String, &'static str) {
+    let unit = units::of_output(o.quantity.unit, system).symbol;
+    (units::output_number(o, pt, system), unit)
 }
 
 /// One row of an output: its name and symbol (the tooltip: symbol, meaning,
 /// MODEL.md tag), its value and unit.
-fn row_ui(ui: &mut egui::Ui, o: Output, pt: &OperatingPoint) {
+fn row_ui(ui: &mut egui::Ui, o: Output, pt: &OperatingPoint, system: UnitSystem) {
     let q = o.quantity;
     ui.label(o.label()).on_hover_text(format!(
         "{}: {} (MODEL.md {})",
@@ -45,14 +44,15 @@ fn row_ui(ui: &mut egui::Ui, o: Output, pt: &OperatingPoint) {
         q.meaning,
         q.tag
     ));
-    ui.label(RichText::new(fmt_value(&o, o.value(pt))).monospace());
-    ui.label(q.unit.symbol());
+    let (number, unit) = row_text(&o, pt, system);
+    ui.label(RichText::new(number).monospace());
+    ui.label(unit);
     ui.end_row();
 }
 
-/// The panel. `state` is the result for the current (or last valid)
-/// inputs; `None` before the first solve.
-pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>) {
+/// The panel, in the display units `system`. `state` is the result for
+/// the current (or last valid) inputs; `None` before the first solve.
+pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>, system: UnitSystem) {
     ui.heading("Operating point");
     let Some(state) = state else {
         ui.label("not solved yet");
@@ -71,7 +71,7 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>) {
         ui.label(
             "No operating point for these inputs: no number is shown rather than a stale one.",
         );
-        residuals_ui(ui, sol);
+        residuals_ui(ui, sol, system);
         return;
     };
     for w in &pt.warnings {
@@ -82,7 +82,7 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>) {
         .striped(true)
         .show(ui, |ui| {
             for q in output::point_quantities() {
-                row_ui(ui, Output::of(q), pt);
+                row_ui(ui, Output::of(q), pt, system);
             }
         });
     for (side, title) in [(Side::Outer, "Outer track"), (Side::Inner, "Inner track")] {
@@ -94,15 +94,15 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>) {
                     .striped(true)
                     .show(ui, |ui| {
                         for q in output::track_quantities() {
-                            row_ui(ui, Output::track(q, side), pt);
+                            row_ui(ui, Output::track(q, side), pt, system);
                         }
                     });
             });
     }
-    residuals_ui(ui, sol);
+    residuals_ui(ui, sol, system);
 }
 
-fn residuals_ui(ui: &mut egui::Ui, sol: &Solution) {
+fn residuals_ui(ui: &mut egui::Ui, sol: &Solution, system: UnitSystem) {
     egui::CollapsingHeader::new("Equilibrium residuals")
         .default_open(true)
         .show(ui, |ui| {
@@ -129,14 +129,88 @@ fn residuals_ui(ui: &mut egui::Ui, sol: &Solution) {
                         ui.label(RichText::new(format!("{f:+.2e}")).monospace());
                         ui.end_row();
                     }
-                    ui.label("pitch moment (6b)").on_hover_text(
-                        "Rigid-body pitch balance residual, N·cm (nonzero under the paper closure)",
-                    );
+                    let moment = units::of_output(output::Unit::NewtonCm, system);
+                    ui.label("pitch moment (6b)").on_hover_text(format!(
+                        "Rigid-body pitch balance residual, {} (nonzero under the paper closure)",
+                        moment.symbol
+                    ));
                     ui.label(
-                        RichText::new(format!("{:+.3e} N·cm", sol.report.pitch_residual_ncm))
-                            .monospace(),
+                        RichText::new(format!(
+                            "{:+.3e} {}",
+                            moment.value(sol.report.pitch_residual_ncm),
+                            moment.symbol
+                        ))
+                        .monospace(),
                     );
                     ui.end_row();
                 });
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::Unit;
+
+    /// The SI unit and factor of each output unit, written out here apart
+    /// from [`crate::units`]: (symbol, display per file unit).
+    fn si(unit: Unit) -> (&'static str, f64) {
+        match unit {
+            Unit::One => ("", 1.0),
+            Unit::Cm => ("m", 0.01),
+            Unit::Newton => ("kN", 0.001),
+            Unit::NewtonCm => ("kN·m", 0.00001),
+            Unit::Degree => ("°", 1.0),
+            Unit::PerCm => ("1/m", 100.0),
+            Unit::CmPerS => ("km/h", 3600.0 / 100_000.0),
+            Unit::DegreePerS => ("°/s", 1.0),
+            Unit::Gee => ("g", 1.0),
+        }
+    }
+
+    /// Every number the panel shows of a solved point of a real vehicle is
+    /// the file value converted: in SI, file × the SI factor to the last
+    /// decimal shown, with the SI unit; in the paper's units the file
+    /// value with its own unit.
+    #[test]
+    fn every_displayed_si_value_equals_the_file_value_converted() {
+        let preset = crate::preset::load_builtin("m113_dry_sand").unwrap();
+        let sol = crate::solve(&preset.params);
+        let pt = sol.converged_point().expect("the M113 preset solves");
+        for o in output::outputs() {
+            let file = o.value(pt);
+            for (system, (symbol, factor)) in [
+                (UnitSystem::Si, si(o.quantity.unit)),
+                (UnitSystem::Paper, (o.quantity.unit.symbol(), 1.0)),
+            ] {
+                let (number, unit) = row_text(&o, pt, system);
+                assert_eq!(unit, symbol, "{}", o.json_path());
+                let shown: f64 = number.parse().unwrap_or_else(|_| panic!("{number}"));
+                let decimals = number.split('.').nth(1).map_or(0, str::len) as i32;
+                let want = file * factor;
+                assert!(
+                    (shown - want).abs() <= 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9),
+                    "{} in {system:?}: shown {number}, file {file} × {factor} = {want}",
+                    o.json_path()
+                );
+                // Three significant figures at least, or as many as the
+                // paper's units show.
+                let figures = |x: f64, d: i32| x.abs().log10().floor() as i32 + 1 + d;
+                if want != 0.0 {
+                    let paper = figures(file, o.quantity.decimals as i32);
+                    let shown = figures(want, decimals);
+                    assert!(
+                        shown >= paper.min(3),
+                        "{} in {system:?}: {number}",
+                        o.json_path()
+                    );
+                }
+            }
+        }
+        // The example: the M113's moment in kN·m, not 1,581,233 N·cm.
+        let m = Output::of(&output::TURNING_MOMENT);
+        let (number, unit) = row_text(&m, pt, UnitSystem::Si);
+        assert_eq!(unit, "kN·m");
+        assert!(number.parse::<f64>().unwrap() < 100.0, "{number}");
+    }
 }

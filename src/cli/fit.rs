@@ -7,8 +7,10 @@ use anyhow::{Context, Result, anyhow};
 use serde_json::{Map, Value, json};
 
 use trackturn::fit::{self, Fit};
+use trackturn::inputs;
 use trackturn::measured;
 use trackturn::preset::{self, Preset};
+use trackturn::units::{self, Shown, UnitSystem};
 
 use super::case::common_case;
 use super::emit;
@@ -80,8 +82,24 @@ fn og(x: Option<f64>) -> String {
     x.map_or("-".into(), |v| format!("{v:.4}"))
 }
 
-/// The fit as a table.
-fn fit_text(f: &Fit) -> String {
+/// How the input at `path` is shown in `units` (file units where the path
+/// is not an input).
+fn input_unit(path: &str, units: UnitSystem) -> Shown {
+    let unit = inputs::find(path).map_or("", |(i, _)| i.unit);
+    units::of_input(unit, units)
+}
+
+/// A name with its unit in brackets, or the name alone.
+fn with_unit(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({unit})")
+    }
+}
+
+/// The fit as a table, its numbers in `units`.
+fn fit_text(f: &Fit, units: UnitSystem) -> String {
     let mut s = format!(
         "fit              {} after {} evaluations, {} measured entries, misfit χ²/ν {}\n",
         f.reason,
@@ -98,12 +116,13 @@ fn fit_text(f: &Fit) -> String {
         "parameter", "initial", "fitted", "std error"
     );
     for e in &f.parameters {
+        let u = input_unit(&e.name, units);
         s += &format!(
             "{:<36} {:>12} {:>12} {:>12}\n",
-            e.name,
-            g(e.initial),
-            g(e.value),
-            g(e.std_error)
+            with_unit(&e.name, u.symbol),
+            g(u.value(e.initial)),
+            g(u.value(e.value)),
+            g(u.value(e.std_error))
         );
     }
     if f.parameters.len() > 1 {
@@ -127,12 +146,13 @@ fn fit_text(f: &Fit) -> String {
         "quantity", "RMSD before", "RMSD after", "R² bef.", "R² aft."
     );
     for q in &f.quantities {
-        let unit = q.output.quantity.unit.text();
+        let unit = trackturn::output::text::unit_text(q.output.quantity.unit, units);
+        let u = units::of_output(q.output.quantity.unit, units);
         s += &format!(
             "{:<28} {:>12} {:>12} {:>8} {:>8}\n",
             format!("{} ({unit})", q.output.csv_column().unwrap_or_default()),
-            g(q.before.rmsd),
-            g(q.after.rmsd),
+            g(u.value(q.before.rmsd)),
+            g(u.value(q.after.rmsd)),
             og(q.before.r2),
             og(q.after.r2)
         );
@@ -167,7 +187,12 @@ pub(crate) fn cmd_fit(args: &FitArgs) -> Result<ExitCode> {
             "{}\n",
             serde_json::to_string_pretty(&fit_json(&f))?
         ))?,
-        SolveFormat::Text => emit(&fit_text(&f))?,
+        SolveFormat::Text => {
+            let units = args
+                .units
+                .unwrap_or_else(|| UnitSystem::for_vehicle(base.params.vehicle.weight_n));
+            emit(&fit_text(&f, units))?
+        }
     }
     if let Some(out) = &args.write_preset {
         let mut raw = f.preset.clone();

@@ -6,6 +6,7 @@ use anyhow::{Result, bail};
 
 use trackturn::SolveOptions;
 use trackturn::output;
+use trackturn::units::UnitSystem;
 
 use super::case::point_case;
 use super::emit;
@@ -35,7 +36,12 @@ pub(crate) fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
             s.push('\n');
             s
         }
-        SolveFormat::Text => output::text::solve_text(&preset.name, &params, &sol),
+        SolveFormat::Text => {
+            let units = args
+                .units
+                .unwrap_or_else(|| UnitSystem::for_vehicle(params.vehicle.weight_n));
+            output::text::solve_text(&preset.name, &params, &sol, units)
+        }
     };
     emit(&text)?;
     Ok(if sol.converged() {

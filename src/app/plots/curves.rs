@@ -9,6 +9,7 @@ use super::{
 use crate::app::compute::Curve;
 use crate::output::{self, Output, Side};
 use crate::solution::OperatingPoint;
+use crate::units::UnitSystem;
 use egui::Vec2;
 use egui_plot::{Line, LineStyle, MarkerShape, Points};
 
@@ -24,9 +25,19 @@ pub struct Quantity {
 }
 
 impl Quantity {
-    /// Its value at a point, in the output's unit.
+    /// Its value at a point, in the output's file unit.
     pub fn get(&self, p: &OperatingPoint) -> f64 {
         self.output.value(p)
+    }
+
+    /// Its value at a point in the display units `units`.
+    pub fn shown(&self, p: &OperatingPoint, units: UnitSystem) -> f64 {
+        crate::units::output_value(&self.output, p, units)
+    }
+
+    /// A file value of it (a measurement) in the display units `units`.
+    pub fn shown_file(&self, x: f64, units: UnitSystem) -> f64 {
+        crate::units::of_output(self.output.quantity.unit, units).value(x)
     }
 }
 
@@ -93,10 +104,11 @@ fn slip_axis() -> String {
 
 /// A curve plot's y axis, from the outputs table: "R (cm)", or with a
 /// second quantity "S_f,o / S_r,o (cm)".
-fn curve_axis(q: &Quantity, second: Option<&Quantity>) -> String {
+fn curve_axis(q: &Quantity, second: Option<&Quantity>, units: UnitSystem) -> String {
+    let axis = |o: &Output| crate::units::axis(o, units);
     match second {
-        None => q.output.axis(),
-        Some(s) => format!("{} / {}", q.output.symbol(), s.output.axis()),
+        None => axis(&q.output),
+        Some(s) => format!("{} / {}", q.output.symbol(), axis(&s.output)),
     }
 }
 
@@ -114,38 +126,50 @@ pub fn curve_plot_ui(
     ui.vertical(|ui| {
         title_ui(ui, q.title, q.help, size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
-        base_plot(data, q.id, size, slip_axis(), curve_axis(q, second))
-            .link_axis(egui::Id::unique("trackturn curve plots"), [true, false])
-            .link_cursor(egui::Id::unique("trackturn curve cursor"), [true, false])
-            .include_x(0.0)
-            .include_x(0.9)
-            .show(ui, |plot| {
-                pins_ui(plot, data, q, second);
-                ghosts_ui(plot, data, q);
-                for c in data.curves.iter() {
-                    set_curve_ui(plot, data, c, q, second);
-                }
-                measured_points(plot, data, q, MarkerShape::Square);
+        base_plot(
+            data,
+            q.id,
+            size,
+            slip_axis(),
+            curve_axis(q, second, data.units),
+        )
+        .link_axis(egui::Id::unique("trackturn curve plots"), [true, false])
+        .link_cursor(egui::Id::unique("trackturn curve cursor"), [true, false])
+        .include_x(0.0)
+        .include_x(0.9)
+        .show(ui, |plot| {
+            pins_ui(plot, data, q, second);
+            ghosts_ui(plot, data, q);
+            for c in data.curves.iter() {
+                set_curve_ui(plot, data, c, q, second);
+            }
+            measured_points(plot, data, q, MarkerShape::Square);
+            if let Some(s) = second {
+                measured_points(plot, data, s, MarkerShape::Up);
+            }
+            if let Some(pt) = data.point {
+                plot.points(
+                    Points::new(
+                        "operating point",
+                        vec![[pt.outer_slip, q.shown(pt, data.units)]],
+                    )
+                    .shape(MarkerShape::Diamond)
+                    .radius(7.0)
+                    .color(CURRENT),
+                );
                 if let Some(s) = second {
-                    measured_points(plot, data, s, MarkerShape::Up);
-                }
-                if let Some(pt) = data.point {
                     plot.points(
-                        Points::new("operating point", vec![[pt.outer_slip, q.get(pt)]])
-                            .shape(MarkerShape::Diamond)
-                            .radius(7.0)
-                            .color(CURRENT),
+                        Points::new(
+                            "operating point",
+                            vec![[pt.outer_slip, s.shown(pt, data.units)]],
+                        )
+                        .shape(MarkerShape::Circle)
+                        .radius(6.0)
+                        .color(CURRENT),
                     );
-                    if let Some(s) = second {
-                        plot.points(
-                            Points::new("operating point", vec![[pt.outer_slip, s.get(pt)]])
-                                .shape(MarkerShape::Circle)
-                                .radius(6.0)
-                                .color(CURRENT),
-                        );
-                    }
                 }
-            });
+            }
+        });
     });
 }
 
@@ -162,7 +186,7 @@ fn pins_ui(
         let color = pin_color(pi);
         for c in &pin.curves {
             let name = format!("{} · K = {}", pin.label, fmt_k(c.steering_ratio));
-            for (_, seg) in c.segments(d, |p| q.get(p)) {
+            for (_, seg) in c.segments(d, |p| q.shown(p, data.units)) {
                 plot.line(
                     Line::new(name.clone(), seg)
                         .color(color)
@@ -171,7 +195,7 @@ fn pins_ui(
                 );
             }
             if let Some(s) = second {
-                for (_, seg) in c.segments(d, |p| s.get(p)) {
+                for (_, seg) in c.segments(d, |p| s.shown(p, data.units)) {
                     plot.line(
                         Line::new(name.clone(), seg)
                             .color(color)
@@ -183,11 +207,14 @@ fn pins_ui(
         }
         if let Some(pt) = pin.solution.point.as_ref() {
             plot.points(
-                Points::new(pin.label.clone(), vec![[pt.outer_slip, q.get(pt)]])
-                    .shape(MarkerShape::Diamond)
-                    .filled(false)
-                    .radius(6.0)
-                    .color(color),
+                Points::new(
+                    pin.label.clone(),
+                    vec![[pt.outer_slip, q.shown(pt, data.units)]],
+                )
+                .shape(MarkerShape::Diamond)
+                .filled(false)
+                .radius(6.0)
+                .color(color),
             );
         }
     }
@@ -203,7 +230,7 @@ fn ghosts_ui(plot: &mut egui_plot::PlotUi<'_>, data: &PlotData, q: &Quantity) {
         } else {
             curve_color(data, g.steering_ratio)
         };
-        for (_, seg) in g.segments(d, |p| q.get(p)) {
+        for (_, seg) in g.segments(d, |p| q.shown(p, data.units)) {
             plot.line(
                 Line::new(name.clone(), seg)
                     .color(color.gamma_multiply(0.3))
@@ -226,7 +253,7 @@ fn set_curve_ui(
     let color = curve_color(data, c.steering_ratio);
     let name = curve_name(data, c);
     let width = if color == CURRENT { 2.5 } else { 1.8 };
-    for (flag, seg) in c.segments(d, |p| q.get(p)) {
+    for (flag, seg) in c.segments(d, |p| q.shown(p, data.units)) {
         match flag {
             None => {
                 plot.line(Line::new(name.clone(), seg).color(color).width(width));
@@ -244,7 +271,7 @@ fn set_curve_ui(
         }
     }
     if let Some(s) = second {
-        for (_, seg) in c.segments(d, |p| s.get(p)) {
+        for (_, seg) in c.segments(d, |p| s.shown(p, data.units)) {
             plot.points(
                 Points::new(name.clone(), seg.clone())
                     .shape(MarkerShape::Circle)
@@ -293,9 +320,11 @@ fn measured_points(
                 groups.len() - 1
             }
         };
-        groups[i].1.push([x, v.value]);
+        let y = q.shown_file(v.value, data.units);
+        groups[i].1.push([x, y]);
         if let Some(s) = v.sigma.filter(|s| s.is_finite() && *s > 0.0) {
-            groups[i].2.push([x, v.value - s, v.value + s]);
+            let s = q.shown_file(s, data.units);
+            groups[i].2.push([x, y - s, y + s]);
         }
     }
     for (k, points, bars) in groups {

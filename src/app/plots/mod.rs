@@ -27,6 +27,7 @@ pub use top_view::top_view_ui;
 use super::compute::{Curve, Pin};
 use crate::params::Params;
 use crate::solution::OperatingPoint;
+use crate::units::UnitSystem;
 use egui::{Color32, RichText, Vec2};
 use egui_plot::{HoverPosition, Plot, Text};
 
@@ -81,6 +82,15 @@ pub struct PlotData<'a> {
     pub scrolls_column: bool,
     /// Imported measurements, drawn as points on the curve plots.
     pub measured: Option<&'a crate::measured::Measurements>,
+    /// The display units of every axis, hover and label.
+    pub units: UnitSystem,
+}
+
+impl PlotData<'_> {
+    /// How a length in cm is shown (the track views' axes): cm or m.
+    pub fn length(&self) -> crate::units::Shown {
+        crate::units::of_output(crate::output::Unit::Cm, self.units)
+    }
 }
 
 pub(super) fn curve_color(data: &PlotData, k: f64) -> Color32 {
@@ -266,7 +276,14 @@ pub(super) fn title_ui(ui: &mut egui::Ui, text: &str, help: &str, width: f32) {
     }
 }
 
-fn hover(x_name: String, y_name: String) -> impl Fn(&HoverPosition<'_>) -> Option<String> {
+/// The hover read-out: the curve's name and the position, each coordinate
+/// times its display factor `scale` (plot data in file units).
+fn hover(
+    x_name: String,
+    y_name: String,
+    scale: [f64; 2],
+) -> impl Fn(&HoverPosition<'_>) -> Option<String> {
+    let [fx, fy] = scale;
     move |h| match h {
         HoverPosition::NearDataPoint {
             plot_name,
@@ -274,11 +291,13 @@ fn hover(x_name: String, y_name: String) -> impl Fn(&HoverPosition<'_>) -> Optio
             ..
         } => Some(format!(
             "{plot_name}\n{x_name} = {:.3}\n{y_name} = {:.4}",
-            position.x, position.y
+            position.x * fx,
+            position.y * fy
         )),
         HoverPosition::Elsewhere { position } => Some(format!(
             "{x_name} = {:.3}\n{y_name} = {:.4}",
-            position.x, position.y
+            position.x * fx,
+            position.y * fy
         )),
     }
 }
@@ -290,17 +309,52 @@ pub(super) fn base_plot<'a>(
     x_axis: impl Into<String>,
     y_axis: impl Into<String>,
 ) -> Plot<'a> {
+    scaled_plot(data, id, size, x_axis, y_axis, [1.0, 1.0])
+}
+
+/// A tick label of a plot whose data are in file units: the mark's value
+/// times `factor`, with the decimals its step needs in display units.
+pub fn tick_label(value: f64, step: f64, factor: f64) -> String {
+    let step = (step * factor).abs();
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-(step.log10() + 1e-9).floor()).clamp(0.0, 8.0) as usize
+    } else {
+        0
+    };
+    format!("{:.*}", decimals, value * factor)
+}
+
+/// A plot whose data stay in file units (cm, N/cm²: the track views'
+/// geometry) and whose tick labels and hover read-out are in display
+/// units, display = data × `scale` for x and y (the axis names say the
+/// display unit). A factor of 1 keeps egui_plot's own tick labels.
+pub(super) fn scaled_plot<'a>(
+    data: &PlotData,
+    id: &str,
+    size: Vec2,
+    x_axis: impl Into<String>,
+    y_axis: impl Into<String>,
+    scale: [f64; 2],
+) -> Plot<'a> {
     let (x_axis, y_axis) = (x_axis.into(), y_axis.into());
-    let hover_names = hover(axis_symbol(&x_axis), axis_symbol(&y_axis));
+    let hover_names = hover(axis_symbol(&x_axis), axis_symbol(&y_axis), scale);
     let interactive = !data.scrolls_column;
-    Plot::new(id)
+    let mut plot = Plot::new(id)
         .width(size.x)
         .height(size.y)
         .x_axis_label(x_axis)
         .y_axis_label(y_axis)
         .label_formatter(hover_names)
         .allow_drag(interactive)
-        .allow_scroll(interactive)
+        .allow_scroll(interactive);
+    let [fx, fy] = scale;
+    if fx != 1.0 {
+        plot = plot.x_axis_formatter(move |m, _| tick_label(m.value, m.step_size, fx));
+    }
+    if fy != 1.0 {
+        plot = plot.y_axis_formatter(move |m, _| tick_label(m.value, m.step_size, fy));
+    }
+    plot
 }
 
 /// The symbol of an axis label, "T4" of "T4 (N)", for the hover read-out.
@@ -317,10 +371,10 @@ pub(super) fn no_point(plot: &mut egui_plot::PlotUi<'_>) {
     ));
 }
 
-/// A turning radius for display: "∞" for straight running.
-pub fn fmt_radius(r: f64) -> String {
+/// A turning radius (cm) for display in `units`: "∞" for straight running.
+pub fn fmt_radius(r: f64, units: UnitSystem) -> String {
     if r.is_finite() {
-        format!("{r:.2} cm")
+        crate::units::output_text(crate::output::Unit::Cm, r, 2, units)
     } else {
         "∞ (straight)".to_string()
     }
@@ -329,6 +383,14 @@ pub fn fmt_radius(r: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_in_cm_are_labelled_in_m() {
+        assert_eq!(tick_label(50.0, 10.0, 1e-2), "0.5");
+        assert_eq!(tick_label(-150.0, 50.0, 1e-2), "-1.5");
+        assert_eq!(tick_label(2.0, 0.5, 10.0), "20");
+        assert_eq!(tick_label(200.0, 100.0, 1e-2), "2");
+    }
 
     #[test]
     fn k_is_shown_without_trailing_zeros() {

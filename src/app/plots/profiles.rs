@@ -1,13 +1,14 @@
 //! The contact pressure and the shear stresses along both tracks.
 
-use super::{INNER, OUTER, PlotData, base_plot, no_point, pin_color, title_ui};
+use super::{INNER, OUTER, PlotData, no_point, pin_color, scaled_plot, title_ui};
 use crate::solution::Profile;
+use crate::units::{Shown, UnitSystem};
 use egui::RichText;
 use egui::{Color32, Vec2};
 use egui_plot::{Line, LineStyle, VLine};
 
 const HELP_PRESSURE: &str = "What it shows: the pressure of the soil on each track along its length (the paper's Fig. 11), road rollers dotted.\n\nBehind it: at each point the track's sinkage decides the pressure, p = k1·s^n1 on fresh soil and a stiffer unloading–reloading curve (k2, n2) where the soil was pressed harder before.\n\nTry: the pressure peaks under the rollers, where the track is held down, and falls between them; compare the outer and inner track.\n\nMODEL.md: P1–P3";
-const HELP_SHEAR: &str = "What it shows: the shear stress of the soil on the track along its length, τx along and τy across the track (on the track, N/cm²).\n\nBehind it: τ = (mc + mr·p)·(1 − e^(−a·j)), growing with the slip displacement j, which builds up from the front of the track as it slips and turns.\n\nTry: more slip mobilises more shear toward the rear; compare both tracks.\n\nMODEL.md: T1, J1";
+const HELP_SHEAR: &str = "What it shows: the shear stress of the soil on the track along its length, τx along and τy across the track (on the track).\n\nBehind it: τ = (mc + mr·p)·(1 − e^(−a·j)), growing with the slip displacement j, which builds up from the front of the track as it slips and turns.\n\nTry: more slip mobilises more shear toward the rear; compare both tracks.\n\nMODEL.md: T1, J1";
 
 /// Which profile a track plot shows.
 #[derive(Clone, Copy)]
@@ -31,12 +32,14 @@ impl ProfileKind {
             ProfileKind::ShearX | ProfileKind::ShearY => HELP_SHEAR,
         }
     }
-    fn axis(self) -> &'static str {
-        match self {
-            ProfileKind::Pressure => "p (N/cm²)",
-            ProfileKind::ShearX => "τx (N/cm²)",
-            ProfileKind::ShearY => "τy (N/cm²)",
-        }
+    /// The y axis in `units`: "p (N/cm²)", "τx (kPa)".
+    fn axis(self, units: UnitSystem) -> String {
+        let symbol = match self {
+            ProfileKind::Pressure => "p",
+            ProfileKind::ShearX => "τx",
+            ProfileKind::ShearY => "τy",
+        };
+        format!("{symbol} ({})", stress(units).symbol)
     }
     fn id(self) -> &'static str {
         match self {
@@ -52,6 +55,11 @@ impl ProfileKind {
             ProfileKind::ShearY => &p.shear_y_n_per_cm2,
         }
     }
+}
+
+/// How a stress (N/cm²) is shown in `units`: N/cm² or kPa.
+fn stress(units: UnitSystem) -> Shown {
+    crate::units::of_input("N/cm²", units)
 }
 
 fn profile_line(p: &Profile, kind: ProfileKind) -> Vec<[f64; 2]> {
@@ -88,7 +96,9 @@ pub fn profile_plot_ui(ui: &mut egui::Ui, kind: ProfileKind, data: &PlotData, si
         title_ui(ui, kind.title(), kind.help(), size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
         let half_d = data.params.vehicle.contact_length_cm / 2.0;
-        base_plot(data, kind.id(), size, "x (cm, forward +)", kind.axis())
+        let x_axis = format!("x ({}, forward +)", data.length().symbol);
+        let scale = [data.length().factor, stress(data.units).factor];
+        scaled_plot(data, kind.id(), size, x_axis, kind.axis(data.units), scale)
             .include_x(-half_d)
             .include_x(half_d)
             .include_y(0.0)

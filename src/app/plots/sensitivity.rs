@@ -16,6 +16,7 @@ use crate::app::fields;
 use crate::app::session::SensitivityState;
 use crate::output::Output;
 use crate::sensitivity::{ParameterSensitivity, Sensitivities};
+use crate::units::UnitSystem;
 use egui::text::{LayoutJob, TextWrapping};
 use egui::{Color32, RichText, Sense, Stroke, Vec2, pos2};
 
@@ -208,6 +209,21 @@ pub fn derivative_unit(output: &str, input: &str) -> String {
     }
 }
 
+/// Input `p`'s derivative of output `o` (index `k`) in the display units
+/// `units`, and its unit: the file derivative × the output's factor / the
+/// input's ("m/kN" in SI for "cm/N").
+pub fn shown_derivative(
+    p: &ParameterSensitivity,
+    o: &Output,
+    k: usize,
+    units: UnitSystem,
+) -> (f64, String) {
+    let y = crate::units::of_output(o.quantity.unit, units);
+    let x = crate::units::of_input(p.parameter.unit, units);
+    let d = p.derivatives[k] * y.factor / x.factor;
+    (d, derivative_unit(y.symbol, x.symbol))
+}
+
 /// A value with its unit ("582 N", "0.2", "35 °").
 fn with_unit(x: f64, unit: &str) -> String {
     if unit.is_empty() {
@@ -219,18 +235,18 @@ fn with_unit(x: f64, unit: &str) -> String {
 
 /// The hover text of an input for output `o` (index `k`): its full name
 /// and path, value, derivative with units and elasticity in words.
-fn hover_text(p: &ParameterSensitivity, o: &Output, k: usize) -> String {
+fn hover_text(p: &ParameterSensitivity, o: &Output, k: usize, units: UnitSystem) -> String {
     let name = input_name(&p.parameter.name);
-    let (d, e) = (p.derivatives[k], p.elasticities[k]);
-    let y_unit = o.quantity.unit.symbol();
-    let unit = derivative_unit(y_unit, p.parameter.unit);
+    let e = p.elasticities[k];
+    let (d, unit) = shown_derivative(p, o, k, units);
+    let x = crate::units::of_input(p.parameter.unit, units);
     let ys = o.symbol();
     let mut text = format!(
         "{} ({})\nin the preset: {}\nvalue: {}\nd{ys}/d{} = {}{}",
         name.label,
         name.meaning,
         p.parameter.name,
-        with_unit(p.parameter.value, p.parameter.unit),
+        with_unit(x.value(p.parameter.value), x.symbol),
         name.symbol,
         fmt_num(d),
         if unit.is_empty() {
@@ -297,6 +313,7 @@ pub fn sensitivity_ui(
     state: Option<&OperatingState>,
     sens: Option<&SensitivityState>,
     height: f32,
+    units: UnitSystem,
 ) {
     let top = ui.cursor().top();
     let width = ui.available_width();
@@ -322,7 +339,7 @@ pub fn sensitivity_ui(
         width,
     );
     let (bars, rest) = ranked(s, k);
-    chooser_ui(ui, s, k, output, show_all, bars.len());
+    chooser_ui(ui, s, k, (output, show_all), bars.len(), units);
     let ys = o.symbol();
     ui.label(
         RichText::new(format!(
@@ -341,16 +358,16 @@ pub fn sensitivity_ui(
         // What is left for the chart: its rows and its scale, with the
         // line under it.
         let left = height - (ui.cursor().top() - top) - ui.spacing().item_spacing.y;
-        chart_ui(ui, &bars[..shown], &o, k, left);
+        chart_ui(ui, &bars[..shown], (&o, k, units), left);
     }
     if *show_all && !rest.is_empty() {
-        rest_ui(ui, &rest, &o, k);
+        rest_ui(ui, &rest, &o, k, units);
     }
     ui.label(
         RichText::new(format!(
             "Computed at K = {}, {} in {:.0} ms.",
             super::fmt_k(state.params.operation.steering_ratio),
-            given_text(state),
+            given_text(state, units),
             sens.compute_ms
         ))
         .small()
@@ -404,9 +421,9 @@ fn chooser_ui(
     ui: &mut egui::Ui,
     s: &Sensitivities,
     k: usize,
-    output: &mut String,
-    show_all: &mut bool,
+    (output, show_all): (&mut String, &mut bool),
     bars: usize,
+    units: UnitSystem,
 ) {
     let o = s.outputs[k];
     ui.horizontal_wrapped(|ui| {
@@ -424,9 +441,9 @@ fn chooser_ui(
         if chosen != k {
             *output = s.outputs[chosen].json_path();
         }
-        let value = s.values[k];
-        let unit = o.quantity.unit.symbol();
-        ui.label(format!("here {} = {}", o.symbol(), with_unit(value, unit)));
+        let y = crate::units::of_output(o.quantity.unit, units);
+        let here = with_unit(y.value(s.values[k]), y.symbol);
+        ui.label(format!("here {} = {here}", o.symbol()));
         ui.separator();
         ui.checkbox(show_all, format!("show all {} inputs", s.parameters.len()))
             .on_hover_text("Every input with a bar, then those without one (at zero, drawing only, no derivative here) with their derivatives");
@@ -454,13 +471,18 @@ fn no_bars_text(s: &Sensitivities, k: usize, oname: &str) -> String {
 }
 
 /// The inputs without a bar, each with why and its derivative.
-fn rest_ui(ui: &mut egui::Ui, rest: &[(&ParameterSensitivity, NoBar)], o: &Output, k: usize) {
+fn rest_ui(
+    ui: &mut egui::Ui,
+    rest: &[(&ParameterSensitivity, NoBar)],
+    o: &Output,
+    k: usize,
+    units: UnitSystem,
+) {
     let ys = o.symbol();
     ui.label(RichText::new("Inputs without a bar:").strong());
     for (p, why) in rest {
         let name = input_name(&p.parameter.name);
-        let d = p.derivatives[k];
-        let unit = derivative_unit(o.quantity.unit.symbol(), p.parameter.unit);
+        let (d, unit) = shown_derivative(p, o, k, units);
         let text = match why {
             NoBar::AtZero => format!(
                 "{}: 0, so no elasticity; d{ys}/d{} = {}",
@@ -475,26 +497,34 @@ fn rest_ui(ui: &mut egui::Ui, rest: &[(&ParameterSensitivity, NoBar)], o: &Outpu
             NoBar::Undefined => format!("{}: no derivative here", name.label),
         };
         ui.label(RichText::new(text).small())
-            .on_hover_text(hover_text(p, o, k));
+            .on_hover_text(hover_text(p, o, k, units));
     }
 }
 
 /// The given quantity as the status says it: "i_o = 0.2" or "T4 = 150 N".
-fn given_text(state: &OperatingState) -> String {
+fn given_text(state: &OperatingState, units: UnitSystem) -> String {
     match state.params.operation.mode {
         crate::params::Mode::OuterSlip(i) => format!("i_o = {}", fmt_num(i)),
-        crate::params::Mode::DrawbarPull(t) => format!("T4 = {} N", fmt_num(t)),
+        crate::params::Mode::DrawbarPull(t) => {
+            let n = crate::units::of_output(crate::output::Unit::Newton, units);
+            format!("T4 = {}", with_unit(n.value(t), n.symbol))
+        }
     }
 }
 
 /// The tornado chart: one row an input, its label left, its bar about
 /// the zero line, its elasticity beside the zero line on the bar's other
 /// side; a scale under it.
-fn chart_ui(ui: &mut egui::Ui, bars: &[&ParameterSensitivity], o: &Output, k: usize, height: f32) {
+fn chart_ui(
+    ui: &mut egui::Ui,
+    bars: &[&ParameterSensitivity],
+    (o, k, units): (&Output, usize, UnitSystem),
+    height: f32,
+) {
     // Rows touch (each bar keeps a margin inside its row).
     ui.scope(|ui| {
         ui.spacing_mut().item_spacing.y = 0.0;
-        chart_rows(ui, bars, o, k, height);
+        chart_rows(ui, bars, (o, k, units), height);
     });
 }
 
@@ -521,8 +551,7 @@ const TICKS: [f64; 5] = [-1.0, -0.5, 0.0, 0.5, 1.0];
 fn chart_rows(
     ui: &mut egui::Ui,
     bars: &[&ParameterSensitivity],
-    o: &Output,
-    k: usize,
+    (o, k, units): (&Output, usize, UnitSystem),
     height: f32,
 ) {
     let width = ui.available_width();
@@ -556,7 +585,7 @@ fn chart_rows(
     };
     let top = ui.cursor().top();
     for p in bars {
-        bar_row_ui(ui, &chart, p, o, k);
+        bar_row_ui(ui, &chart, p, (o, k, units));
     }
     // The zero line, the grid and the scale.
     let bottom = ui.cursor().top();
@@ -575,7 +604,12 @@ fn chart_rows(
 
 /// One input's row: its label, its bar about the zero line, its
 /// elasticity on the bar's other side; a widget with a label and a hover.
-fn bar_row_ui(ui: &mut egui::Ui, c: &Chart, p: &ParameterSensitivity, o: &Output, k: usize) {
+fn bar_row_ui(
+    ui: &mut egui::Ui,
+    c: &Chart,
+    p: &ParameterSensitivity,
+    (o, k, units): (&Output, usize, UnitSystem),
+) {
     let e = p.elasticities[k];
     let name = input_name(&p.parameter.name);
     let (rect, response) = ui.allocate_exact_size(Vec2::new(c.width, c.row_h), Sense::hover());
@@ -612,7 +646,7 @@ fn bar_row_ui(ui: &mut egui::Ui, c: &Chart, p: &ParameterSensitivity, o: &Output
     painter.galley(at, number, c.ink);
     let label = format!("{}: elasticity {e:+.3}", name.label);
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, &label));
-    response.on_hover_text(hover_text(p, o, k));
+    response.on_hover_text(hover_text(p, o, k, units));
 }
 
 /// The scale under the chart: the ticks' values and the axis' name.

@@ -1,6 +1,6 @@
 //! Side view of one track, to scale or with a vertical exaggeration.
 
-use super::{PlotData, SOIL, base_plot, fmt_k, no_point, pin_color, title_ui};
+use super::{PlotData, SOIL, fmt_k, no_point, pin_color, scaled_plot, title_ui};
 use crate::params::Params;
 use crate::solution::{OperatingPoint, Profile};
 use egui::{Color32, Vec2};
@@ -78,7 +78,9 @@ pub fn side_view_ui(ui: &mut egui::Ui, outer: bool, data: &PlotData, size: Vec2)
         ui.small("track bottom S · red: slip sinkage S_sl · brown: soil");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         let id = format!("side_{name}");
-        base_plot(data, &id, size, "x (cm, forward +)", "z (cm)")
+        let (len, m) = (data.length().symbol, data.length().factor);
+        let (x_axis, z_axis) = (format!("x ({len}, forward +)"), format!("z ({len})"));
+        scaled_plot(data, &id, size, x_axis, z_axis, [m, m])
             .data_aspect(1.0)
             .show(ui, |plot| {
                 let Some(prof) = data.point.and_then(track_of) else {

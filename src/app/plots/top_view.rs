@@ -2,9 +2,11 @@
 //! centre, the pole line and the shear on each track as arrows.
 
 use super::{
-    CURRENT, INNER, OUTER, PlotData, base_plot, fmt_radius, no_point, pin_color, title_ui,
+    CURRENT, INNER, OUTER, PlotData, fmt_radius, no_point, pin_color, scaled_plot, title_ui,
 };
+use crate::output::Unit;
 use crate::solution::OperatingPoint;
+use crate::units::UnitSystem;
 use egui::{Color32, Vec2};
 use egui_plot::{Arrows, Line, LineStyle, MarkerShape, Points, Polygon, Text};
 
@@ -25,7 +27,12 @@ pub fn top_view_ui(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
         ui.small("arrows: shear on track · red: R to O · dashed: pole");
         let size = Vec2::new(size.x, (size.y - 36.0).max(60.0));
         // Plot axes: X = −y (right positive), Y = x (forward).
-        base_plot(data, "top", size, "-y (cm, right +)", "x (cm, forward +)")
+        let (len, m) = (data.length().symbol, data.length().factor);
+        let (x_axis, y_axis) = (
+            format!("-y ({len}, right +)"),
+            format!("x ({len}, forward +)"),
+        );
+        scaled_plot(data, "top", size, x_axis, y_axis, [m, m])
             .data_aspect(1.0)
             .show(ui, |plot| {
                 vehicle_ui(plot, &g);
@@ -34,11 +41,14 @@ pub fn top_view_ui(ui: &mut egui::Ui, data: &PlotData, size: Vec2) {
                     return;
                 };
                 shear_arrows_ui(plot, &g, pt);
-                turning_centre_ui(plot, &g, pt);
+                turning_centre_ui(plot, &g, pt, data.units);
                 // Pole line x = x_p across the tracks.
                 plot.line(
                     Line::new(
-                        format!("pole x_p = {:.2} cm", pt.pole_x_cm),
+                        format!(
+                            "pole x_p = {}",
+                            crate::units::output_text(Unit::Cm, pt.pole_x_cm, 2, data.units)
+                        ),
                         vec![
                             [g.half_c + 2.0 * g.half_b, pt.pole_x_cm],
                             [-(g.half_c + 2.0 * g.half_b), pt.pole_x_cm],
@@ -138,14 +148,19 @@ fn shear_arrows_ui(plot: &mut egui_plot::PlotUi<'_>, g: &TopGeometry, pt: &Opera
 
 /// The turning centre O = (x_p, R), drawn at (−R, x_p), the radius to the
 /// vehicle's centre and the centre's path; far away, a note instead.
-fn turning_centre_ui(plot: &mut egui_plot::PlotUi<'_>, g: &TopGeometry, pt: &OperatingPoint) {
+fn turning_centre_ui(
+    plot: &mut egui_plot::PlotUi<'_>,
+    g: &TopGeometry,
+    pt: &OperatingPoint,
+    units: UnitSystem,
+) {
     let r = pt.turning_radius_cm;
     let o = [-r, pt.pole_x_cm];
     if g.far(r) {
         plot.text(Text::new(
             "O",
             [-g.half_c * 2.5, 0.0].into(),
-            format!("O far to the left\nR = {}", fmt_radius(r)),
+            format!("O far to the left\nR = {}", fmt_radius(r, units)),
         ));
         return;
     }
@@ -161,7 +176,7 @@ fn turning_centre_ui(plot: &mut egui_plot::PlotUi<'_>, g: &TopGeometry, pt: &Ope
         "O",
     ));
     plot.line(
-        Line::new(format!("R = {:.1} cm", r), vec![o, [0.0, 0.0]])
+        Line::new(format!("R = {}", fmt_radius(r, units)), vec![o, [0.0, 0.0]])
             .color(CURRENT)
             .width(1.5),
     );
@@ -187,7 +202,7 @@ fn pins_ui(plot: &mut egui_plot::PlotUi<'_>, g: &TopGeometry, data: &PlotData) {
             if !g.far(r) {
                 plot.line(
                     Line::new(
-                        format!("{}: R = {:.1} cm", pin.label, r),
+                        format!("{}: R = {}", pin.label, fmt_radius(r, data.units)),
                         vec![[-r, pp.pole_x_cm], [0.0, 0.0]],
                     )
                     .color(pin_color(pi))
