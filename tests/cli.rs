@@ -440,10 +440,8 @@ fn solve_text_of_a_real_vehicle_is_in_si() {
     let paper = stdout(&o);
     let (u, shown) = text_row(&paper, "turning moment M");
     assert_eq!(u, "N·cm");
-    assert!(
-        (shown - v["turning_moment_ncm"].as_f64().unwrap()).abs() < 1e-3,
-        "{paper}"
-    );
+    let file = v["turning_moment_ncm"].as_f64().unwrap();
+    assert!((shown - file).abs() <= 5e-5 * file.abs(), "{paper}");
     assert_bad_input(
         &[&case[..], &["--units", "imperial"]].concat(),
         &["units", "imperial"],

@@ -1278,13 +1278,14 @@ fn the_view_menu_switches_the_units_to_si() {
         .parse()
         .unwrap_or_else(|_| panic!("not a radius in m: {text:?}"));
     assert!((r_m - r_cm / 100.0).abs() <= 5e-5, "{text} vs {r_cm} cm");
-    // The weight's slider edits kN and writes N.
-    h.get_by_label("Vehicle").click();
+    // The cohesion's slider edits kPa and writes N/cm².
+    h.get_by_label("Soil").click();
     h.run_steps(2);
-    h.get_by_role_and_label(Role::Slider, "W")
-        .set_value_accesskit(0.6);
+    h.get_by_role_and_label(Role::Slider, "mcL")
+        .set_value_accesskit(2.5);
     h.run_steps(3);
-    assert!((h.state().inputs.raw.vehicle.weight_n - 600.0).abs() < 1e-9);
+    let c = h.state().inputs.raw.soil.shear_long.cohesion_n_per_cm2;
+    assert!((c - 0.25).abs() < 1e-12, "{c}");
     // Following the vehicle: the M113 is shown in SI.
     let mut app = TrackturnApp::default();
     app.load_builtin("m113_dry_sand");
