@@ -118,8 +118,26 @@ impl LimitReason {
         )
     }
 
+    /// What ends the turn in a few words, for a legend or a label.
+    pub fn short(&self) -> &'static str {
+        match self {
+            LimitReason::Skid { .. } => "faster, the vehicle skids sideways",
+            LimitReason::PoleBehind { .. } => {
+                "faster, the turning centre leaves the track at its rear"
+            }
+            LimitReason::Fold => "no steady turn faster",
+            LimitReason::RollOver { .. } => "faster, it rolls over",
+            LimitReason::PitchOver { .. } => "faster, it pitches over",
+            LimitReason::TrackOffSoil { .. } => "faster, a track lifts off the soil",
+            LimitReason::TrackUnloaded { .. } => "faster, a track carries no load",
+            LimitReason::NoSaneAtRest => "no steady turn even at rest",
+            LimitReason::SaneAtTop { .. } => "a steady turn up to the top speed searched",
+            LimitReason::Unresolved => "not located",
+        }
+    }
+
     /// What ends the turn, in a student's words (without the speed).
-    fn words(&self) -> String {
+    pub fn words(&self) -> String {
         let side = |inner: bool| if inner { "inner" } else { "outer" };
         match *self {
             LimitReason::Skid { half_length_cm } => format!(

@@ -822,7 +822,7 @@ fn each_experiment_opens_and_shows_its_case() {
         let want = match e.focus {
             trackturn::experiments::Focus::Curves => Tab::Curves,
             trackturn::experiments::Focus::Tracks => Tab::Tracks,
-            trackturn::experiments::Focus::Speed => Tab::Curves,
+            trackturn::experiments::Focus::Speed => Tab::Speed,
         };
         assert_eq!(app.view.tab, want, "{}", e.id);
         let params = trackturn::preset::Preset::try_from(raw).unwrap().params;

@@ -110,7 +110,7 @@ pub struct OperatingState {
 }
 
 /// One curve of the set: a steering ratio and its points in traced order.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Curve {
     pub steering_ratio: f64,
     pub points: Vec<SweepPoint>,
@@ -131,6 +131,17 @@ impl Curve {
         contact_length_cm: f64,
         f: impl Fn(&OperatingPoint) -> f64,
     ) -> Vec<(Option<&'static str>, Vec<[f64; 2]>)> {
+        self.segments_by(contact_length_cm, |_, pt| pt.outer_slip, f)
+    }
+
+    /// [`Curve::segments`] with the abscissa `x` of a point (its swept
+    /// value and its operating point): the speed of a curve against speed.
+    pub fn segments_by(
+        &self,
+        contact_length_cm: f64,
+        x: impl Fn(f64, &OperatingPoint) -> f64,
+        f: impl Fn(&OperatingPoint) -> f64,
+    ) -> Vec<(Option<&'static str>, Vec<[f64; 2]>)> {
         let mut out: Vec<(Option<&'static str>, Vec<[f64; 2]>)> = vec![];
         let mut current: Vec<[f64; 2]> = vec![];
         let mut current_sane: Option<&'static str> = None;
@@ -141,7 +152,7 @@ impl Curve {
             match point {
                 Some(pt) => {
                     let y = f(pt);
-                    let xy = [pt.outer_slip, y];
+                    let xy = [x(p.given, pt), y];
                     let sane = (!pt.warnings.is_empty()).then(|| {
                         unphysical(contact_length_cm, pt)
                             .first()

@@ -452,21 +452,10 @@ fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64) {
     }
 }
 
-/// Lab models (the paper's 582 N bulldozer) and real vehicles differ in
-/// speed by a factor of 100: the slider's top, cm/s, by the vehicle's
-/// `weight`, N (the number box beside takes any speed of the input's range).
-fn speed_slider_top_cm_s(weight: f64) -> f64 {
-    if weight < 10_000.0 {
-        250.0
-    } else {
-        40.0 / 0.036
-    }
-}
-
 /// The outer track's speed `V_to` (MODEL.md §8a): a slider in km/h with
 /// the number in cm/s beside it, both editing the same value.
 fn speed_ui(ui: &mut egui::Ui, speed_cm_s: &mut f64, weight: f64) {
-    let top_kmh = speed_slider_top_cm_s(weight) * 0.036;
+    let top_kmh = super::speed::slider_top_cm_s(weight) * 0.036;
     let mut kmh = *speed_cm_s * 0.036;
     let tip = "V_to, the speed at which the outer sprocket drives its track. 0 is the paper's                slow, quasi-static turn; at speed the turn's centrifugal force moves load onto                the outer track and the turning centre forward (MODEL.md §8a)";
     ui.horizontal(|ui| {

@@ -68,6 +68,8 @@ pub enum Tab {
     Curves,
     /// Side views, contact pressure and shear stresses along the tracks.
     Tracks,
+    /// The turn against the outer track's speed, with its limit speed.
+    Speed,
     /// The top view, large.
     TopView,
     /// A tornado chart of the elasticities of one output in every input
@@ -417,7 +419,7 @@ impl TrackturnApp {
                 self.view.tab = match e.focus {
                     Focus::Curves => Tab::Curves,
                     Focus::Tracks => Tab::Tracks,
-                    Focus::Speed => Tab::Curves,
+                    Focus::Speed => Tab::Speed,
                 };
                 self.experiment = Some(e);
                 self.message = None;
@@ -834,7 +836,12 @@ impl TrackturnApp {
             egui::CollapsingHeader::new("Numbers")
                 .default_open(false)
                 .show(ui, |ui| {
-                    numbers::numbers_ui(ui, self.session.operating_state(), self.units())
+                    numbers::numbers_ui(
+                        ui,
+                        self.session.operating_state(),
+                        self.session.speed().limit(),
+                        self.units(),
+                    )
                 });
         }
     }
@@ -873,6 +880,7 @@ impl TrackturnApp {
             scrolls_column: false,
             measured: self.data_window.measurements(),
             units: self.units(),
+            speed: Some(self.session.speed()),
         }
     }
 
@@ -900,7 +908,12 @@ impl TrackturnApp {
             egui::CollapsingHeader::new("Numbers")
                 .default_open(false)
                 .show(ui, |ui| {
-                    numbers::numbers_ui(ui, self.session.operating_state(), self.units())
+                    numbers::numbers_ui(
+                        ui,
+                        self.session.operating_state(),
+                        self.session.speed().limit(),
+                        self.units(),
+                    )
                 });
         }
     }
@@ -967,7 +980,12 @@ impl TrackturnApp {
                 .default_size(270.0)
                 .show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| {
-                        numbers::numbers_ui(ui, self.session.operating_state(), self.units());
+                        numbers::numbers_ui(
+                            ui,
+                            self.session.operating_state(),
+                            self.session.speed().limit(),
+                            self.units(),
+                        );
                         self.perf_ui(ui);
                     });
                 });

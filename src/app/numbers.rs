@@ -5,6 +5,7 @@
 //! of them, in the chosen display units ([`crate::units`]).
 
 use super::compute::OperatingState;
+use crate::limit::LimitSpeed;
 use crate::output::{self, Output, Side};
 use crate::solution::{OperatingPoint, Solution};
 use crate::units::{self, UnitSystem};
@@ -52,7 +53,12 @@ fn row_ui(ui: &mut egui::Ui, o: Output, pt: &OperatingPoint, system: UnitSystem)
 
 /// The panel, in the display units `system`. `state` is the result for
 /// the current (or last valid) inputs; `None` before the first solve.
-pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>, system: UnitSystem) {
+pub fn numbers_ui(
+    ui: &mut egui::Ui,
+    state: Option<&OperatingState>,
+    limit: Option<&LimitSpeed>,
+    system: UnitSystem,
+) {
     ui.heading("Operating point");
     let Some(state) = state else {
         ui.label("not solved yet");
@@ -84,6 +90,7 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>, system: Uni
             for q in output::point_quantities() {
                 row_ui(ui, Output::of(q), pt, system);
             }
+            limit_row_ui(ui, limit, system);
         });
     for (side, title) in [(Side::Outer, "Outer track"), (Side::Inner, "Inner track")] {
         egui::CollapsingHeader::new(title)
@@ -100,6 +107,27 @@ pub fn numbers_ui(ui: &mut egui::Ui, state: Option<&OperatingState>, system: Uni
             });
     }
     residuals_ui(ui, sol, system);
+}
+
+/// The limit speed of the case (MODEL.md §8a), "…" while it is searched.
+fn limit_row_ui(ui: &mut egui::Ui, limit: Option<&LimitSpeed>, system: UnitSystem) {
+    let tip = "V_lim: the largest speed of the outer track with a steady turn at this steering \
+               ratio and slip (or pull); faster, the turn's physical branch ends. MODEL.md §8a";
+    let shown = crate::units::of_output(crate::output::Unit::CmPerS, system);
+    ui.label("limit speed V_lim").on_hover_text(match limit {
+        Some(l) => format!("{tip}\n\n{}", l.message()),
+        None => tip.to_string(),
+    });
+    let number = match limit {
+        None => "…".to_string(),
+        Some(l) => match l.limit_speed_cm_s.filter(|_| l.reason.located()) {
+            Some(v) => format!("{:.1}", shown.value(v)),
+            None => "—".to_string(),
+        },
+    };
+    ui.label(RichText::new(number).monospace());
+    ui.label(shown.symbol);
+    ui.end_row();
 }
 
 fn residuals_ui(ui: &mut egui::Ui, sol: &Solution, system: UnitSystem) {

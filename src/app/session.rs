@@ -7,9 +7,9 @@
 //! advances the rescue and then the curves within the frame's budget.
 //! Pins keep a result as a reference. Nothing runs when nothing changed.
 
-use super::speed::SpeedCurve;
 use super::compute::{self, Curve, CurveSet, OperatingState, Pin};
 use super::plots::fmt_k;
+use super::speed::SpeedCurve;
 use crate::driver::Solve;
 use crate::machine;
 use crate::params::Params;

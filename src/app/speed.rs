@@ -10,7 +10,8 @@
 //! moves the operating point along it and re-traces nothing; any other
 //! input starts both again.
 
-use crate::continuation::{SweepPoint, SweepVariable, Tracer};
+use super::compute::Curve;
+use crate::continuation::{SweepVariable, Tracer};
 use crate::limit::{LimitSearch, LimitSpeed};
 use crate::machine;
 use crate::params::Params;
@@ -41,7 +42,8 @@ pub struct SpeedCurve {
     limit_search: Option<LimitSearch>,
     limit: Option<LimitSpeed>,
     tracer: Option<Tracer>,
-    points: Vec<SweepPoint>,
+    /// The curve (its points' `given` is the speed, cm/s).
+    curve: Curve,
     /// The speeds traced, cm/s.
     grid: Vec<f64>,
 }
@@ -85,12 +87,13 @@ impl SpeedCurve {
         let Some(tracer) = self.tracer.as_mut() else {
             return 0;
         };
-        let before = self.points.len();
-        let points = &mut self.points;
+        let before = self.curve.points.len();
+        let points = &mut self.curve.points;
         if machine::run_within(tracer, |p| points.push(p), out_of_time).is_some() {
             self.tracer = None;
+            self.curve.done = true;
         }
-        self.points.len() - before
+        self.curve.points.len() - before
     }
 
     /// The tracer over [`CURVE_POINTS`] speeds from rest to a little past
@@ -107,6 +110,7 @@ impl SpeedCurve {
             .map(|i| top * i as f64 / (CURVE_POINTS - 1) as f64)
             .collect();
         let k = base.operation.steering_ratio;
+        self.curve.steering_ratio = k;
         self.tracer = Some(Tracer::new(base, k, SweepVariable::Speed, &self.grid));
     }
 
@@ -115,9 +119,15 @@ impl SpeedCurve {
         self.limit.as_ref()
     }
 
-    /// The curve's points so far, in traced order (`given` is the speed).
-    pub fn points(&self) -> &[SweepPoint] {
-        &self.points
+    /// The curve so far, in traced order (its points' `given` is the
+    /// speed, cm/s).
+    pub fn curve(&self) -> &Curve {
+        &self.curve
+    }
+
+    /// The curve's points so far.
+    pub fn points(&self) -> &[crate::continuation::SweepPoint] {
+        &self.curve.points
     }
 
     /// The speeds of the curve, cm/s (empty until the limit is found).
@@ -161,7 +171,10 @@ mod tests {
             .iter()
             .filter(|q| q.given < limit && crate::continuation::is_sane(&q.solution))
             .count();
-        assert!(sane_below >= CURVE_POINTS * 3 / 4, "{sane_below} sane points below the limit");
+        assert!(
+            sane_below >= CURVE_POINTS * 3 / 4,
+            "{sane_below} sane points below the limit"
+        );
         assert!(
             c.points()
                 .iter()
@@ -172,7 +185,10 @@ mod tests {
         let n = c.points().len();
         p.operation.outer_track_speed_cm_s = 50.0;
         c.request(&p);
-        assert!(!c.pending() && c.points().len() == n, "the speed alone keeps the curve");
+        assert!(
+            !c.pending() && c.points().len() == n,
+            "the speed alone keeps the curve"
+        );
         p.operation.steering_ratio = 2.2;
         c.request(&p);
         assert!(c.pending() && c.points().is_empty(), "K starts again");

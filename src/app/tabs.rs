@@ -7,6 +7,10 @@
 //! something new); nothing else lists the tabs.
 
 use super::Tab;
+use super::plots::speed::{
+    self, SPEED_GIVEN, SPEED_LATERAL, SPEED_LOAD, SPEED_POLE, SPEED_RADIUS, SPEED_ROLL,
+    SpeedQuantity,
+};
 use super::plots::{
     self, DRAWBAR_PULL, INNER_SLIP, MOMENT, PlotData, ProfileKind, Quantity, RADIUS,
     SINK_INNER_FRONT, SINK_INNER_REAR, SINK_OUTER_FRONT, SINK_OUTER_REAR,
@@ -28,6 +32,8 @@ pub enum Plot {
     TopView,
     /// A profile along the tracks.
     Profile(ProfileKind),
+    /// A quantity against the outer track's speed ([`speed::speed_plot_ui`]).
+    Speed(&'static SpeedQuantity),
 }
 
 /// A place in a row of the wide layout.
@@ -61,6 +67,8 @@ pub enum Row {
     },
     /// The profiles' legend (outer and inner track, rollers, pins).
     ProfileLegend,
+    /// The limit speed of the case in words (the speed view).
+    SpeedLimit,
 }
 
 /// What a tab shows above and in its plots.
@@ -85,11 +93,15 @@ const fn curve(q: &'static Quantity) -> Slot {
     Slot::One(Plot::Curve(q, None), 1)
 }
 
+const fn speed_plot(q: &'static SpeedQuantity) -> Slot {
+    Slot::One(Plot::Speed(q), 1)
+}
+
 /// The side views of both tracks.
 const SIDES: [Plot; 2] = [Plot::SideView(true), Plot::SideView(false)];
 
 /// Every tab, in the toolbar's order.
-pub const TABS: [TabEntry; 5] = [
+pub const TABS: [TabEntry; 6] = [
     TabEntry {
         tab: Tab::Overview,
         name: "Overview",
@@ -133,6 +145,35 @@ pub const TABS: [TabEntry; 5] = [
                         curve(&MOMENT),
                         Slot::One(Plot::Curve(&SINK_OUTER_FRONT, Some(&SINK_OUTER_REAR)), 1),
                         Slot::One(Plot::Curve(&SINK_INNER_FRONT, Some(&SINK_INNER_REAR)), 1),
+                    ],
+                },
+            ],
+        }),
+    },
+    TabEntry {
+        tab: Tab::Speed,
+        name: "Curves vs speed",
+        layout: Some(Layout {
+            legend: false,
+            sinkage_key: false,
+            rows: &[
+                Row::SpeedLimit,
+                Row::Plots {
+                    cols: 3.0,
+                    height: Height::Share(2.0),
+                    slots: &[
+                        speed_plot(&SPEED_RADIUS),
+                        speed_plot(&SPEED_POLE),
+                        speed_plot(&SPEED_GIVEN),
+                    ],
+                },
+                Row::Plots {
+                    cols: 3.0,
+                    height: Height::Rest,
+                    slots: &[
+                        speed_plot(&SPEED_LOAD),
+                        speed_plot(&SPEED_ROLL),
+                        speed_plot(&SPEED_LATERAL),
                     ],
                 },
             ],
@@ -206,6 +247,7 @@ fn plot_ui(ui: &mut egui::Ui, plot: Plot, data: &PlotData, size: Vec2) {
         Plot::SideView(outer) => plots::side_view_ui(ui, outer, data, size),
         Plot::TopView => plots::top_view_ui(ui, data, size),
         Plot::Profile(kind) => plots::profile_plot_ui(ui, kind, data, size),
+        Plot::Speed(q) => speed::speed_plot_ui(ui, q, data, size),
     }
 }
 
@@ -235,6 +277,7 @@ pub fn plots_ui(ui: &mut egui::Ui, layout: &Layout, data: &PlotData) {
     for row in layout.rows {
         match *row {
             Row::ProfileLegend => plots::profile_legend_ui(ui),
+            Row::SpeedLimit => speed::limit_line_ui(ui, data),
             Row::Plots {
                 cols,
                 height,
@@ -284,6 +327,7 @@ pub fn column_ui(ui: &mut egui::Ui, layout: &Layout, data: &PlotData) {
     for row in layout.rows {
         match *row {
             Row::ProfileLegend => plots::profile_legend_ui(ui),
+            Row::SpeedLimit => speed::limit_line_ui(ui, data),
             Row::Plots { slots, .. } => {
                 for slot in slots {
                     match *slot {

@@ -14,6 +14,7 @@ pub mod curves;
 pub mod profiles;
 pub mod sensitivity;
 pub mod side_view;
+pub mod speed;
 pub mod top_view;
 
 pub use curves::{
@@ -84,6 +85,8 @@ pub struct PlotData<'a> {
     pub measured: Option<&'a crate::measured::Measurements>,
     /// The display units of every axis, hover and label.
     pub units: UnitSystem,
+    /// The turn against speed (the *Curves vs speed* view).
+    pub speed: Option<&'a crate::app::speed::SpeedCurve>,
 }
 
 impl PlotData<'_> {
