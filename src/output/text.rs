@@ -8,7 +8,7 @@
 
 use super::{Output, Side, Unit, point_quantities, track_quantities};
 use crate::params::{Mode, Params};
-use crate::solution::{Solution, TrackResult};
+use crate::solution::{OperatingPoint, Solution, TrackResult};
 use crate::units::{self, UnitSystem};
 use std::fmt::Write as _;
 
@@ -118,6 +118,13 @@ pub fn solve_text(
         let [a, b] = Side::BOTH.map(|side| fmt_in(q.unit, Output::track(q, side).value(p), system));
         let _ = writeln!(s, "{name:<28} {unit:<6} {a:>14} {b:>14}");
     }
+    tail(&mut s, p, system);
+    s
+}
+
+/// The table's end: the span deflections of both tracks (in `system`'s
+/// length) and the sanity check's warnings.
+fn tail(s: &mut String, p: &OperatingPoint, system: UnitSystem) {
     let cm = units::of_output(Unit::Cm, system);
     let spans = |t: &TrackResult| {
         t.span_deflection_cm
@@ -140,7 +147,6 @@ pub fn solve_text(
             let _ = writeln!(s, "warning: {w}");
         }
     }
-    s
 }
 
 #[cfg(test)]
