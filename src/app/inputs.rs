@@ -320,7 +320,7 @@ pub fn inputs_ui(
         );
     }
     ui.separator();
-    operation_ui(ui, inputs, &mut request);
+    operation_ui(ui, inputs, &mut request, units);
     curve_ks_ui(ui, inputs, state);
     ui.separator();
     sections_ui(ui, inputs, units);
@@ -367,7 +367,12 @@ fn reset_ui(ui: &mut egui::Ui, inputs: &Inputs, request: &mut Option<Request>) {
 
 /// The operating point: K, the given quantity and its slider, the traction
 /// angle, the closure.
-fn operation_ui(ui: &mut egui::Ui, inputs: &mut Inputs, request: &mut Option<Request>) {
+fn operation_ui(
+    ui: &mut egui::Ui,
+    inputs: &mut Inputs,
+    request: &mut Option<Request>,
+    units: UnitSystem,
+) {
     let op = &mut inputs.raw.operation;
     super::page::mark(
         "steering-ratio",
@@ -381,7 +386,7 @@ fn operation_ui(ui: &mut egui::Ui, inputs: &mut Inputs, request: &mut Option<Req
     mode_ui(ui, &op.mode, request);
     let weight = inputs.raw.vehicle.weight_n;
     let op = &mut inputs.raw.operation;
-    given_ui(ui, &mut op.mode, weight);
+    given_ui(ui, &mut op.mode, weight, units);
     speed_ui(ui, &mut op.outer_track_speed_cm_s, weight);
     let op = &mut inputs.raw.operation;
     ui.add(
@@ -429,7 +434,7 @@ fn mode_ui(ui: &mut egui::Ui, mode: &Mode, request: &mut Option<Request>) {
 
 /// The given quantity's slider (the drawbar pull's range from the
 /// vehicle's `weight`, N).
-fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64) {
+fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64, units: UnitSystem) {
     match mode {
         Mode::OuterSlip(i) => {
             ui.add(
@@ -440,14 +445,22 @@ fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64) {
             .on_hover_text("i_o = 1 − V_o/V_to, slip of the outer track (MODEL.md §2, K2)");
         }
         Mode::DrawbarPull(t4) => {
+            // Edited in the display unit (kN in SI), written back in N.
+            let s = crate::units::of_output(crate::output::Unit::Newton, units);
             let hi = (0.8 * weight).max(1.0);
-            ui.add(
-                Slider::new(t4, -0.3 * weight..=hi)
-                    .text("Drawbar pull T4")
-                    .suffix(" N")
-                    .max_decimals(1),
-            )
-            .on_hover_text("T4, pull of the towed load at the hitch, N (MODEL.md §1, §8)");
+            let mut shown = s.value(*t4);
+            let changed = ui
+                .add(
+                    Slider::new(&mut shown, s.value(-0.3 * weight)..=s.value(hi))
+                        .text("Drawbar pull T4")
+                        .suffix(s.suffix())
+                        .max_decimals(1 + s.extra_decimals),
+                )
+                .on_hover_text("T4, pull of the towed load at the hitch (MODEL.md §1, §8)")
+                .changed();
+            if changed {
+                *t4 = s.to_file(shown);
+            }
         }
     }
 }

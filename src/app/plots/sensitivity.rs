@@ -76,51 +76,28 @@ pub fn input_name(path: &str) -> InputName {
             tag: Some(f.tag),
         };
     }
-    match path {
-        "operation.steering_ratio" => named(
-            "steering ratio K",
-            "K",
-            "speed of the outer over the inner track, V_to / V_ti",
-            Some("§2, K1"),
-        ),
-        "operation.mode.OuterSlip" => named(
-            "outer slip i_o",
-            "i_o",
-            "slip of the outer track, 1 − V_o/V_to (given)",
-            Some("§2, K2"),
-        ),
-        "operation.mode.DrawbarPull" => named(
-            "drawbar pull T4",
-            "T4",
-            "pull of the towed load at the hitch (given)",
-            Some("§1, §8"),
-        ),
-        "operation.traction_angle_deg" => named(
-            "traction angle α",
-            "α",
-            "angle of the drawbar pull, positive toward the turning centre",
-            Some("§1, §8"),
-        ),
-        _ => {
-            if let Some(j) = path
-                .strip_prefix("vehicle.road_roller_x_cm[")
-                .and_then(|r| r.strip_suffix(']'))
-                .and_then(|j| j.parse::<usize>().ok())
-            {
-                let symbol = format!("X{}", j + 1);
-                return InputName {
-                    label: format!("road roller position {symbol}"),
-                    meaning: format!(
-                        "position of road roller {} from mid-contact, forward positive",
-                        j + 1
-                    ),
-                    symbol,
-                    tag: Some("§2, G4"),
-                };
-            }
-            named(path, path, path, None)
-        }
+    // The operating point's rows, by the input table (its label holds the
+    // symbol: "steering ratio K").
+    if let Some((i, None)) = crate::inputs::find(path).filter(|(i, _)| !i.label.is_empty()) {
+        return named(i.label, i.symbol, i.meaning, Some(i.tag));
     }
+    if let Some(j) = path
+        .strip_prefix("vehicle.road_roller_x_cm[")
+        .and_then(|r| r.strip_suffix(']'))
+        .and_then(|j| j.parse::<usize>().ok())
+    {
+        let symbol = format!("X{}", j + 1);
+        return InputName {
+            label: format!("road roller position {symbol}"),
+            meaning: format!(
+                "position of road roller {} from mid-contact, forward positive",
+                j + 1
+            ),
+            symbol,
+            tag: Some("§2, G4"),
+        };
+    }
+    named(path, path, path, None)
 }
 
 /// The name of an output for the chooser: "turning radius R", "sinkage
