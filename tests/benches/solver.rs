@@ -147,19 +147,19 @@ fn bench(c: &mut Criterion) {
 }
 
 /// Issue 21: the residuals at speed (the centrifugal terms evaluated)
-/// against at rest (skipped), each at its own solved point.
+/// against at rest (skipped), at the same unknowns (the solved point at
+/// rest), so that the march does the same work: the paper's 3.2 cm/s and
+/// 100 cm/s against 0.
 fn speed_residuals(c: &mut Criterion) {
     let mut p = load_builtin("model_bulldozer").unwrap().params;
-    for (name, v) in [
-        ("at rest, V_to = 0", 0.0),
-        ("at speed, V_to = 100 cm/s", 100.0),
-    ] {
+    p.operation.outer_track_speed_cm_s = 0.0;
+    let pt = trackturn::solve(&p).point.unwrap();
+    let u = solver::unknowns_from(&Model::new(&p), &pt);
+    for v in [0.0, 3.2, 100.0] {
         p.operation.outer_track_speed_cm_s = v;
         let model = Model::new(&p);
-        let pt = trackturn::solve(&p).point.unwrap();
-        let u = solver::unknowns_from(&model, &pt);
         let mut ws = model.workspace();
-        c.bench_function(&format!("residuals (f64, n=100), {name}"), |b| {
+        c.bench_function(&format!("residuals (f64, n=100), V_to = {v} cm/s"), |b| {
             b.iter(|| solver::residuals(&model, black_box(&u), 0.2, &mut ws))
         });
     }
