@@ -250,6 +250,8 @@ struct Bracket {
     prev: Option<(f64, Vector)>,
     hi: Option<Beyond>,
     step_cm_s: f64,
+    /// The speed whose fold a whole solve has confirmed (not tried again).
+    confirmed_cm_s: Option<f64>,
 }
 
 enum Stage {
@@ -259,6 +261,12 @@ enum Stage {
         speed_cm_s: f64,
     },
     Search(Box<Bracket>),
+    /// Before a fold is believed: the whole solve at the first speed past
+    /// the last sane one (warm from it, then its fall-backs).
+    Confirm {
+        solve: Box<Solve>,
+        bracket: Box<Bracket>,
+    },
     Spent,
 }
 
@@ -328,6 +336,7 @@ impl LimitSearch {
                     prev: None,
                     hi: None,
                     step_cm_s: FIRST_STEP_CM_S,
+                    confirmed_cm_s: None,
                 }));
                 Step::Pending
             }
@@ -378,6 +387,11 @@ impl LimitSearch {
     fn search_step(&mut self, mut b: Box<Bracket>) -> Step<std::convert::Infallible, LimitSpeed> {
         let v = match self.next_speed(&b) {
             Ok(v) => v,
+            Err(LimitReason::Fold)
+                if b.hi.is_some_and(|h| b.confirmed_cm_s != Some(h.speed_cm_s)) =>
+            {
+                return self.confirm_fold(b);
+            }
             Err(reason) => return Step::Done(outcome(&b, reason)),
         };
         self.steps += 1;
@@ -423,6 +437,70 @@ impl LimitSearch {
     }
 }
 
+impl LimitSearch {
+    /// A fold found by Newton from the last sane point may be a stretch
+    /// too steep for it (the M113 at K 1.8, i_o 0.2 from rest: Newton
+    /// stops at 459.9 cm/s where the curve goes on, sane, to 492 cm/s):
+    /// the whole solve of the speed past it decides.
+    fn confirm_fold(&mut self, b: Box<Bracket>) -> Step<std::convert::Infallible, LimitSpeed> {
+        let (Some(h), Some(pt)) = (b.hi, b.lo.solution.converged_point()) else {
+            return Step::Done(outcome(&b, LimitReason::Fold));
+        };
+        let mut p = self.case.clone();
+        p.operation.outer_track_speed_cm_s = h.speed_cm_s;
+        self.stage = Stage::Confirm {
+            solve: Box::new(Solve::warm(&p, pt, &SolveOptions::default())),
+            bracket: b,
+        };
+        Step::Pending
+    }
+
+    /// One step of the confirming solve; then the search goes on from its
+    /// sane point, or ends at the fold or at what is wrong with its point.
+    fn confirm_step(
+        &mut self,
+        mut solve: Box<Solve>,
+        mut b: Box<Bracket>,
+    ) -> Step<std::convert::Infallible, LimitSpeed> {
+        let sol = match machine::step(solve.as_mut()) {
+            Step::Done(sol) => sol,
+            _ => {
+                self.stage = Stage::Confirm { solve, bracket: b };
+                return Step::Pending;
+            }
+        };
+        self.start_runs += solve.runs();
+        let Some(mut h) = b.hi else {
+            return Step::Done(outcome(&b, LimitReason::Fold));
+        };
+        b.confirmed_cm_s = Some(h.speed_cm_s);
+        match sol.converged_point() {
+            Some(pt) if is_sane(&sol) => {
+                let u = solver::unknowns_from(&self.model, pt);
+                let old = std::mem::replace(
+                    &mut b.lo,
+                    Sane {
+                        speed_cm_s: h.speed_cm_s,
+                        u,
+                        solution: sol,
+                    },
+                );
+                b.prev = Some((old.speed_cm_s, old.u));
+                b.hi = None;
+                b.step_cm_s = 1.0;
+            }
+            Some(pt) => {
+                let d = self.case.vehicle.contact_length_cm;
+                h.finding = solver::unphysical(d, pt).first().copied();
+                b.hi = Some(h);
+            }
+            None => {}
+        }
+        self.stage = Stage::Search(b);
+        Step::Pending
+    }
+}
+
 /// The search's outcome from its bracket.
 fn outcome(b: &Bracket, reason: LimitReason) -> LimitSpeed {
     LimitSpeed {
@@ -442,6 +520,7 @@ impl Machine for LimitSearch {
         match std::mem::replace(&mut self.stage, Stage::Spent) {
             Stage::Start { solve, speed_cm_s } => self.start_step(solve, speed_cm_s),
             Stage::Search(b) => self.search_step(b),
+            Stage::Confirm { solve, bracket } => self.confirm_step(solve, bracket),
             Stage::Spent => Step::Done(LimitSpeed {
                 limit_speed_cm_s: None,
                 reason: LimitReason::Unresolved,
@@ -453,7 +532,7 @@ impl Machine for LimitSearch {
 
     fn runs(&self) -> u64 {
         let running = match &self.stage {
-            Stage::Start { solve, .. } => solve.runs(),
+            Stage::Start { solve, .. } | Stage::Confirm { solve, .. } => solve.runs(),
             _ => 0,
         };
         self.start_runs + running + self.ws.solves

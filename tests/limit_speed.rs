@@ -129,3 +129,20 @@ fn a_limit_search_from_an_insane_speed_starts_at_rest() {
     assert!((va - vb).abs() <= 2.0 * TOLERANCE_CM_S, "{va} vs {vb}");
     assert_eq!(a.reason.code(), b.reason.code());
 }
+
+/// The M113 (K 1.8, i_o 0.2) from rest: Newton from the last sane point
+/// stops at 459.9 cm/s, where the curve grows steep; a whole solve of the
+/// speed past it finds the sane turn, and the search goes on to the same
+/// limit as from the preset's 300 cm/s, where the pole reaches the front.
+#[test]
+fn a_steep_stretch_is_not_taken_for_a_fold() {
+    let p = load_builtin("m113_dry_sand").unwrap().params;
+    let mut rest = p.clone();
+    rest.operation.outer_track_speed_cm_s = 0.0;
+    let (a, b) = (limit_speed(&rest), limit_speed(&p));
+    let (va, vb) = (a.limit_speed_cm_s.unwrap(), b.limit_speed_cm_s.unwrap());
+    assert!(matches!(a.reason, LimitReason::Skid { .. }), "{:?}", a.reason);
+    assert!(matches!(b.reason, LimitReason::Skid { .. }), "{:?}", b.reason);
+    assert!((va - vb).abs() <= 2.0 * TOLERANCE_CM_S, "{va} vs {vb}");
+    assert!(sane_at(&rest, 470.0), "a sane turn past 459.9 cm/s");
+}

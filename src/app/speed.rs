@@ -64,7 +64,9 @@ impl SpeedCurve {
             return;
         }
         *self = SpeedCurve {
-            limit_search: Some(LimitSearch::new(params)),
+            // From rest: a search started past the limit spends its start
+            // solve's fall-backs there (241 runs instead of 14).
+            limit_search: Some(LimitSearch::new(&key)),
             key: Some(key),
             ..SpeedCurve::default()
         };

@@ -45,13 +45,13 @@ pub const SPEED_RADIUS: SpeedQuantity = SpeedQuantity {
 };
 pub const SPEED_POLE: SpeedQuantity = SpeedQuantity {
     id: "v_xp",
-    title: "Turning centre along the track x_p",
+    title: "Turning centre x_p",
     help: "What it shows: where the turning centre lies along the vehicle, forward of the middle of the track positive; the grey lines are the front and rear ends of the track on the ground.\n\nBehind it: the centrifugal force moves the turning centre forward. When it reaches the front of the track, the whole track slides outward: the vehicle skids sideways (Wong's high-speed turning). That is the limit speed here.\n\nMODEL.md: §8a, eq. 5, §10 sanity check",
     output: Some(Output::of(&output::POLE_X)),
 };
 pub const SPEED_GIVEN: SpeedQuantity = SpeedQuantity {
     id: "v_q",
-    title: "Drawbar pull (or outer slip) held by the turn",
+    title: "Drawbar pull T4 (outer slip i_o if T4 is given)",
     help: "What it shows: the quantity solved for at each speed: the drawbar pull T4 where the outer slip is given, the outer slip where the pull is given.\n\nBehind it: the forces along the vehicle, eq. 1, now with the centrifugal force's forward part.\n\nMODEL.md: §8a S4, eq. 1",
     output: None,
 };
@@ -130,7 +130,12 @@ pub fn speed_plot_ui(ui: &mut egui::Ui, q: &SpeedQuantity, data: &PlotData, size
     let Some(speed) = data.speed else { return };
     let o = q.output(data.params.operation.mode);
     ui.vertical(|ui| {
-        title_ui(ui, q.title, q.help, size.x);
+        // The quantity solved for names itself: T4 or i_o.
+        let title = match q.output {
+            Some(_) => q.title.to_string(),
+            None => format!("{} {}", capitalised(o.quantity.name), o.quantity.symbol),
+        };
+        title_ui(ui, &title, q.help, size.x);
         let size = Vec2::new(size.x, (size.y - 20.0).max(60.0));
         let vs = speed_shown(data);
         let x_axis = format!("V_to ({})", vs.symbol);
