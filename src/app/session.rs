@@ -332,9 +332,10 @@ impl Session {
         {
             self.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
         }
-        // The turn against speed after the curves (on threads, beside them).
+        // The turn against speed after the curves (on threads, beside
+        // them); its points are not the curves' (the count is of these).
         if (self.curves.pending() == 0 || self.curves.is_threaded()) && !out_of_time() {
-            return points + self.speed.work(&mut out_of_time);
+            self.speed.work(&mut out_of_time);
         }
         points
     }
