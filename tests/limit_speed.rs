@@ -141,8 +141,16 @@ fn a_steep_stretch_is_not_taken_for_a_fold() {
     rest.operation.outer_track_speed_cm_s = 0.0;
     let (a, b) = (limit_speed(&rest), limit_speed(&p));
     let (va, vb) = (a.limit_speed_cm_s.unwrap(), b.limit_speed_cm_s.unwrap());
-    assert!(matches!(a.reason, LimitReason::Skid { .. }), "{:?}", a.reason);
-    assert!(matches!(b.reason, LimitReason::Skid { .. }), "{:?}", b.reason);
+    assert!(
+        matches!(a.reason, LimitReason::Skid { .. }),
+        "{:?}",
+        a.reason
+    );
+    assert!(
+        matches!(b.reason, LimitReason::Skid { .. }),
+        "{:?}",
+        b.reason
+    );
     assert!((va - vb).abs() <= 2.0 * TOLERANCE_CM_S, "{va} vs {vb}");
     assert!(sane_at(&rest, 470.0), "a sane turn past 459.9 cm/s");
 }
