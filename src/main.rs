@@ -110,6 +110,9 @@ struct LimitArgs {
     /// Output format
     #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
     format: SolveFormat,
+    /// Units of the text: si (kN, m) or paper (N, cm, the file units); default: paper below 10 kN of vehicle weight, else si. JSON keeps the file units
+    #[arg(long, value_name = "si|paper")]
+    units: Option<trackturn::units::UnitSystem>,
 }
 
 /// Options of `link`.

@@ -212,3 +212,32 @@ fn limit_speed_text_says_it_in_cm_s_and_km_h() {
         "{t}"
     );
 }
+
+/// The text follows the display units (`--units`, default by the vehicle):
+/// the M113's turn at its limit in m and kN, equal to the JSON's file
+/// values converted; the paper's model bulldozer in cm and N.
+#[test]
+fn limit_speed_text_is_in_the_vehicles_units() {
+    let si = stdout(&trackturn(&["limit-speed", "--preset", "m113_dry_sand"]));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&trackturn(&[
+        "limit-speed",
+        "--preset",
+        "m113_dry_sand",
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    let r_m = json["point"]["turning_radius_cm"].as_f64().unwrap() / 100.0;
+    assert!(si.contains(&format!("turning radius {r_m:.4} m,")), "{si}");
+    assert!(si.contains(" kN,") && !si.contains(" cm,"), "{si}");
+    let paper = stdout(&trackturn(&[
+        "limit-speed",
+        "--preset",
+        "m113_dry_sand",
+        "--units",
+        "paper",
+    ]));
+    assert!(paper.contains(" cm,") && paper.contains(" N,"), "{paper}");
+    let lab = stdout(&trackturn(&["limit-speed", "--preset", "model_bulldozer"]));
+    assert!(lab.contains(" cm,") && !lab.contains(" kN"), "{lab}");
+}

@@ -8,7 +8,8 @@ use anyhow::Result;
 use serde_json::json;
 
 use trackturn::limit::{self, LimitSpeed};
-use trackturn::output;
+use trackturn::output::{self, Unit};
+use trackturn::units::{UnitSystem, output_text};
 
 use super::case::point_case;
 use super::emit;
@@ -30,7 +31,12 @@ pub(crate) fn cmd_limit_speed(args: &LimitArgs) -> Result<ExitCode> {
             s.push('\n');
             s
         }
-        SolveFormat::Text => limit_text(&preset.name, &params, &lim),
+        SolveFormat::Text => {
+            let units = args
+                .units
+                .unwrap_or_else(|| UnitSystem::for_vehicle(params.vehicle.weight_n));
+            limit_text(&preset.name, &params, &lim, units)
+        }
     };
     emit(&text)?;
     Ok(if lim.reason.located() {
@@ -63,12 +69,22 @@ fn limit_json(params: &trackturn::Params, lim: &LimitSpeed) -> serde_json::Value
 }
 
 /// The limit as a short table: the speed in cm/s and km/h, the reason,
-/// and the main numbers of the turn at the limit.
-fn limit_text(name: &str, params: &trackturn::Params, lim: &LimitSpeed) -> String {
+/// and the main numbers of the turn at the limit in `units`.
+fn limit_text(
+    name: &str,
+    params: &trackturn::Params,
+    lim: &LimitSpeed,
+    units: UnitSystem,
+) -> String {
     let op = &params.operation;
     let given = match op.mode {
         trackturn::Mode::OuterSlip(i) => format!("outer slip i_o = {i}"),
-        trackturn::Mode::DrawbarPull(t) => format!("drawbar pull T4 = {t} N"),
+        trackturn::Mode::DrawbarPull(t) => {
+            format!(
+                "drawbar pull T4 = {}",
+                output_text(Unit::Newton, t, 1, units)
+            )
+        }
     };
     let mut s = format!(
         "Limit speed of {name}, steering ratio K = {}, {given}\n",
@@ -85,14 +101,15 @@ fn limit_text(name: &str, params: &trackturn::Params, lim: &LimitSpeed) -> Strin
     s.push_str(&format!("  reason           {}\n", lim.reason.code()));
     s.push_str(&format!("  {}\n", lim.message()));
     if let Some(pt) = lim.point.as_ref().and_then(|p| p.converged_point()) {
+        let show = |unit, x, decimals| output_text(unit, x, decimals, units);
         s.push_str(&format!(
-            "  at the limit     turning radius {:.2} cm, pole x_p {:.2} cm, drawbar pull {:.2} N, outer slip {:.4},\n                   lateral acceleration {:.3} g, load transfer {:.1} N, roll {:.2}°\n",
-            pt.turning_radius_cm,
-            pt.pole_x_cm,
-            pt.drawbar_pull_n,
+            "  at the limit     turning radius {}, pole x_p {}, drawbar pull {}, outer slip {:.4},\n                   lateral acceleration {:.3} g, load transfer {}, roll {:.2}°\n",
+            show(Unit::Cm, pt.turning_radius_cm, 2),
+            show(Unit::Cm, pt.pole_x_cm, 2),
+            show(Unit::Newton, pt.drawbar_pull_n, 2),
             pt.outer_slip,
             pt.lateral_acceleration_g(),
-            pt.load_transfer_n(),
+            show(Unit::Newton, pt.load_transfer_n(), 1),
             pt.roll_rad.to_degrees()
         ));
     }
