@@ -402,11 +402,13 @@ fn with_worker_threads_the_frame_only_solves_warm_and_the_slow_path_answers() {
         .expect("solved")
         .solution
         .clone();
-    assert!(
-        !first.converged(),
-        "the frame's Newton run alone converges now: pick another case"
-    );
-    h.get_by_label_contains("searching along the curve");
+    // The frame's own Newton run from the static guess does not converge
+    // here (tests/physics.rs); the slow path's thread may have answered
+    // within the same frame (its cold solve, since the ramp in speed, can
+    // take a few milliseconds only), else the frame says it is searching.
+    if !first.converged() {
+        h.get_by_label_contains("searching along the curve");
+    }
     let start = std::time::Instant::now();
     loop {
         h.step();
