@@ -23,6 +23,7 @@ use crate::model::{Model, Workspace};
 use crate::params::Params;
 use crate::solution::Solution;
 use crate::solver::{self, SolveOptions, Unphysical, Vector};
+use crate::units::KM_H_PER_CM_S;
 
 /// How closely the limit is located, cm/s: the last sane speed and the
 /// first one beyond it end at most this far apart.
@@ -38,9 +39,6 @@ pub const MAX_STEP_CM_S: f64 = 160.0;
 /// Most steps of a search (one solver run each) before it gives up
 /// ([`LimitReason::Unresolved`]).
 pub const MAX_STEPS: usize = 400;
-
-/// cm/s per km/h.
-const CM_S_PER_KM_H: f64 = 100_000.0 / 3600.0;
 
 /// The top of the speeds searched, cm/s: the input range's top
 /// (3000 cm/s, 108 km/h).
@@ -170,7 +168,7 @@ impl LimitReason {
             }
             LimitReason::SaneAtTop { top_cm_s } => format!(
                 "the turn is still physically sane at {top_cm_s:.0} cm/s ({:.1} km/h), the top of the speeds searched: the limit is higher",
-                top_cm_s / CM_S_PER_KM_H
+                top_cm_s * KM_H_PER_CM_S
             ),
             LimitReason::Unresolved => {
                 "the search stopped before it located the end of the turn".into()
@@ -201,11 +199,11 @@ impl LimitSpeed {
             (None, r) | (Some(_), r @ LimitReason::SaneAtTop { .. }) => capitalised(&r.words()),
             (Some(v), LimitReason::Unresolved) => format!(
                 "The search stopped before it located the end of the turn: the fastest sane steady turn found is at {v:.1} cm/s ({:.1} km/h).",
-                v / CM_S_PER_KM_H
+                v * KM_H_PER_CM_S
             ),
             (Some(v), r) => format!(
                 "The fastest steady turn is at {v:.1} cm/s ({:.1} km/h). Faster, {}.",
-                v / CM_S_PER_KM_H,
+                v * KM_H_PER_CM_S,
                 r.words()
             ),
         }

@@ -192,6 +192,10 @@ impl Shown {
     }
 }
 
+/// km/h per cm/s (3600 s/h over 100,000 cm/km): the one factor between
+/// the file's speed unit and the one people drive in.
+pub const KM_H_PER_CM_S: f64 = 0.036;
+
 /// How an output's unit is shown in `system`.
 pub fn of_output(unit: Unit, system: UnitSystem) -> Shown {
     match (system, unit) {
@@ -200,7 +204,7 @@ pub fn of_output(unit: Unit, system: UnitSystem) -> Shown {
         (UnitSystem::Si, Unit::Newton) => Shown::to("kN", 1e-3, 2),
         (UnitSystem::Si, Unit::NewtonCm) => Shown::to("kN·m", 1e-5, 3),
         (UnitSystem::Si, Unit::PerCm) => Shown::to("1/m", 1e2, 0),
-        (UnitSystem::Si, Unit::CmPerS) => Shown::to("km/h", 0.036, 1),
+        (UnitSystem::Si, Unit::CmPerS) => Shown::to("km/h", KM_H_PER_CM_S, 1),
         (UnitSystem::Si, u @ (Unit::One | Unit::Degree | Unit::DegreePerS | Unit::Gee)) => {
             Shown::same(u.symbol())
         }

@@ -10,7 +10,7 @@ use super::plots::fmt_k;
 use crate::library::{self, Estimate, SoilEntry};
 use crate::params::{Closure, Mode};
 use crate::preset::{MAX_SECTIONS, MIN_SECTIONS, RawPreset, RawSoil};
-use crate::units::UnitSystem;
+use crate::units::{KM_H_PER_CM_S, UnitSystem};
 use egui::{RichText, Slider, SliderClamping};
 use serde::{Deserialize, Serialize};
 
@@ -468,8 +468,8 @@ fn given_ui(ui: &mut egui::Ui, mode: &mut Mode, weight: f64, units: UnitSystem) 
 /// The outer track's speed `V_to` (MODEL.md §8a): a slider in km/h with
 /// the number in cm/s beside it, both editing the same value.
 fn speed_ui(ui: &mut egui::Ui, speed_cm_s: &mut f64, weight: f64) {
-    let top_kmh = super::speed::slider_top_cm_s(weight) * 0.036;
-    let mut kmh = *speed_cm_s * 0.036;
+    let top_kmh = super::speed::slider_top_cm_s(weight) * KM_H_PER_CM_S;
+    let mut kmh = *speed_cm_s * KM_H_PER_CM_S;
     let tip = "V_to, the speed at which the outer sprocket drives its track. 0 is the paper's                slow, quasi-static turn; at speed the turn's centrifugal force moves load onto                the outer track and the turning centre forward (MODEL.md §8a)";
     ui.horizontal(|ui| {
         let slider = ui
@@ -482,7 +482,7 @@ fn speed_ui(ui: &mut egui::Ui, speed_cm_s: &mut f64, weight: f64) {
             )
             .on_hover_text(tip);
         if slider.changed() {
-            *speed_cm_s = (kmh / 0.036).clamp(0.0, 3000.0);
+            *speed_cm_s = (kmh / KM_H_PER_CM_S).clamp(0.0, 3000.0);
         }
         ui.add(
             egui::DragValue::new(speed_cm_s)

@@ -30,7 +30,7 @@ pub fn slider_top_cm_s(weight: f64) -> f64 {
     if weight < 10_000.0 {
         250.0
     } else {
-        40.0 / 0.036
+        40.0 / crate::units::KM_H_PER_CM_S
     }
 }
 

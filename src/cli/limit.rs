@@ -9,14 +9,11 @@ use serde_json::json;
 
 use trackturn::limit::{self, LimitSpeed};
 use trackturn::output::{self, Unit};
-use trackturn::units::{UnitSystem, output_text};
+use trackturn::units::{KM_H_PER_CM_S, UnitSystem, output_text};
 
 use super::case::point_case;
 use super::emit;
 use crate::{LimitArgs, SolveFormat};
-
-/// cm/s per km/h.
-const CM_S_PER_KM_H: f64 = 100_000.0 / 3600.0;
 
 /// Find the case's limit speed and print it; exit code 1 where no limit
 /// was located (no sane turn at rest, still sane at the top of the range,
@@ -55,7 +52,7 @@ fn limit_json(params: &trackturn::Params, lim: &LimitSpeed) -> serde_json::Value
     let num = |x: Option<f64>| x.map_or(serde_json::Value::Null, output::json::num);
     json!({
         "limit_speed_cm_s": num(lim.limit_speed_cm_s),
-        "limit_speed_km_h": num(lim.limit_speed_cm_s.map(|v| v / CM_S_PER_KM_H)),
+        "limit_speed_km_h": num(lim.limit_speed_cm_s.map(|v| v * KM_H_PER_CM_S)),
         "beyond_speed_cm_s": num(lim.beyond_cm_s),
         "tolerance_cm_s": limit::TOLERANCE_CM_S,
         "reason": lim.reason.code(),
@@ -93,7 +90,7 @@ fn limit_text(
     match lim.limit_speed_cm_s {
         Some(v) => s.push_str(&format!(
             "  limit speed      {v:.1} cm/s ({:.2} km/h), located to {} cm/s\n",
-            v / CM_S_PER_KM_H,
+            v * KM_H_PER_CM_S,
             limit::TOLERANCE_CM_S
         )),
         None => s.push_str("  limit speed      none\n"),

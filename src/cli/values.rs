@@ -2,6 +2,8 @@
 //! `START:STOP:STEP` ranges (`sweep`'s `--steering-ratio`, `--outer-slip`,
 //! `--drawbar-pull`).
 
+use trackturn::units::KM_H_PER_CM_S;
+
 /// A list of values from the command line (`1.6,2.2` or `0:1:0.1`, or both).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Values(pub(crate) Vec<f64>);
@@ -75,8 +77,8 @@ pub(crate) fn parse_values(s: &str) -> Result<Values, String> {
 /// The units a speed may be given in, with their factor to cm/s.
 /// Longest first where one ends another (`cm/s` before `m/s`).
 const SPEED_UNITS: &[(&str, f64)] = &[
-    ("km/h", 100_000.0 / 3600.0),
-    ("kmh", 100_000.0 / 3600.0),
+    ("km/h", 1.0 / KM_H_PER_CM_S),
+    ("kmh", 1.0 / KM_H_PER_CM_S),
     ("cm/s", 1.0),
     ("m/s", 100.0),
 ];
