@@ -69,7 +69,7 @@ pub fn bench_curve_ms() -> f64 {
 /// The fit, run in the page's Web Worker (`fit_worker.js`; the page's half
 /// is [`crate::app::fit_job`]): `request` is a [`FitRequest`] in RON, the
 /// answer a `Result<Fit, String>` in RON; `progress(evaluations,
-/// best_ssr)` is called after each evaluation of the model.
+/// best_ssr, rows_solved, rows)` is called as the evaluations go on.
 ///
 /// [`FitRequest`]: crate::app::fit_job::FitRequest
 #[wasm_bindgen]
@@ -77,11 +77,13 @@ pub fn fit_in_worker(request: &str, progress: &js_sys::Function) -> String {
     use crate::app::fit_job::{FitRequest, encode_answer};
     let answer = FitRequest::decode(request).and_then(|r| {
         r.run(&mut |p| {
-            let _ = progress.call2(
-                &JsValue::NULL,
+            let args = js_sys::Array::of4(
                 &JsValue::from_f64(p.evaluations as f64),
                 &JsValue::from_f64(p.best_ssr),
+                &JsValue::from_f64(p.rows_solved as f64),
+                &JsValue::from_f64(p.rows as f64),
             );
+            let _ = progress.apply(&JsValue::NULL, &args);
         })
     });
     encode_answer(&answer)

@@ -243,6 +243,8 @@ mod browser {
                         None => FitMessage::Progress(Progress {
                             evaluations: number(&data, "evaluations").unwrap_or(0.0) as usize,
                             best_ssr: number(&data, "best_ssr").unwrap_or(f64::NAN),
+                            rows_solved: number(&data, "rows_solved").unwrap_or(0.0) as usize,
+                            rows: number(&data, "rows").unwrap_or(0.0) as usize,
                         }),
                     };
                     messages.borrow_mut().push(message);

@@ -209,6 +209,11 @@ pub struct Progress {
     /// The smallest weighted sum of squares Σ((y_model − y_measured)/σ)²
     /// so far (NaN before a first evaluation solved).
     pub best_ssr: f64,
+    /// Rows of the data solved in the evaluation under way, of
+    /// [`Progress::rows`] (a large data set takes seconds an evaluation).
+    pub rows_solved: usize,
+    /// Rows of the data.
+    pub rows: usize,
 }
 
 /// Fit the parameters named `free` (dotted preset paths) of `base` to
@@ -244,6 +249,7 @@ pub fn fit_observed(
         observe(Progress {
             evaluations: offset + p.evaluations,
             best_ssr,
+            ..p
         });
     };
     let first = fit_once(base, data, free, &mut |p| tell(0, p))?;

@@ -209,6 +209,8 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
         (self.observe)(Progress {
             evaluations: self.evaluations,
             best_ssr: self.best.as_ref().map_or(f64::NAN, |b| b.2),
+            rows_solved: self.data.rows.len(),
+            rows: self.data.rows.len(),
         });
     }
 
