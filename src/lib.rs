@@ -71,7 +71,9 @@ pub mod units;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;
 
-pub use continuation::{SweepCurve, SweepPoint, SweepSpec, SweepVariable, sweep};
+pub use continuation::{
+    SweepCurve, SweepPoint, SweepProgress, SweepSpec, SweepVariable, sweep, sweep_observed,
+};
 pub use driver::{solve, solve_warm, solve_with};
 pub use limit::{LimitReason, LimitSearch, LimitSpeed, limit_speed};
 pub use params::{Closure, Mode, Operation, Params, Soil, Vehicle};

@@ -308,6 +308,15 @@ impl LimitSearch {
         }
     }
 
+    /// The last sane speed of the search so far (cm/s), once the start
+    /// gave a sane point (for a progress display; changes nothing).
+    pub fn last_sane_cm_s(&self) -> Option<f64> {
+        match &self.stage {
+            Stage::Search(b) | Stage::Confirm { bracket: b, .. } => Some(b.lo.speed_cm_s),
+            Stage::Start { .. } | Stage::Spent => None,
+        }
+    }
+
     /// One step of the start solve; the search once it gave a sane point.
     fn start_step(
         &mut self,

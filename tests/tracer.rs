@@ -506,3 +506,39 @@ fn the_tracer_as_a_machine_makes_one_run_a_step_and_the_points_of_next_point() {
         assert!(points.len() >= grid.len(), "{name}: every value reported");
     }
 }
+
+#[test]
+fn an_observed_sweep_reports_every_point_and_curve_and_returns_the_same_curves() {
+    use trackturn::{SweepProgress, SweepSpec, sweep, sweep_observed};
+    let base = load_builtin("model_bulldozer").unwrap().params;
+    let spec = SweepSpec {
+        variable: SweepVariable::OuterSlip,
+        values: (1..=9).map(|k| k as f64 * 0.1).collect(),
+        steering_ratios: vec![1.6, 3.2],
+    };
+    let mut reports: Vec<SweepProgress> = vec![];
+    let observed = sweep_observed(&base, &spec, &mut |p| reports.push(p));
+    assert_eq!(observed, sweep(&base, &spec));
+    let points: usize = observed.iter().map(|c| c.points.len()).sum();
+    assert!(points >= 2 * spec.values.len(), "{points} points");
+    assert_eq!(reports.len(), points + observed.len());
+    // The report at each curve's end counts that curve's points; the
+    // curves done go up by one there and nowhere else.
+    let counts: Vec<(usize, usize)> = reports
+        .windows(2)
+        .filter(|w| w[1].curves_done != w[0].curves_done)
+        .map(|w| (w[1].curves_done, w[1].points))
+        .collect();
+    let want: Vec<(usize, usize)> = observed
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (i + 1, c.points.len()))
+        .collect();
+    assert!(reports.iter().all(|p| p.curves == 2));
+    assert!(
+        reports
+            .windows(2)
+            .all(|w| w[1].curves_done >= w[0].curves_done)
+    );
+    assert_eq!(counts, want);
+}

@@ -116,13 +116,51 @@ pub struct SweepCurve {
     pub points: Vec<SweepPoint>,
 }
 
+/// Where a running sweep is ([`sweep_observed`]): for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SweepProgress {
+    /// Curves traced to their end, of [`SweepProgress::curves`].
+    pub curves_done: usize,
+    /// Curves of the sweep (its steering ratios).
+    pub curves: usize,
+    /// Points yielded so far by the curve the report is about: the curve
+    /// under way (the `curves_done`-th, from 0), or, in the report at a
+    /// curve's end, the curve just ended (all its points).
+    pub points: usize,
+}
+
 /// Run a whole sweep (all steering ratios), one [`Tracer`] per K.
 pub fn sweep(base: &Params, spec: &SweepSpec) -> Vec<SweepCurve> {
+    sweep_observed(base, spec, &mut |_| {})
+}
+
+/// [`sweep`], telling `observe` the [`SweepProgress`] after each point of
+/// a curve and at each curve's end (so points + curves reports in all).
+/// The reports change nothing: the curves are those of [`sweep`].
+pub fn sweep_observed(
+    base: &Params,
+    spec: &SweepSpec,
+    observe: &mut dyn FnMut(SweepProgress),
+) -> Vec<SweepCurve> {
+    let curves = spec.steering_ratios.len();
     spec.steering_ratios
         .iter()
-        .map(|&k| {
+        .enumerate()
+        .map(|(done, &k)| {
             let mut tr = Tracer::new(base, k, spec.variable, &spec.values);
-            let (points, ()) = machine::collect(&mut tr);
+            let mut points = vec![];
+            let mut tell = |points: usize, curves_done: usize| {
+                observe(SweepProgress {
+                    curves_done,
+                    curves,
+                    points,
+                })
+            };
+            machine::run_to_end(&mut tr, |p| {
+                points.push(p);
+                tell(points.len(), done);
+            });
+            tell(points.len(), done + 1);
             SweepCurve {
                 steering_ratio: k,
                 points,
