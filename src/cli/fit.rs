@@ -9,11 +9,12 @@ use serde_json::{Map, Value, json};
 use trackturn::fit::{self, Fit};
 use trackturn::inputs;
 use trackturn::measured;
-use trackturn::preset::{self, Preset};
+use trackturn::preset::{self, Preset, RawPreset};
 use trackturn::units::{self, Shown, UnitSystem};
 
 use super::case::common_case;
 use super::emit;
+use super::progress::{Done, Progress};
 use crate::{FitArgs, SolveFormat};
 use trackturn::output::json::num;
 
@@ -173,6 +174,24 @@ fn fit_text(f: &Fit, units: UnitSystem) -> String {
     s
 }
 
+/// [`fit::fit`], with its progress on stderr (a terminal only); the bar is
+/// cleared when it returns.
+fn fit_with_progress(
+    base: &RawPreset,
+    data: &measured::Measurements,
+    free: &[&str],
+) -> Result<Fit, fit::FitError> {
+    let progress = Progress::start(Done::Fit(fit::Progress {
+        evaluations: 0,
+        best_ssr: f64::NAN,
+        rows_solved: 0,
+        rows: data.rows.len(),
+    }));
+    fit::fit_observed(base, data, free, &mut |p| {
+        progress.update(|d| *d = Done::Fit(p))
+    })
+}
+
 /// Fit the `--free` parameters of the case to `--data`; exit code 1 if the
 /// optimiser did not converge (the result is still printed).
 pub(crate) fn cmd_fit(args: &FitArgs) -> Result<ExitCode> {
@@ -181,7 +200,7 @@ pub(crate) fn cmd_fit(args: &FitArgs) -> Result<ExitCode> {
         .with_context(|| format!("cannot read the data file `{}`", args.data))?;
     let data = measured::parse_csv(&text).map_err(|e| anyhow!("{}: {e}", args.data))?;
     let free: Vec<&str> = args.free.iter().map(|s| s.trim()).collect();
-    let f = fit::fit(&base.to_raw(), &data, &free).map_err(|e| anyhow!("{e}"))?;
+    let f = fit_with_progress(&base.to_raw(), &data, &free).map_err(|e| anyhow!("{e}"))?;
     match args.format {
         SolveFormat::Json => emit(&format!(
             "{}\n",

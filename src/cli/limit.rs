@@ -8,11 +8,13 @@ use anyhow::Result;
 use serde_json::json;
 
 use trackturn::limit::{self, LimitSpeed};
+use trackturn::machine::{self, Step};
 use trackturn::output::{self, Unit};
 use trackturn::units::{KM_H_PER_CM_S, UnitSystem, output_text};
 
 use super::case::point_case;
 use super::emit;
+use super::progress::{Done, Progress};
 use crate::{LimitArgs, SolveFormat};
 
 /// Find the case's limit speed and print it; exit code 1 where no limit
@@ -21,7 +23,7 @@ use crate::{LimitArgs, SolveFormat};
 pub(crate) fn cmd_limit_speed(args: &LimitArgs) -> Result<ExitCode> {
     let preset = point_case(&args.common, &args.point)?;
     let params = preset.params.clone();
-    let lim = limit::limit_speed(&params);
+    let lim = limit_with_progress(&params);
     let text = match args.format {
         SolveFormat::Json => {
             let mut s = serde_json::to_string_pretty(&limit_json(&params, &lim))?;
@@ -41,6 +43,32 @@ pub(crate) fn cmd_limit_speed(args: &LimitArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// [`limit::limit_speed`], its steps and last sane speed shown on stderr
+/// (a terminal only) by a spinner, cleared when it returns.
+fn limit_with_progress(params: &trackturn::Params) -> LimitSpeed {
+    let mut search = limit::LimitSearch::new(params);
+    let progress = Progress::start(Done::Limit {
+        steps: 0,
+        last_sane_cm_s: None,
+    });
+    loop {
+        if let Step::Done(lim) = machine::step(&mut search) {
+            return lim;
+        }
+        let last_sane = search.last_sane_cm_s();
+        progress.update(|d| {
+            if let Done::Limit {
+                steps,
+                last_sane_cm_s,
+            } = d
+            {
+                *steps += 1;
+                *last_sane_cm_s = last_sane;
+            }
+        });
+    }
 }
 
 /// The limit as JSON: the speed (cm/s and km/h), the first speed beyond

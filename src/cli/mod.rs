@@ -7,7 +7,9 @@
 //!   and the options applied onto the operating point and re-validated;
 //! - `values`: comma lists and `START:STOP:STEP` ranges;
 //! - `solve`, `sweep` (its curves on threads), `limit` (`limit-speed`),
-//!   `sensitivity`, `fit`, `link`, `presets`, `gui`, `bench`: the commands, each returning the process's exit code.
+//!   `sensitivity`, `fit`, `link`, `presets`, `gui`, `bench`: the commands, each returning the process's exit code;
+//! - `progress`: the bar or spinner of a long job on stderr (a terminal
+//!   only) and its Ctrl-C.
 
 pub(crate) mod bench;
 pub(crate) mod case;
@@ -16,6 +18,7 @@ pub(crate) mod gui;
 pub(crate) mod limit;
 pub(crate) mod link;
 pub(crate) mod presets;
+pub(crate) mod progress;
 pub(crate) mod sensitivity;
 pub(crate) mod solve;
 pub(crate) mod sweep;

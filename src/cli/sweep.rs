@@ -12,6 +12,7 @@ use trackturn::{Mode, SweepSpec, SweepVariable};
 
 use super::case::{apply_common, apply_common_but_speed, load_case, validate_operation};
 use super::emit;
+use super::progress::{Done, Progress};
 use super::values::Values;
 use crate::{SweepArgs, SweepFormat};
 
@@ -20,7 +21,13 @@ use crate::{SweepArgs, SweepFormat};
 /// curve is one independent tracer, so the output is the same. Threads take
 /// the next curve from the end of the list (the highest K first: those are
 /// the slow ones, with folds and gaps).
-fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<trackturn::SweepCurve> {
+///
+/// Each point and curve moves `progress` (a `Done::Sweep`).
+fn sweep_on_threads(
+    params: &trackturn::Params,
+    spec: &SweepSpec,
+    progress: &Progress,
+) -> Vec<trackturn::SweepCurve> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     let n = spec.steering_ratios.len();
     let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
@@ -36,11 +43,11 @@ fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<tracktu
                             return mine;
                         }
                         let i = n - 1 - t;
-                        let one = SweepSpec {
-                            steering_ratios: vec![spec.steering_ratios[i]],
-                            ..spec.clone()
-                        };
-                        mine.extend(trackturn::sweep(params, &one).into_iter().map(|c| (i, c)));
+                        mine.extend(
+                            one_curve(params, spec, i, progress)
+                                .into_iter()
+                                .map(|c| (i, c)),
+                        );
                     }
                 })
             })
@@ -52,6 +59,45 @@ fn sweep_on_threads(params: &trackturn::Params, spec: &SweepSpec) -> Vec<tracktu
     });
     curves.sort_by_key(|(i, _)| *i);
     curves.into_iter().map(|(_, c)| c).collect()
+}
+
+/// The curve of `spec`'s `i`-th steering ratio, telling `progress` of each
+/// point (the bar counts a curve's points up to the swept values, however
+/// many it passes again at folds) and of its end.
+fn one_curve(
+    params: &trackturn::Params,
+    spec: &SweepSpec,
+    i: usize,
+    progress: &Progress,
+) -> Vec<trackturn::SweepCurve> {
+    let one = SweepSpec {
+        steering_ratios: vec![spec.steering_ratios[i]],
+        ..spec.clone()
+    };
+    let values = spec.values.len();
+    let mut counted = 0;
+    trackturn::sweep_observed(params, &one, &mut |p| {
+        let end = p.curves_done == 1;
+        let now = if end { values } else { p.points.min(values) };
+        let step = now.saturating_sub(counted);
+        counted = now;
+        progress.update(|d| {
+            if let Done::Sweep {
+                curves_done,
+                points,
+                position,
+                ..
+            } = d
+            {
+                *position += step;
+                if end {
+                    *curves_done += 1;
+                } else {
+                    *points += 1;
+                }
+            }
+        })
+    })
 }
 
 /// `trackturn sweep`: the curves over the swept values, one per steering
@@ -114,7 +160,15 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
         values,
         steering_ratios,
     };
-    let curves = sweep_on_threads(&params, &spec);
+    let progress = Progress::start(Done::Sweep {
+        curves_done: 0,
+        curves: spec.steering_ratios.len(),
+        points: 0,
+        position: 0,
+        len: spec.values.len() * spec.steering_ratios.len(),
+    });
+    let curves = sweep_on_threads(&params, &spec, &progress);
+    drop(progress);
 
     let text = match args.format {
         SweepFormat::Csv => sweep_csv(&curves),
