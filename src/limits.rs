@@ -42,6 +42,21 @@ pub const IDLER_RADIUS: Limit = range_of("vehicle.idler_radius_cm");
 pub const SPROCKET_RADIUS: Limit = range_of("vehicle.sprocket_radius_cm");
 pub const ROLLER_RADIUS: Limit = range_of("vehicle.road_roller_radius_cm");
 
+// The operating point (MODEL.md §2, §8): rows of the table with no fixed
+// range, bounded by the validator's rules ([`crate::inputs::Rule`]). Their
+// numbers are written here once; the preset validator (`preset`) and the
+// measurement reader (`measured`) check them.
+/// The steering ratio `K` in `[1, 20]`, closed (`Rule::SteeringRatio`).
+pub const STEERING_RATIO: Limit = Limit::new(1.0, 20.0);
+/// The traction angle's bound in degrees, open: `|α| < 90°`
+/// (`Rule::TractionAngle`).
+pub const TRACTION_ANGLE_ABS_DEG: f64 = 90.0;
+/// The outer slip's bound, open: `|i_o| < 1` (`Rule::OuterSlip`).
+pub const OUTER_SLIP_ABS: f64 = 1.0;
+/// The drawbar pull's bound as a multiple of the vehicle weight:
+/// `|T4| ≤ 10·W` (`Rule::DrawbarPull`).
+pub const DRAWBAR_PULL_PER_WEIGHT: f64 = 10.0;
+
 /// The range of the input at a preset path (`soil.k1`,
 /// `soil.shear_lat.friction`, `vehicle.weight_n`), for the numbers that
 /// have one range of their own (their row's [`crate::inputs::Input::range`]);

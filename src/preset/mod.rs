@@ -37,6 +37,7 @@ pub use raw::{
 };
 
 use crate::inputs::{Access, Group, INPUTS, Limit, Rule};
+use crate::limits;
 use crate::params::{Mode, Operation, Params};
 
 /// Id of the preset loaded when none is named: the paper's model bulldozer.
@@ -46,10 +47,11 @@ pub const DEFAULT_PRESET: &str = "model_bulldozer";
 pub const MIN_SECTIONS: usize = 10;
 /// Largest allowed number of sections per track (MODEL.md §6).
 pub const MAX_SECTIONS: usize = 4000;
-/// Largest allowed steering ratio `K`.
-pub const MAX_STEERING_RATIO: f64 = 20.0;
-/// Largest allowed drawbar pull, as a multiple of the weight: `|T4| ≤ 10·W`.
-pub const MAX_DRAWBAR_PULL_PER_WEIGHT: f64 = 10.0;
+/// Largest allowed steering ratio `K` ([`limits::STEERING_RATIO`]).
+pub const MAX_STEERING_RATIO: f64 = limits::STEERING_RATIO.hi;
+/// Largest allowed drawbar pull, as a multiple of the weight: `|T4| ≤ 10·W`
+/// ([`limits::DRAWBAR_PULL_PER_WEIGHT`]).
+pub const MAX_DRAWBAR_PULL_PER_WEIGHT: f64 = limits::DRAWBAR_PULL_PER_WEIGHT;
 
 // ---------------------------------------------------------------------------
 // Errors
@@ -83,7 +85,7 @@ pub enum PresetError {
 /// A number as an error message shows it: as written for ordinary
 /// magnitudes, in scientific notation where that would take over a dozen
 /// digits (`1e308`, not 309 of them).
-fn show_value(v: f64) -> String {
+pub(crate) fn show_value(v: f64) -> String {
     let plain = v.to_string();
     if plain.len() > 12 && v.is_finite() && v != 0.0 {
         format!("{v:e}")
@@ -195,30 +197,28 @@ fn holds(rule: Rule, raw: &RawPreset) -> Result<(), PresetError> {
         Rule::SteeringRatio => {
             let k = op.steering_ratio;
             let field = "operation.steering_ratio";
-            require(field, k, k >= 1.0, "steering ratio K must be ≥ 1")?;
-            require(
-                field,
-                k,
-                k <= MAX_STEERING_RATIO,
-                "steering ratio K must be ≤ 20",
-            )
+            let range = limits::STEERING_RATIO;
+            let low = format!("steering ratio K must be ≥ {}", range.lo);
+            require(field, k, k >= range.lo, &low)?;
+            let high = format!("steering ratio K must be ≤ {}", range.hi);
+            require(field, k, k <= range.hi, &high)
         }
         Rule::TractionAngle => {
             let alpha = op.traction_angle_deg;
-            let ok = alpha.abs() < 90.0;
+            let ok = alpha.abs() < limits::TRACTION_ANGLE_ABS_DEG;
             require(
                 "operation.traction_angle_deg",
                 alpha,
                 ok,
-                "must satisfy |α| < 90°",
+                &traction_angle_rule(),
             )
         }
         Rule::OuterSlip => match op.mode {
             Mode::OuterSlip(i) => require(
                 "operation.mode.OuterSlip",
                 i,
-                i > -1.0 && i < 1.0,
-                "outer slip i_o must be in (−1, 1)",
+                i.abs() < limits::OUTER_SLIP_ABS,
+                &outer_slip_rule(),
             ),
             Mode::DrawbarPull(_) => Ok(()),
         },
@@ -229,12 +229,32 @@ fn holds(rule: Rule, raw: &RawPreset) -> Result<(), PresetError> {
                     "operation.mode.DrawbarPull",
                     t4,
                     t4.abs() <= limit,
-                    &format!("drawbar pull must satisfy |T4| ≤ 10·W = {limit} N"),
+                    &drawbar_pull_rule(limit),
                 )
             }
             Mode::OuterSlip(_) => Ok(()),
         },
     }
+}
+
+/// The traction angle's rule in the validator's words: `must satisfy
+/// |α| < 90°` (the measurement reader says it too).
+pub(crate) fn traction_angle_rule() -> String {
+    format!("must satisfy |α| < {}°", limits::TRACTION_ANGLE_ABS_DEG)
+}
+
+/// The outer slip's rule in the validator's words: `outer slip i_o must
+/// be in (−1, 1)` (the measurement reader says it too).
+pub(crate) fn outer_slip_rule() -> String {
+    let m = limits::OUTER_SLIP_ABS;
+    format!("outer slip i_o must be in (−{m}, {m})")
+}
+
+/// The drawbar pull's rule in the validator's words, with `limit` = 10·W
+/// in N (the measurement reader names it too).
+pub(crate) fn drawbar_pull_rule(limit: f64) -> String {
+    let per = limits::DRAWBAR_PULL_PER_WEIGHT;
+    format!("drawbar pull must satisfy |T4| ≤ {per}·W = {limit} N")
 }
 
 /// The road rollers strictly inside the contact `(−half, half)` and
