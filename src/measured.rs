@@ -5,28 +5,39 @@
 //! The columns are the sweep CSV's own names (`output::csv_columns`), so a
 //! `trackturn sweep` CSV is itself valid input:
 //!
-//! - `steering_ratio` (required);
+//! - `steering_ratio` (required), `K` in [1, 20];
 //! - the given quantity: `outer_slip` or `drawbar_pull_n`. With both
 //!   present, the one equal to the `given` column (as a sweep writes it) is
 //!   given and the other is a measured output; without a `given` column,
-//!   `outer_slip` is given;
+//!   `outer_slip` is given. A given outer slip is in (−1, 1); a given
+//!   drawbar pull within `|T4| ≤ 10·W` at the largest weight the table
+//!   allows (the case's own `10·W` is checked where the rows meet a case:
+//!   [`Measurements::check_conditions`]);
 //! - optionally `traction_angle_deg`, the traction angle of each row
-//!   (else the preset's);
+//!   (else the preset's), `|α| < 90°`;
 //! - any outputs (`inner_slip`, `turning_radius_cm`,
 //!   `outer_sinkage_front_cm`, …), each optionally with `sigma_<name>`, its
 //!   standard uncertainty in the same unit (else 1);
 //! - the sweep's solver columns (`converged`, `reason`, `iterations`, …)
 //!   are read past.
 //!
+//! Each row's inputs (its steering ratio, given quantity and traction
+//! angle) are checked as they are read, by the bounds the preset validator
+//! puts on `operation.steering_ratio`, `operation.mode.*` and
+//! `operation.traction_angle_deg` ([`crate::limits`], in its words), so a
+//! row out of them is refused there, not by a fit that finds no turn.
+//!
 //! An empty cell is a quantity not measured on that row. A bad file is an
 //! error naming the line and column ([`DataError`]), never a partial read.
 //! Pure: the text comes from the caller (a file, an upload).
 
 use crate::driver::Solve;
+use crate::inputs;
+use crate::limits;
 use crate::machine::{self, Machine, Step};
 use crate::output::{self, Output};
 use crate::params::{Mode, Params};
-use crate::preset::RawPreset;
+use crate::preset::{self, PresetError, RawPreset};
 use crate::solution::{OperatingPoint, Solution};
 use crate::solver::SolveOptions;
 use std::borrow::Borrow;
@@ -44,6 +55,15 @@ pub enum DataError {
     },
     #[error("line 1, column {column}: {message}")]
     Header { column: usize, message: String },
+    /// A row that reads but does not suit the case it is used with (its
+    /// drawbar pull over the vehicle's 10·W): the row's line and the
+    /// column's name.
+    #[error("line {line} ({name}): {message}")]
+    Row {
+        line: usize,
+        name: String,
+        message: String,
+    },
     #[error("{0}")]
     File(String),
 }
@@ -388,10 +408,7 @@ fn row_of(
     let need = |v: Option<f64>, name: &str| {
         v.ok_or_else(|| DataError::Cell {
             line,
-            column: names
-                .iter()
-                .position(|n| n.trim() == name)
-                .map_or(1, |i| i + 1),
+            column: column_of(names, name),
             name: name.to_string(),
             message: "empty: every row needs it".into(),
         })
@@ -409,6 +426,20 @@ fn row_of(
             c.sigma_outer_slip,
         ),
     };
+    let input = |condition: Condition, v: f64| {
+        let name = condition.column();
+        condition.check(v).map_err(|message| DataError::Cell {
+            line,
+            column: column_of(names, name),
+            name: name.to_string(),
+            message,
+        })
+    };
+    input(Condition::SteeringRatio, steering_ratio)?;
+    input(Condition::Given(given), given_value)?;
+    if let Some(alpha) = c.traction_angle_deg {
+        input(Condition::TractionAngle, alpha)?;
+    }
     let mut values: Vec<Option<Measured>> = Vec::with_capacity(quantities);
     if other_measured {
         values.push(other_value.map(|value| Measured {
@@ -429,6 +460,128 @@ fn row_of(
         traction_angle_deg: c.traction_angle_deg,
         values,
     }))
+}
+
+/// The 1-based column of the header's `name` (1 where it has none).
+fn column_of(names: &[String], name: &str) -> usize {
+    names
+        .iter()
+        .position(|n| n.trim() == name)
+        .map_or(1, |i| i + 1)
+}
+
+/// An input of a row (its operating conditions), checked as it is read
+/// against the bound the preset validator puts on the same input
+/// ([`crate::limits`], in the validator's words).
+#[derive(Debug, Clone, Copy)]
+enum Condition {
+    /// `operation.steering_ratio`: `K` in [1, 20].
+    SteeringRatio,
+    /// The given quantity: `operation.mode.OuterSlip` (`i_o` in (−1, 1))
+    /// or `operation.mode.DrawbarPull` (`|T4| ≤ 10·W`; see
+    /// [`Condition::check`]).
+    Given(GivenKind),
+    /// `operation.traction_angle_deg`: `|α| < 90°`.
+    TractionAngle,
+}
+
+impl Condition {
+    /// Its CSV column.
+    fn column(self) -> &'static str {
+        match self {
+            Condition::SteeringRatio => "steering_ratio",
+            Condition::Given(kind) => kind.column(),
+            Condition::TractionAngle => "traction_angle_deg",
+        }
+    }
+
+    /// The unit of its row of the input table, as a range message shows it.
+    fn unit(self) -> &'static str {
+        let path = match self {
+            Condition::SteeringRatio => "operation.steering_ratio",
+            Condition::Given(GivenKind::OuterSlip) => "operation.mode.OuterSlip",
+            Condition::Given(GivenKind::DrawbarPull) => "operation.mode.DrawbarPull",
+            Condition::TractionAngle => "operation.traction_angle_deg",
+        };
+        inputs::find(path).map_or("", |(input, _)| input.shown_unit())
+    }
+
+    /// `Ok` where `v` (finite: [`number`] read it) is allowed, else what is
+    /// wrong: the value with its unit and the allowed range.
+    ///
+    /// The drawbar pull's bound is `|T4| ≤ 10·W`, and the reader knows no
+    /// vehicle: here it is held to 10 × the largest weight the table
+    /// allows ([`limits::WEIGHT`]), which no case can exceed; the
+    /// vehicle's own bound is checked where the rows meet a case
+    /// ([`Measurements::check_conditions`]), naming the row's line too.
+    fn check(self, v: f64) -> Result<(), String> {
+        let (ok, allowed) = match self {
+            Condition::SteeringRatio => {
+                let range = limits::STEERING_RATIO;
+                let rule = range.rule(self.unit());
+                (range.contains(v), format!("steering ratio K {rule}"))
+            }
+            Condition::Given(GivenKind::OuterSlip) => {
+                (v.abs() < limits::OUTER_SLIP_ABS, preset::outer_slip_rule())
+            }
+            Condition::Given(GivenKind::DrawbarPull) => {
+                let w = limits::WEIGHT.hi;
+                let limit = limits::DRAWBAR_PULL_PER_WEIGHT * w;
+                let rule = preset::drawbar_pull_rule(limit);
+                let allowed = format!("{rule} at the largest weight allowed, W = {w} N");
+                (v.abs() <= limit, allowed)
+            }
+            Condition::TractionAngle => {
+                let rule = preset::traction_angle_rule();
+                let ok = v.abs() < limits::TRACTION_ANGLE_ABS_DEG;
+                (ok, format!("traction angle {rule}"))
+            }
+        };
+        if ok {
+            return Ok(());
+        }
+        Err(format!("{} is out of range: {allowed}", self.with_unit(v)))
+    }
+
+    /// `v` with its unit, as the messages show it (`95°`, `2e8 N`, `1.5`).
+    fn with_unit(self, v: f64) -> String {
+        let v = preset::show_value(v);
+        match self.unit() {
+            "" => v,
+            "°" => format!("{v}°"),
+            u => format!("{v} {u}"),
+        }
+    }
+}
+
+impl Measurements {
+    /// Every row's conditions checked with the case `base` (a raw preset:
+    /// its vehicle and its operating point but for the row's inputs), by
+    /// the preset validator: what reading could not check, the drawbar
+    /// pull's `|T4| ≤ 10·W` at the case's weight. The error names the
+    /// row's line and the given quantity's column. Call it before solving
+    /// the rows with `base` (a fit, a comparison).
+    pub fn check_conditions(&self, base: &RawPreset) -> Result<(), DataError> {
+        for row in &self.rows {
+            let raw = row_raw(base, self.given, row);
+            if let Err(e) = raw.operation.validate(raw.vehicle.weight_n) {
+                let given = Condition::Given(self.given);
+                let message = match e {
+                    PresetError::Invalid { value, allowed, .. } => format!(
+                        "{} is out of range for this vehicle: {allowed}",
+                        given.with_unit(value)
+                    ),
+                    other => other.to_string(),
+                };
+                return Err(DataError::Row {
+                    line: row.line,
+                    name: self.given.column().to_string(),
+                    message,
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The agreement of the model with one measured quantity.

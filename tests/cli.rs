@@ -231,6 +231,46 @@ fn preset_parse_error_names_file_and_position() {
     assert!(has_pos, "no line:column in {msg:?}");
 }
 
+/// `fit` of a data file whose row has an input out of range (K = 1e308
+/// on line 3) is bad input, exit code 2, refused as it is read: the
+/// message names the file, the line, the column, the value and the range.
+#[test]
+fn fit_data_with_an_input_out_of_range_is_bad_input() {
+    let path = std::env::temp_dir().join(format!("trackturn-cli-bad-k-{}.csv", std::process::id()));
+    std::fs::write(
+        &path,
+        "steering_ratio,outer_slip,turning_radius_cm\n1.6,0.2,60\n1e308,0.3,65\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    let msg = assert_bad_input(
+        &["fit", "--data", p, "--free", "soil.k1"],
+        &[p, "line 3, column 1 (steering_ratio)", "1e308", "[1, 20]"],
+    );
+    std::fs::remove_file(&path).ok();
+    assert!(!msg.contains("no steady turn"), "{msg}");
+}
+
+/// `fit` of a data file whose drawbar pull reads but exceeds the case's
+/// 10·W (the model bulldozer: 5820 N) is bad input naming the row's line.
+#[test]
+fn fit_data_with_a_pull_over_the_vehicles_bound_is_bad_input() {
+    let path =
+        std::env::temp_dir().join(format!("trackturn-cli-bad-t4-{}.csv", std::process::id()));
+    std::fs::write(
+        &path,
+        "steering_ratio,drawbar_pull_n,turning_radius_cm\n1.6,50,60\n1.6,80,62\n1.6,20000,70\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    let msg = assert_bad_input(
+        &["fit", "--data", p, "--free", "soil.k1"],
+        &[p, "line 4 (drawbar_pull_n)", "20000 n", "10·w = 5820 n"],
+    );
+    std::fs::remove_file(&path).ok();
+    assert!(!msg.contains("no steady turn"), "{msg}");
+}
+
 #[test]
 fn out_of_range_values_are_bad_input() {
     assert_bad_input(

@@ -197,3 +197,205 @@ fn data_off_the_model_give_their_deviation() {
         c.agreement[0].rmsd
     );
 }
+
+/// The error of reading `text`, which must be a bad cell: its line, column
+/// and message.
+fn bad_cell(text: &str) -> (usize, usize, String, String) {
+    match measured::parse_csv(text) {
+        Err(DataError::Cell {
+            line,
+            column,
+            name,
+            message,
+        }) => (line, column, name, message),
+        other => panic!("{text:?}: not a bad cell: {other:?}"),
+    }
+}
+
+/// A file of three rows, the third `row` (line 4 of the file), under a
+/// header with the steering ratio in column 1.
+fn with_row(header: &str, row: &str) -> String {
+    let good = header
+        .split(',')
+        .map(|c| match c {
+            "steering_ratio" => "1.6",
+            "outer_slip" => "0.2",
+            "drawbar_pull_n" => "50",
+            "traction_angle_deg" => "0",
+            _ => "60",
+        })
+        .collect::<Vec<_>>()
+        .join(",");
+    format!("{header}\n{good}\n{good}\n{row}\n")
+}
+
+const SLIP: &str = "steering_ratio,outer_slip,turning_radius_cm";
+
+/// A steering ratio of 1e308 is refused at reading (not later, by the fit,
+/// as no steady turn): line and column, the value and the range [1, 20].
+#[test]
+fn a_huge_steering_ratio_is_refused_at_reading() {
+    let (line, column, name, message) = bad_cell(&with_row(SLIP, "1e308,0.2,60"));
+    assert_eq!((line, column, name.as_str()), (4, 1, "steering_ratio"));
+    assert!(message.contains("1e308"), "{message}");
+    assert!(message.contains("[1, 20]"), "{message}");
+}
+
+/// A negative steering ratio is refused at reading.
+#[test]
+fn a_negative_steering_ratio_is_refused_at_reading() {
+    let (line, column, _, message) = bad_cell(&with_row(SLIP, "-5,0.2,60"));
+    assert_eq!((line, column), (4, 1));
+    assert!(message.contains("-5 is out of range"), "{message}");
+    assert!(message.contains("[1, 20]"), "{message}");
+}
+
+/// A steering ratio below 1 (the inner track faster) is refused.
+#[test]
+fn a_steering_ratio_below_one_is_refused_at_reading() {
+    let (line, column, _, message) = bad_cell(&with_row(SLIP, "0.5,0.2,60"));
+    assert_eq!((line, column), (4, 1));
+    assert!(message.contains("0.5 is out of range"), "{message}");
+    assert!(message.contains("[1, 20]"), "{message}");
+}
+
+/// Text that is no number stays "not a number", also in the steering
+/// ratio's column.
+#[test]
+fn a_steering_ratio_that_is_no_number_is_not_a_number() {
+    for cell in ["NaN", "inf", "abc"] {
+        let (line, column, _, message) = bad_cell(&with_row(SLIP, &format!("{cell},0.2,60")));
+        assert_eq!((line, column), (4, 1), "{cell}");
+        assert_eq!(message, format!("`{cell}` is not a number"));
+    }
+}
+
+/// An outer slip of 1 or more is refused at reading: the range is open.
+#[test]
+fn an_outer_slip_of_one_or_more_is_refused_at_reading() {
+    for cell in ["1", "1.5"] {
+        let (line, column, name, message) = bad_cell(&with_row(SLIP, &format!("1.6,{cell},60")));
+        assert_eq!((line, column, name.as_str()), (4, 2, "outer_slip"));
+        assert!(
+            message.contains(&format!("{cell} is out of range")),
+            "{message}"
+        );
+        assert!(message.contains("(−1, 1)"), "{message}");
+    }
+}
+
+/// An outer slip of −1 or less is refused at reading.
+#[test]
+fn an_outer_slip_of_minus_one_or_less_is_refused_at_reading() {
+    for cell in ["-1", "-3"] {
+        let (line, column, _, message) = bad_cell(&with_row(SLIP, &format!("1.6,{cell},60")));
+        assert_eq!((line, column), (4, 2));
+        assert!(
+            message.contains(&format!("{cell} is out of range")),
+            "{message}"
+        );
+        assert!(message.contains("(−1, 1)"), "{message}");
+    }
+}
+
+/// A drawbar pull beyond 10·W of the heaviest vehicle the table allows
+/// is refused at reading, with its unit; a column given in the other
+/// column's place (a measured outer slip) is not held to the slip's range.
+#[test]
+fn a_drawbar_pull_beyond_any_vehicle_is_refused_at_reading() {
+    let header = "steering_ratio,drawbar_pull_n,turning_radius_cm";
+    let w = trackturn::limits::WEIGHT.hi;
+    let over = 10.0 * w * 1.5;
+    for cell in [over, -over] {
+        let row = format!("1.6,{cell},60");
+        let (line, column, name, message) = bad_cell(&with_row(header, &row));
+        assert_eq!((line, column, name.as_str()), (4, 2, "drawbar_pull_n"));
+        assert!(
+            message.contains(&format!("{cell} N is out of range")),
+            "{message}"
+        );
+        assert!(
+            message.contains(&format!("|T4| ≤ 10·W = {} N", 10.0 * w)),
+            "{message}"
+        );
+    }
+}
+
+/// A traction angle of 90° or more either way is refused at reading.
+#[test]
+fn a_traction_angle_of_ninety_degrees_is_refused_at_reading() {
+    let header = "steering_ratio,outer_slip,traction_angle_deg,turning_radius_cm";
+    for cell in ["90", "-120"] {
+        let row = format!("1.6,0.2,{cell},60");
+        let (line, column, name, message) = bad_cell(&with_row(header, &row));
+        assert_eq!((line, column, name.as_str()), (4, 3, "traction_angle_deg"));
+        assert!(
+            message.contains(&format!("{cell}° is out of range")),
+            "{message}"
+        );
+        assert!(message.contains("|α| < 90°"), "{message}");
+    }
+}
+
+/// A row that measures nothing is still read for its inputs: a bad one is
+/// refused, not dropped.
+#[test]
+fn a_row_measuring_nothing_is_still_checked() {
+    let (line, column, _, _) = bad_cell(&with_row(SLIP, "25,0.2,"));
+    assert_eq!((line, column), (4, 1));
+}
+
+/// Values at the edges inside the ranges read: K = 1 and 20, the slip
+/// next to ±1, |α| just under 90°, and the drawbar pull at 10 × the
+/// largest weight (given, as a sweep's `given` column says, in a file
+/// that also measures the outer slip: an output there, not held to the
+/// slip's range).
+#[test]
+fn edge_values_inside_the_ranges_read() {
+    let text = "steering_ratio,outer_slip,traction_angle_deg,turning_radius_cm\n\
+                1,0.999999,89.999,60\n\
+                20,-0.999999,-89.999,60\n\
+                1.0,0,0,60\n";
+    let m = measured::parse_csv(text).unwrap();
+    assert_eq!(m.rows.len(), 3);
+    assert_eq!(m.rows[0].steering_ratio, 1.0);
+    assert_eq!(m.rows[1].steering_ratio, 20.0);
+    assert_eq!(m.rows[1].given, -0.999999);
+    assert_eq!(m.rows[1].traction_angle_deg, Some(-89.999));
+    let top = 10.0 * trackturn::limits::WEIGHT.hi;
+    let text = format!(
+        "given,steering_ratio,drawbar_pull_n,outer_slip\n{top},1.6,{top},5\n{},1.6,{},-5\n",
+        -top, -top
+    );
+    let m = measured::parse_csv(&text).unwrap();
+    assert_eq!(m.given, GivenKind::DrawbarPull);
+    assert_eq!(m.rows[0].given, top);
+    assert_eq!(m.rows[1].given, -top);
+    assert_eq!(m.rows[0].values[0].unwrap().value, 5.0);
+}
+
+/// A drawbar pull that reads but is over this vehicle's 10·W is named by
+/// its line when the rows meet the case (`check_conditions`, which the
+/// fit's CLI and the app's fit call first); within it, the rows pass.
+#[test]
+fn a_drawbar_pull_over_the_vehicles_bound_names_its_line() {
+    let raw = preset::load_builtin_raw("model_bulldozer").unwrap();
+    let limit = 10.0 * raw.vehicle.weight_n;
+    let header = "steering_ratio,drawbar_pull_n,turning_radius_cm";
+    let m = measured::parse_csv(&with_row(header, &format!("1.6,{limit},60"))).unwrap();
+    assert_eq!(m.check_conditions(&raw), Ok(()));
+    let over = limit + 1.0;
+    let m = measured::parse_csv(&with_row(header, &format!("1.6,{over},60"))).unwrap();
+    let e = m.check_conditions(&raw).unwrap_err();
+    assert!(
+        matches!(&e, DataError::Row { line: 4, name, .. } if name == "drawbar_pull_n"),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(text.starts_with("line 4 (drawbar_pull_n): "), "{text}");
+    assert!(
+        text.contains(&format!("{over} N is out of range")),
+        "{text}"
+    );
+    assert!(text.contains(&format!("10·W = {limit} N")), "{text}");
+}

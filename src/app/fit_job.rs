@@ -28,9 +28,14 @@ pub struct FitRequest {
 }
 
 impl FitRequest {
-    /// Run the fit, telling `observe` its progress.
+    /// Run the fit, telling `observe` its progress; a row whose conditions
+    /// do not suit the case (`Measurements::check_conditions`) is an
+    /// error naming its line.
     pub fn run(&self, observe: &mut dyn FnMut(Progress)) -> Result<Fit, String> {
         let free: Vec<&str> = self.free.iter().map(String::as_str).collect();
+        self.data
+            .check_conditions(&self.base)
+            .map_err(|e| e.to_string())?;
         fit::fit_observed(&self.base, &self.data, &free, observe).map_err(|e| e.to_string())
     }
 

@@ -180,6 +180,8 @@ pub(crate) fn cmd_fit(args: &FitArgs) -> Result<ExitCode> {
     let text = std::fs::read_to_string(&args.data)
         .with_context(|| format!("cannot read the data file `{}`", args.data))?;
     let data = measured::parse_csv(&text).map_err(|e| anyhow!("{}: {e}", args.data))?;
+    data.check_conditions(&base.to_raw())
+        .map_err(|e| anyhow!("{}: {e}", args.data))?;
     let free: Vec<&str> = args.free.iter().map(|s| s.trim()).collect();
     let f = fit::fit(&base.to_raw(), &data, &free).map_err(|e| anyhow!("{e}"))?;
     match args.format {
