@@ -17,7 +17,7 @@ use crate::machine::{self, Machine, Step};
 use crate::model::{Given, Model, Workspace};
 use crate::params::Params;
 use crate::solution::{OperatingPoint, Solution};
-use crate::solver::{self, NewtonOutcome, SolveOptions};
+use crate::solver::{self, NewtonOutcome, SolveOptions, Vector};
 
 /// Solve the operating point of `params` from a cold start.
 pub fn solve(params: &Params) -> Solution {
@@ -56,6 +56,14 @@ pub fn solve_near(
 ) -> Option<Solution> {
     let mut near = Start::new(params);
     let out = near.newton_from(previous, opts);
+    out.converged().then(|| near.finish(out, opts))
+}
+
+/// [`solve_near`] from the unknowns `guess` (a predictor's, from a point
+/// of nearby parameters), with no fall-back.
+pub fn solve_from(params: &Params, guess: Vector, opts: &SolveOptions) -> Option<Solution> {
+    let mut near = Start::new(params);
+    let out = solver::newton(&near.model, guess, near.lambda, &mut near.ws, opts);
     out.converged().then(|| near.finish(out, opts))
 }
 

@@ -78,6 +78,15 @@ enum Command {
     /// the native side of the browser/native solver ratio.
     #[command(hide = true)]
     BenchCurve,
+    /// Time the reference fit of model-made rows (three soil constants
+    /// from the true values), ms: the native side of the browser/native
+    /// fit ratio.
+    #[command(hide = true)]
+    BenchFit {
+        /// Rows of model-made data
+        #[arg(long, default_value_t = 1000)]
+        rows: usize,
+    },
 }
 
 /// The operating point of a one-point command (`solve`, `sensitivity`,
@@ -290,6 +299,7 @@ fn run() -> Result<ExitCode> {
         Some(Command::Presets) => cli::presets::cmd_presets(),
         Some(Command::Link(args)) => cli::link::cmd_link(&args),
         Some(Command::BenchCurve) => cli::bench::cmd_bench_curve(),
+        Some(Command::BenchFit { rows }) => cli::bench::cmd_bench_fit(rows),
         Some(Command::Gui) | None => cli::gui::open_gui(),
     }
 }

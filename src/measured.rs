@@ -31,16 +31,16 @@
 //! error naming the line and column ([`DataError`]), never a partial read.
 //! Pure: the text comes from the caller (a file, an upload).
 
-use crate::driver::Solve;
+pub mod compare;
+pub mod curves;
+
+pub use compare::{Agreement, Comparing, Comparison, agreement, compare};
+
 use crate::inputs;
 use crate::limits;
-use crate::machine::{self, Machine, Step};
 use crate::output::{self, Output};
 use crate::params::{Mode, Params};
 use crate::preset::{self, PresetError, RawPreset};
-use crate::solution::{OperatingPoint, Solution};
-use crate::solver::SolveOptions;
-use std::borrow::Borrow;
 
 /// Why a measurement file could not be read; `line` and `column` are
 /// 1-based, as an editor shows them.
@@ -584,32 +584,6 @@ impl Measurements {
     }
 }
 
-/// The agreement of the model with one measured quantity.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Agreement {
-    /// Entries compared (measured, and the model converged there).
-    pub n: usize,
-    /// Root-mean-square deviation, in the quantity's unit.
-    pub rmsd: f64,
-    /// Coefficient of determination 1 − SS_res/SS_tot; `None` with fewer
-    /// than two entries or no spread in the measurements.
-    pub r2: Option<f64>,
-    /// Mean of |model − measured| / |measured| over entries with a
-    /// non-zero measurement; `None` if there are none.
-    pub mean_relative_error: Option<f64>,
-}
-
-/// The model at every measured row, and the agreement per quantity.
-#[derive(Debug, Clone)]
-pub struct Comparison {
-    /// The model's point at each row (`None`: no converged point there).
-    pub points: Vec<Option<OperatingPoint>>,
-    /// Per quantity of [`Measurements::quantities`], in its order.
-    pub agreement: Vec<Agreement>,
-    /// Rows where the model found no point (their lines).
-    pub failed_lines: Vec<usize>,
-}
-
 /// A row's conditions: its steering ratio, the given quantity at its value,
 /// and its traction angle in degrees if the file gives one (else the
 /// case's). [`row_params`] and [`row_raw`] apply them.
@@ -644,152 +618,4 @@ pub fn row_raw(raw: &RawPreset, given: GivenKind, row: &Row) -> RawPreset {
         r.operation.traction_angle_deg = a;
     }
     r
-}
-
-/// Agreement of model values with measured ones (pairs in output units).
-pub fn agreement(pairs: &[(f64, f64)]) -> Agreement {
-    let n = pairs.len();
-    let nf = n as f64;
-    let ss_res: f64 = pairs.iter().map(|(m, y)| (m - y).powi(2)).sum();
-    let mean = pairs.iter().map(|(_, y)| y).sum::<f64>() / nf;
-    let ss_tot: f64 = pairs.iter().map(|(_, y)| (y - mean).powi(2)).sum();
-    let rel: Vec<f64> = pairs
-        .iter()
-        .filter(|(_, y)| *y != 0.0)
-        .map(|(m, y)| ((m - y) / y).abs())
-        .collect();
-    Agreement {
-        n,
-        rmsd: if n == 0 {
-            f64::NAN
-        } else {
-            (ss_res / nf).sqrt()
-        },
-        r2: (n >= 2 && ss_tot > 0.0).then(|| 1.0 - ss_res / ss_tot),
-        mean_relative_error: (!rel.is_empty()).then(|| rel.iter().sum::<f64>() / rel.len() as f64),
-    }
-}
-
-/// Solve the model at every row (warm from the row before where the
-/// steering ratio is the same) and compare it with the measurements: a
-/// [`Comparing`] run to its end.
-pub fn compare(params: &Params, data: &Measurements) -> Comparison {
-    machine::run_to_end(&mut Comparing::new(params.clone(), data), |_| {})
-}
-
-/// [`compare`] one solver run a step (the app spreads it over frames): the
-/// same solves in the same order, so the same numbers. Each row is a
-/// [`Solve`], warm from the row before on the same steering ratio (a warm
-/// solve that fails goes on as the cold one), else cold. `D` holds the
-/// measurements: a reference, or the app's `Arc`.
-pub struct Comparing<D: Borrow<Measurements>> {
-    pub params: Params,
-    data: D,
-    points: Vec<Option<OperatingPoint>>,
-    previous: Option<(f64, OperatingPoint)>,
-    /// The solve of the next row, once begun.
-    row: Option<Box<Solve>>,
-    /// Solver runs of the rows solved.
-    runs_done: u64,
-}
-
-impl<D: Borrow<Measurements>> Comparing<D> {
-    pub fn new(params: Params, data: D) -> Comparing<D> {
-        Comparing {
-            params,
-            data,
-            points: vec![],
-            previous: None,
-            row: None,
-            runs_done: 0,
-        }
-    }
-
-    /// The solve of row `row`: warm from the row before on the same
-    /// steering ratio, else cold.
-    fn begin(&self, row: &Row) -> Solve {
-        let p = row_params(&self.params, self.data.borrow().given, row);
-        let opts = SolveOptions::default();
-        match &self.previous {
-            Some((k, pt)) if *k == row.steering_ratio => Solve::warm(&p, pt, &opts),
-            _ => Solve::new(&p, &opts),
-        }
-    }
-
-    /// A row's solution recorded: its point, if it converged (the next
-    /// row of the same steering ratio `k` starts from it).
-    fn record(&mut self, k: f64, sol: &Solution) {
-        let pt = sol.converged_point().cloned();
-        if let Some(pt) = &pt {
-            self.previous = Some((k, pt.clone()));
-        }
-        self.points.push(pt);
-    }
-
-    /// The comparison of the rows solved (all of them, after the last step).
-    fn comparison(&mut self) -> Comparison {
-        finish(std::mem::take(&mut self.points), self.data.borrow())
-    }
-}
-
-impl<D: Borrow<Measurements>> Machine for Comparing<D> {
-    type Item = std::convert::Infallible;
-    type Output = Comparison;
-
-    fn step(&mut self) -> Step<std::convert::Infallible, Comparison> {
-        let n = self.data.borrow().rows.len();
-        if self.points.len() >= n {
-            return Step::Done(self.comparison());
-        }
-        let mut solve = match self.row.take() {
-            Some(s) => s,
-            None => Box::new(self.begin(&self.data.borrow().rows[self.points.len()])),
-        };
-        let Step::Done(sol) = machine::step(solve.as_mut()) else {
-            self.row = Some(solve);
-            return Step::Pending;
-        };
-        self.runs_done += solve.runs();
-        let k = self.data.borrow().rows[self.points.len()].steering_ratio;
-        self.record(k, &sol);
-        if self.points.len() == n {
-            return Step::Done(self.comparison());
-        }
-        Step::Pending
-    }
-
-    fn runs(&self) -> u64 {
-        self.runs_done + self.row.as_ref().map_or(0, |s| s.runs())
-    }
-}
-
-/// The comparison of every row's `points` (the model's, `None` where it
-/// failed) with the measurements.
-fn finish(points: Vec<Option<OperatingPoint>>, data: &Measurements) -> Comparison {
-    let agreement = data
-        .quantities
-        .iter()
-        .enumerate()
-        .map(|(q, out)| {
-            let pairs: Vec<(f64, f64)> = data
-                .rows
-                .iter()
-                .zip(&points)
-                .filter_map(|(row, pt)| Some((out.value(pt.as_ref()?), row.values[q]?.value)))
-                .collect();
-            agreement(&pairs)
-        })
-        .collect();
-    let failed_lines = data
-        .rows
-        .iter()
-        .zip(&points)
-        .filter(|(_, p)| p.is_none())
-        .map(|(r, _)| r.line)
-        .collect();
-    Comparison {
-        points,
-        agreement,
-        failed_lines,
-    }
 }

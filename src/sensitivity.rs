@@ -228,6 +228,33 @@ pub struct ParameterSensitivity {
     pub derivatives: [f64; N_OUTPUTS],
     /// `(p/y)·dy/dp` per main output (NaN where `y = 0` or not finite).
     pub elasticities: [f64; N_OUTPUTS],
+    /// `du/dp`, the unknowns' derivatives (NaN where there is none): a
+    /// fit's first-order predictor of a row's unknowns at new values.
+    pub unknowns: [f64; N_UNKNOWNS],
+}
+
+/// How `F_p` and `g_p` are differenced ([`sensitivities_with`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Differences {
+    /// The central difference (the module doc): where a node switches
+    /// within `±h` it gives the mean of the two one-sided slopes.
+    Central,
+    /// The central difference where the two one-sided slopes agree, else
+    /// the smaller of them in magnitude, per residual and output: for a
+    /// fit's Jacobian. A span root that appears or changes branch within
+    /// `±h` (MODEL.md G4) makes the residual at fixed unknowns grow like
+    /// `√(p − p₀)` on one side, and the central difference there is that
+    /// side's slope over `h`, thousands of times the slope on the scale
+    /// of a fit's steps (measured: dR/dk1 = −3,825 cm where the rows
+    /// around give −1 to −18); the side without the switch is the smooth
+    /// slope.
+    Robust,
+    /// The forward difference `(f(p + h) − f(p))/h` (backward where
+    /// `p + h` is not a valid input): one evaluation an input instead of
+    /// two, truncation error `h·|f''|/2`, ≈ 1e-5 of the slope at the step
+    /// of [`step`]; a fit's Jacobian between rounds, checked against the
+    /// row's slopes before ([`crate::fit`]).
+    Forward,
 }
 
 /// The sensitivities of a solved point to every input.
@@ -243,6 +270,34 @@ pub struct Sensitivities {
 
 type Residuals = SVector<f64, N_UNKNOWNS>;
 type Outs = SVector<f64, N_OUTPUTS>;
+
+/// One-sided slopes that differ by more than this fraction of their sum
+/// in magnitude are taken for a switch within the step
+/// ([`Differences::Robust`]); a smooth function's differ by
+/// `h·|f''|`, which at the step of [`step`] is about 1e-5 of the slope.
+pub const ROBUST_AGREEMENT: f64 = 0.25;
+
+/// Per component, the central slope of `f(p − h)`, `f(p)`, `f(p + h)`
+/// where the two one-sided slopes agree within [`ROBUST_AGREEMENT`], else
+/// the smaller one-sided slope in magnitude ([`Differences::Robust`]).
+fn robust_slope<const R: usize>(
+    plus: &SVector<f64, R>,
+    base: &SVector<f64, R>,
+    minus: &SVector<f64, R>,
+    h: f64,
+) -> SVector<f64, R> {
+    SVector::from_fn(|k, _| {
+        let forward = (plus[k] - base[k]) / h;
+        let backward = (base[k] - minus[k]) / h;
+        if (forward - backward).abs() <= ROBUST_AGREEMENT * (forward.abs() + backward.abs()) {
+            0.5 * (forward + backward)
+        } else if forward.abs() < backward.abs() {
+            forward
+        } else {
+            backward
+        }
+    })
+}
 
 /// Residuals and outputs at the fixed unknowns `u` for the preset `raw`
 /// with one input at `value`; `None` where that value is not a valid input
@@ -286,8 +341,9 @@ fn warm_workspace(model: &Model, base: &Workspace) -> Workspace {
 }
 
 /// `(F_p, g_p)` of input `name` at value `p` by a central difference (or
-/// the one-sided second-order one at the end of its range); `None` where
-/// neither side is valid.
+/// the one-sided second-order one at the end of its range), or as `how`
+/// says where both sides are valid; `None` where neither side is valid.
+#[allow(clippy::too_many_arguments)]
 fn differences(
     raw: &RawPreset,
     name: &str,
@@ -296,14 +352,30 @@ fn differences(
     lambda: f64,
     base: &(Residuals, Outs),
     base_ws: &Workspace,
+    how: Differences,
 ) -> Option<(Residuals, Outs)> {
     let h = step(p);
     let at = |x: f64| evaluate_at(raw, name, x, u, lambda, base_ws);
+    if how == Differences::Forward {
+        let (s, (f1, g1)) = match at(p + h) {
+            Some(e) => (1.0, e),
+            None => (-1.0, at(p - h)?),
+        };
+        return Some(((f1 - base.0) / (s * h), (g1 - base.1) / (s * h)));
+    }
     let plus = at(p + h);
     if let Some((fp, gp)) = &plus
         && let Some((fm, gm)) = at(p - h)
     {
-        return Some(((fp - fm) / (2.0 * h), (gp - gm) / (2.0 * h)));
+        return Some(match how {
+            Differences::Central | Differences::Forward => {
+                ((fp - fm) / (2.0 * h), (gp - gm) / (2.0 * h))
+            }
+            Differences::Robust => (
+                robust_slope(fp, &base.0, &fm, h),
+                robust_slope(gp, &base.1, &gm, h),
+            ),
+        });
     }
     // One-sided: toward the side that is valid.
     let (s, first) = match plus {
@@ -335,6 +407,65 @@ pub fn sensitivities_of(
     point: &OperatingPoint,
     wanted: impl Fn(&str) -> bool,
 ) -> Result<Sensitivities, String> {
+    sensitivities_with(raw, point, wanted, Differences::Central)
+}
+
+/// The residuals and outputs at a solved point and their exact derivatives
+/// in the unknowns and λ ([`linear_at`]).
+struct Linear {
+    f0: Residuals,
+    f_u: solver::Matrix,
+    f_l: Residuals,
+    y0: Outs,
+    g_u: nalgebra::SMatrix<f64, N_OUTPUTS, N_UNKNOWNS>,
+    g_l: Outs,
+}
+
+/// Exact `F_u`, `F_λ`, `g_u`, `g_λ` at `(u, λ)` from one dual evaluation
+/// (its workspace left in `ws`, whose span roots the differences start
+/// from).
+fn linear_at(
+    model: &Model,
+    u: &[f64; N_UNKNOWNS],
+    lambda: f64,
+    ws: &mut Workspace,
+) -> Result<Linear, String> {
+    let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
+    let lj: Jet = Dual::var(lambda, LAMBDA);
+    let ev = model.residuals(&uj, lj, ws, None)?;
+    let yj = outputs(model, &uj, lj, ev.turning_moment_ncm);
+    let mut l = Linear {
+        f0: Residuals::zeros(),
+        f_u: solver::Matrix::zeros(),
+        f_l: Residuals::zeros(),
+        y0: Outs::zeros(),
+        g_u: nalgebra::SMatrix::zeros(),
+        g_l: Outs::zeros(),
+    };
+    for (r, res) in ev.residuals.iter().enumerate() {
+        l.f0[r] = res.re;
+        for c in 0..N_UNKNOWNS {
+            l.f_u[(r, c)] = res.eps[c];
+        }
+        l.f_l[r] = res.eps[LAMBDA];
+    }
+    for (r, y) in yj.iter().enumerate() {
+        l.y0[r] = y.re;
+        for c in 0..N_UNKNOWNS {
+            l.g_u[(r, c)] = y.eps[c];
+        }
+        l.g_l[r] = y.eps[LAMBDA];
+    }
+    Ok(l)
+}
+
+/// [`sensitivities_of`] with the differences of `how`.
+pub fn sensitivities_with(
+    raw: &RawPreset,
+    point: &OperatingPoint,
+    wanted: impl Fn(&str) -> bool,
+    how: Differences,
+) -> Result<Sensitivities, String> {
     let params = Preset::try_from(raw.clone())
         .map_err(|e| e.to_string())?
         .params;
@@ -343,32 +474,15 @@ pub fn sensitivities_of(
     let u: Vector = solver::unknowns_from(&model, point);
     let ua: [f64; N_UNKNOWNS] = std::array::from_fn(|k| u[k]);
 
-    // Exact F_u, F_λ, g_u, g_λ from one dual evaluation.
-    let uj: [Jet; N_UNKNOWNS] = std::array::from_fn(|k| Dual::var(u[k], k));
-    let lj: Jet = Dual::var(lambda, LAMBDA);
     let mut ws = model.workspace();
-    let ev = model.residuals(&uj, lj, &mut ws, None)?;
-    let yj = outputs(&model, &uj, lj, ev.turning_moment_ncm);
-    let mut f_u = solver::Matrix::zeros();
-    let mut f_l = Residuals::zeros();
-    let mut f0 = Residuals::zeros();
-    for (r, res) in ev.residuals.iter().enumerate() {
-        f0[r] = res.re;
-        for c in 0..N_UNKNOWNS {
-            f_u[(r, c)] = res.eps[c];
-        }
-        f_l[r] = res.eps[LAMBDA];
-    }
-    let mut g_u = nalgebra::SMatrix::<f64, N_OUTPUTS, N_UNKNOWNS>::zeros();
-    let mut g_l = Outs::zeros();
-    let mut y0 = Outs::zeros();
-    for (r, y) in yj.iter().enumerate() {
-        y0[r] = y.re;
-        for c in 0..N_UNKNOWNS {
-            g_u[(r, c)] = y.eps[c];
-        }
-        g_l[r] = y.eps[LAMBDA];
-    }
+    let Linear {
+        f0,
+        f_u,
+        f_l,
+        y0,
+        g_u,
+        g_l,
+    } = linear_at(&model, &ua, lambda, &mut ws)?;
     let lu = f_u.lu();
     let base = (f0, y0);
 
@@ -381,15 +495,16 @@ pub fn sensitivities_of(
         } else if par.name == "operation.steering_ratio" && model.straight() {
             (None, Outs::zeros())
         } else {
-            match differences(raw, &par.name, par.value, &ua, lambda, &base, &ws) {
+            match differences(raw, &par.name, par.value, &ua, lambda, &base, &ws, how) {
                 Some((f, g)) => (Some(f), g),
                 None => (None, Outs::zeros()),
             }
         };
-        let dy = f_p
-            .and_then(|f| lu.solve(&(-f)))
+        let du = f_p.and_then(|f| lu.solve(&(-f)));
+        let dy = du
             .map(|du| g_u * du + g_p)
             .unwrap_or_else(|| Outs::from_element(f64::NAN));
+        let unknowns: [f64; N_UNKNOWNS] = std::array::from_fn(|k| du.map_or(f64::NAN, |d| d[k]));
         let derivatives: [f64; N_OUTPUTS] =
             std::array::from_fn(|k| if y0[k].is_finite() { dy[k] } else { f64::NAN });
         let elasticities: [f64; N_OUTPUTS] = std::array::from_fn(|k| {
@@ -400,6 +515,7 @@ pub fn sensitivities_of(
             parameter: par,
             derivatives,
             elasticities,
+            unknowns,
         });
     }
     Ok(Sensitivities {

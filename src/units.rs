@@ -35,6 +35,19 @@ use crate::output::{Output, Unit};
 use crate::solution::OperatingPoint;
 use serde::{Deserialize, Serialize};
 
+/// `n` with a comma between thousands, as a count is shown: 10,000.
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut s = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            s.push(',');
+        }
+        s.push(c);
+    }
+    s
+}
+
 /// Which units the numbers are shown in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum UnitSystem {

@@ -66,6 +66,19 @@ pub fn bench_curve_ms() -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
+/// Time the reference fit of `rows` model-made rows in milliseconds
+/// (`trackturn::fit::synthetic::reference_fit`; the native side is
+/// `trackturn bench-fit --rows N`); NaN where it fails. Called in a Web
+/// Worker, as the app's fit runs.
+#[wasm_bindgen]
+pub fn bench_fit_ms(rows: usize) -> f64 {
+    let t = web_time::Instant::now();
+    match crate::fit::synthetic::reference_fit(rows) {
+        Ok(_) => t.elapsed().as_secs_f64() * 1e3,
+        Err(_) => f64::NAN,
+    }
+}
+
 /// The fit, run in the page's Web Worker (`fit_worker.js`; the page's half
 /// is [`crate::app::fit_job`]): `request` is a [`FitRequest`] in RON, the
 /// answer a `Result<Fit, String>` in RON; `progress(evaluations,

@@ -56,7 +56,18 @@ fn a_piped_fit_prints_no_progress_and_its_record() {
     assert_eq!(v["converged"], true);
     assert!(v["iterations"].as_u64().unwrap() > 1);
     let k1 = v["parameters"]["soil.k1"]["value"].as_f64().unwrap();
-    assert!((k1 / 0.27694 - 1.0).abs() < 1e-3, "k1 {k1}");
+    // The library's fit of the same case and data.
+    let raw = trackturn::preset::load_builtin_raw("model_bulldozer").unwrap();
+    let text = std::fs::read_to_string(data).unwrap();
+    let measured = trackturn::measured::parse_csv(&text).unwrap();
+    let want = trackturn::fit::fit(&raw, &measured, &["soil.k1", "soil.shear_lat.friction"])
+        .unwrap()
+        .parameters[0]
+        .value;
+    assert!(
+        (k1 / want - 1.0).abs() < 1e-12,
+        "k1 {k1}, the library's {want}"
+    );
 }
 
 /// The CSV of the library's un-observed sweep of the CLI's case (the

@@ -122,10 +122,12 @@ fn exact_data_give_the_constants_back() {
 /// constants back within three standard errors, with honest (finite, not
 /// zero) standard errors and a misfit χ²/ν near 1, or says it did not
 /// reach the data (not converged, or flagged poor): never a confident
-/// wrong number. Three of the four reach the data: from [1.5, 0.8, 1.2]
-/// the first run stops toward the plateau of stiff soil, and one of the
-/// other starts (`fit::OTHER_STARTS`) reaches it; at [0.5, 0.8, 1.2] some
-/// row has no steady turn, which is refused.
+/// wrong number. Three of the four reach the data, each with its first
+/// start (before issue 22, from [1.5, 0.8, 1.2] the first run stopped
+/// toward the plateau of stiff soil and another start reached it; the
+/// rows along their curves and the statistical stopping rules keep the
+/// first run going); at [0.5, 0.8, 1.2] some row has no steady turn, which
+/// is refused.
 #[test]
 fn noisy_data_give_the_constants_within_their_standard_errors() {
     let t = truth();
@@ -199,12 +201,7 @@ fn noisy_data_give_the_constants_within_their_standard_errors() {
             continue;
         }
         reached += 1;
-        assert_eq!(
-            f.starts > 1,
-            factors == [1.5, 0.8, 1.2],
-            "{factors:?}: {}",
-            f.reason
-        );
+        assert_eq!(f.starts, 1, "{factors:?}: {}", f.reason);
         assert_eq!(f.parameters[0].initial, truths[0].1 * factors[0]);
         assert!(f.reduced_chi2 < 2.0, "{factors:?}: χ²/ν {}", f.reduced_chi2);
         for (e, (name, want)) in f.parameters.iter().zip(truths) {

@@ -1119,6 +1119,19 @@ fn a_bad_measurement_file_names_the_line_and_column_and_changes_nothing() {
     assert_eq!(h.state().inputs, inputs);
 }
 
+/// Frames until the model's comparison with the imported data is done
+/// (the rows are traced along their curves over several frames; a click
+/// while the window's status line still changes can miss its widget).
+fn wait_for_comparison(h: &mut Harness<'_, TrackturnApp>) {
+    let t = std::time::Instant::now();
+    while h.state().comparison().is_none() {
+        assert!(t.elapsed().as_secs() < 60, "the comparison did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    h.run_steps(2);
+}
+
 /// Issue 10, item 3: tick a parameter, Fit (natively on a thread), the
 /// results are those of `fit::fit`; Apply puts the estimate into the inputs
 /// and one undo takes it back.
@@ -1134,6 +1147,7 @@ fn a_fit_applied_sets_the_input_and_one_undo_restores_it() {
     h.state_mut()
         .import_measurements_text("bulldozer_measurements.csv", MEASUREMENTS);
     h.run_steps(2);
+    wait_for_comparison(&mut h);
     h.get_by_role_and_label(Role::CheckBox, "mrT").click();
     h.run_steps(2);
     h.get_by_label("1 free");
@@ -1196,6 +1210,7 @@ fn a_running_fit_shows_its_progress_and_cancel_ends_it() {
     h.state_mut()
         .import_measurements_text("bulldozer_measurements.csv", MEASUREMENTS);
     h.run_steps(2);
+    wait_for_comparison(&mut h);
     for label in ["k1", "mrL", "mrT"] {
         h.get_by_role_and_label(Role::CheckBox, label).click();
         h.run_steps(2);
@@ -1205,10 +1220,7 @@ fn a_running_fit_shows_its_progress_and_cancel_ends_it() {
         .click_accesskit();
     h.run_steps(2);
     let t = std::time::Instant::now();
-    while h
-        .query_by_label_contains("model evaluations, misfit")
-        .is_none()
-    {
+    while h.query_by_label_contains(", misfit χ²").is_none() {
         assert!(
             h.state().fit_running(),
             "the fit ended before any progress was shown"

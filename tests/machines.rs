@@ -266,12 +266,14 @@ fn the_whole_solve_is_stepped_one_run_at_a_time() {
 }
 
 /// The model's agreement with measured rows (`measured::Comparing`): one
-/// run a step, and each row's point that of the row-by-row rule it
-/// replaces (warm from the row before on the same K, cold where that
-/// fails or there is none).
+/// run a step; each row's point that of a sweep over its curve's values
+/// (the rows along their curves), and within 1e-6 of the row-by-row rule
+/// it replaced (warm from the row before on the same K, cold where that
+/// fails or there is none): the same roots but at one row.
 #[test]
 fn the_comparison_with_measurements_is_stepped_one_run_at_a_time() {
-    use trackturn::measured::{self, Comparing};
+    use trackturn::continuation::{self, SweepSpec};
+    use trackturn::measured::{self, Comparing, curves};
     let text = include_str!("data/bulldozer_measurements.csv");
     let data = measured::parse_csv(text).unwrap();
     let p = bulldozer();
@@ -279,7 +281,22 @@ fn the_comparison_with_measurements_is_stepped_one_run_at_a_time() {
     s.report("measured::Comparing, 30 rows");
     assert_eq!(s.most_runs(), 1, "runs per step {:?}", s.runs);
     assert!(s.steps() >= data.rows.len());
+    let groups = curves::curves_of(&data);
+    assert_eq!(groups.len(), 2, "two steering ratios");
+    for curve in &groups {
+        let spec = SweepSpec {
+            variable: curves::CurveRows::variable(data.given),
+            values: curve.values.clone(),
+            steering_ratios: vec![curve.steering_ratio],
+        };
+        let swept = continuation::sweep(&curve.params(&p), &spec);
+        let at = curves::points_at_values(&curve.values, &swept[0].points);
+        for &(r, v) in &curve.rows {
+            assert_eq!(s.output.points[r], at[v], "line {}", data.rows[r].line);
+        }
+    }
     let mut previous: Option<(f64, trackturn::OperatingPoint)> = None;
+    let mut other_roots = Vec::new();
     for (row, got) in data.rows.iter().zip(&s.output.points) {
         let q = measured::row_params(&p, data.given, row);
         let warm = previous
@@ -288,12 +305,29 @@ fn the_comparison_with_measurements_is_stepped_one_run_at_a_time() {
             .map(|(_, pt)| trackturn::solve_warm(&q, pt, &SolveOptions::default()))
             .filter(|s| s.converged());
         let sol = warm.unwrap_or_else(|| trackturn::solve(&q));
-        let want = sol.converged_point().cloned();
-        if let Some(pt) = &want {
-            previous = Some((row.steering_ratio, pt.clone()));
+        let want = sol.converged_point().cloned().unwrap();
+        previous = Some((row.steering_ratio, want.clone()));
+        let got = got.as_ref().unwrap();
+        let pairs = [
+            (got.turning_radius_cm, want.turning_radius_cm),
+            (got.inner_slip, want.inner_slip),
+            (got.drawbar_pull_n, want.drawbar_pull_n),
+            (got.pitch_rad, want.pitch_rad),
+            (got.outer.sinkage_rear_cm, want.outer.sinkage_rear_cm),
+        ];
+        let same = pairs
+            .iter()
+            .all(|(a, b)| (a - b).abs() <= 1e-6 * b.abs().max(1e-3));
+        if !same {
+            eprintln!("line {}: {pairs:?}", row.line);
+            other_roots.push(row.line);
         }
-        assert_eq!(got, &want, "line {}", row.line);
     }
+    // The one exception, K 2.2 at i_o 0.25: the model has two steady turns
+    // there, 0.017 cm apart in R and 1.2 N in T4; the sweep's is the one
+    // the file's data were made on (its comment), the row-by-row rule's
+    // cold solve lands on the other.
+    assert_eq!(other_roots, [23], "rows on another root");
 }
 
 /// A curve over speed (the tracer with λ = V_to): one run a step, beyond

@@ -370,6 +370,12 @@ impl DataWindow {
         ui.horizontal_wrapped(|ui| {
             ui.spinner();
             ui.label(fit_progress_text(seconds, progress));
+            // A large data set takes seconds an evaluation: its rows.
+            if let Some(p) = progress.filter(|p| p.rows >= LARGE_DATA) {
+                let done = p.rows_solved as f32 / p.rows as f32;
+                ui.add(egui::ProgressBar::new(done).desired_width(160.0))
+                    .on_hover_text("rows of the data solved in this evaluation of the model");
+            }
             cancel = ui
                 .button("Cancel")
                 .on_hover_text("Stop the fit; the inputs stay as they are")
@@ -381,21 +387,35 @@ impl DataWindow {
     }
 }
 
-/// "fitting… 12 model evaluations, misfit χ² 95.3 (1.4 s)": what a running
-/// fit has done (χ², the best weighted sum of squares so far).
+/// Rows from which the fit's progress shows a bar of the rows of the
+/// evaluation under way.
+const LARGE_DATA: usize = 500;
+
+/// "fitting… evaluation 12, misfit χ² 95.3 (1.4 s)", with "rows 4,200 of
+/// 10,000" of the evaluation under way for a large data set: what a
+/// running fit has done (χ², the best weighted sum of squares so far).
 pub fn fit_progress_text(seconds: f64, progress: Option<fit::Progress>) -> String {
-    match progress {
-        Some(p) if p.best_ssr.is_finite() => format!(
-            "fitting… {} model evaluations, misfit χ² {} ({seconds:.1} s)",
-            p.evaluations,
-            fmt_sig(p.best_ssr)
-        ),
-        Some(p) => format!(
-            "fitting… {} model evaluations ({seconds:.1} s)",
-            p.evaluations
-        ),
-        None => format!("fitting… solving the model at every measured row ({seconds:.1} s)"),
-    }
+    let Some(p) = progress else {
+        return format!("fitting… solving the model at every measured row ({seconds:.1} s)");
+    };
+    let rows = if p.rows_solved < p.rows {
+        format!(
+            ", rows {} of {}",
+            crate::units::thousands(p.rows_solved),
+            crate::units::thousands(p.rows)
+        )
+    } else {
+        String::new()
+    };
+    let misfit = if p.best_ssr.is_finite() {
+        format!(", misfit χ² {}", fmt_sig(p.best_ssr))
+    } else {
+        String::new()
+    };
+    format!(
+        "fitting… evaluation {}{rows}{misfit} ({seconds:.1} s)",
+        p.evaluations
+    )
 }
 
 /// The agreement per quantity: n, RMSD with its unit, R², mean relative error.

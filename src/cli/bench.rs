@@ -17,3 +17,19 @@ pub(crate) fn cmd_bench_curve() -> Result<ExitCode> {
     ))?;
     Ok(ExitCode::SUCCESS)
 }
+
+/// Time the reference fit of `rows` model-made rows (three soil constants
+/// from the true values, `trackturn::fit::synthetic::reference_fit`) and
+/// print the milliseconds, rows and evaluations: the native side of the
+/// browser/native fit ratio.
+pub(crate) fn cmd_bench_fit(rows: usize) -> Result<ExitCode> {
+    let t = std::time::Instant::now();
+    let fit = trackturn::fit::synthetic::reference_fit(rows).map_err(anyhow::Error::msg)?;
+    emit(&format!(
+        "{:.1} ms ({rows} rows, {} evaluations, {})\n",
+        t.elapsed().as_secs_f64() * 1e3,
+        fit.iterations,
+        fit.reason
+    ))?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -20,7 +20,7 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use trackturn::units::KM_H_PER_CM_S;
+use trackturn::units::{KM_H_PER_CM_S, thousands};
 
 /// How long a job runs before its bar shows.
 pub(crate) const DELAY: Duration = Duration::from_secs(1);
@@ -51,19 +51,6 @@ pub(crate) enum Done {
     },
     // A soil fit (not written yet) adds its variant here, with its words in
     // `prefix`, `message` and `stopped`, and its bar's length in `bar`.
-}
-
-/// `n` with a comma between thousands: 10,000.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut s = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            s.push(',');
-        }
-        s.push(c);
-    }
-    s
 }
 
 /// A χ² in three figures (1.93e2), or "-" before one is known.

@@ -1,8 +1,11 @@
 //! Fitting model constants to measured data: a bounded Levenberg–Marquardt
 //! least-squares fit of the weighted residuals `(y_model − y_measured)/σ`
 //! over every measured entry ([`crate::measured`]), with the Jacobian from
-//! the sensitivities at each measured point ([`crate::sensitivity`]: the
-//! implicit function theorem at the solved point).
+//! the sensitivities of the free inputs only at each measured point
+//! ([`crate::sensitivity`]: the implicit function theorem at the solved
+//! point; forward differences of `F_p` where they agree with the row's
+//! slopes a step before, else the robust central ones, see
+//! [`crate::sensitivity::Differences`]).
 //!
 //! - **Optimiser**: the `levenberg-marquardt` crate (MINPACK's algorithm).
 //! - **Bounds**: each free parameter keeps to its allowed range
@@ -24,15 +27,30 @@
 //!   identify (a singular or near-singular `JᵀJ`) has an infinite one and
 //!   is named in [`Fit::unidentified`].
 //!
+//! - **Rows along their curves**: the rows of one steering ratio and
+//!   traction angle lie on one solution curve; [`measured::compare`]
+//!   traces it at their values (the sweep's machine), so the rows' order
+//!   in the file does not matter. Each trial then solves a row by Newton
+//!   from the first-order predictor `u + ∂u/∂x·Δx` of its point in the best
+//!   evaluation so far (the slopes `∂u/∂x` come with the Jacobian), else
+//!   from that point, else from its neighbour on the curve just solved,
+//!   else by a whole single solve; a row stays on its branch and its
+//!   Newton run is short (see [`problem`]).
 //! - **Which root**: the model can have more than one steady turn at the
-//!   same constants (stiff soils, high slips). Each trial solves a row by
-//!   Newton from its point in the best evaluation so far (cold only where
-//!   that fails), so a rejected trial cannot move rows onto other roots.
-//!   After the optimiser stops, the rows are solved at the best values as
+//!   same constants (stiff soils, high slips), and rows next to a switch
+//!   of the model (a span root's branch, a node's lift-off) move between
+//!   neighbouring roots as the constants change. After the optimiser
+//!   stops, the rows are solved at the best values as
 //!   [`measured::compare`] solves them, which is what the app shows; where
-//!   that gives other roots, the optimiser goes on from those (at most
-//!   three rounds). The misfit and the standard errors are those
-//!   of the compared roots.
+//!   that gives roots with a sum of squares lower by more than a tolerance,
+//!   the optimiser goes on from those (at most three rounds). The misfit
+//!   and the standard errors are those of the compared roots.
+//! - **When it has converged**: in units of the standard errors
+//!   ([`stop`]): the Gauss–Newton decrement below
+//!   [`DECREMENT_TOLERANCE`], or below the noise floor the run measured
+//!   (the largest miss of a short step's predicted sum of squares), or the
+//!   sum of squares no longer falling, or short steps no longer gaining.
+//!   MINPACK's relative tolerances are kept but are rarely what stops it.
 //! - **Goodness of fit**: χ²/ν at the optimum, and [`Fit::poor`] where it
 //!   is far above 1 with every σ given (a false minimum: the method is
 //!   local).
@@ -42,22 +60,21 @@
 
 mod bounds;
 mod problem;
+mod rounds;
 mod stats;
+mod stop;
+pub mod synthetic;
 
-use levenberg_marquardt::{
-    LeastSquaresProblem, LevenbergMarquardt, MinimizationReport, TerminationReason,
-};
 use nalgebra_lm::DVector;
 
 use crate::limits;
-use crate::measured::{self, Agreement, Comparison, Measurements};
+use crate::measured::{self, Agreement, Measurements};
 use crate::model::Given;
 use crate::output::Output;
 use crate::preset::{Preset, RawPreset};
 use crate::sensitivity::{self, set_parameter};
-use crate::solution::OperatingPoint;
 use bounds::Free;
-use problem::{Entry, Evaluation, Problem};
+use problem::Entry;
 
 /// Why a fit could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -159,41 +176,50 @@ impl Fit {
     }
 }
 
-fn termination_words(t: &TerminationReason) -> String {
-    match t {
-        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
-            (true, _) => "converged: the sum of squares no longer falls".to_string(),
-            (_, true) => "converged: the parameters no longer move".to_string(),
-            _ => "converged".to_string(),
-        },
-        TerminationReason::Orthogonal => {
-            "converged: the residuals are orthogonal to the Jacobian (a minimum)".to_string()
-        }
-        TerminationReason::ResidualsZero => {
-            "converged: the model meets every measurement".to_string()
-        }
-        TerminationReason::LostPatience => "stopped: the evaluation limit was reached".to_string(),
-        TerminationReason::User(s) => format!("stopped: {s}"),
-        TerminationReason::Numerical(s) => format!(
-            "stopped: the model could not be evaluated ({s}); the last values that solved are kept"
-        ),
-        other => format!("stopped: {other:?}"),
-    }
-}
+/// The fit has converged where the Gauss–Newton decrement, the fall of
+/// the sum of squares the linearised problem still promises, is below
+/// this (times the residuals' variance `SSR/(m − n)` where some σ is not
+/// given): with `(JᵀJ)⁻¹` the covariance, the decrement is the squared
+/// distance of the remaining step in standard errors, so the estimates
+/// are within a tenth of a standard error of the optimum (MINUIT's EDM,
+/// half the decrement, stops at 1e-3 by default for the same reason).
+/// Set from the model's noise floor (measured, issue 22's note): the
+/// smooth noise of a re-solve is ≈ 1e-9 cm in R (2e-9 σ), far below; but
+/// rows next to a switch of the model (a span root's branch, G4; a node's
+/// lift-off) jump by 0.03–0.1 cm between neighbouring roots as the
+/// constants move, which puts steps of 0.1–0.6 into the sum of squares
+/// of 200 rows, and at the edge of such a step the smooth part's
+/// decrement stays at 0.005–0.06. A tolerance of 1e-4 then never stops
+/// (the fit crept 100 evaluations); MINPACK's own relative tolerances
+/// (1.5e-8) neither.
+pub const DECREMENT_TOLERANCE: f64 = 1e-2;
 
-/// The optimiser's first trust region, as a multiple of the scaled
-/// parameter vector (MINPACK's `factor`; its default is 100, and it
-/// suggests 0.1 to 100). A long first step lands on the plateau of stiff
-/// soils (k1 large, where the sinkage and so the residuals hardly depend on
-/// k1) and stops in a false minimum there. Measured on the shipped data
-/// set, fitting k1, mr_L and mr_T from 11 random starts within 0.55–1.5
-/// times the true constants: 9 reached the noise floor with 0.1, 6 with 1
-/// and with 100.
-const STEP_BOUND: f64 = 0.1;
+/// Two accepted steps in a row that lower the weighted sum of squares by
+/// less than this (times the residuals' variance where some σ is not
+/// given) end the fit as converged: the estimates move by less than
+/// √0.002 ≈ 0.05 standard errors a step. Where the rows' jumps between
+/// neighbouring roots (see [`DECREMENT_TOLERANCE`]) keep the decrement
+/// above its tolerance, the optimiser otherwise creeps toward the edge of
+/// a jump by ever smaller steps (measured: 100 evaluations on 202 rows).
+pub const NEGLIGIBLE_FALL: f64 = 2e-3;
 
-/// Rounds of the optimiser at most (see [`fit_observed`]): a new round only
-/// where the compared rows sit on other roots than the fit's.
-const MAX_ROUNDS: usize = 3;
+/// A trial within this many standard errors of the best values
+/// (`‖J·Δx‖`) is a tiny step: two in a row that gain less than
+/// [`NEGLIGIBLE_FALL`] end the fit (the trust region has shrunk below
+/// what the estimates' uncertainty can tell).
+pub const TINY_STEP: f64 = 0.1;
+
+/// A trial within this many standard errors of the best values measures
+/// the model's noise floor: the linearised model predicts its sum of
+/// squares to a small part of a unit, so its error is the rows' jumps
+/// between neighbouring roots ([`stop::Stopping::noise`]).
+pub const PROBE_STEP: f64 = 0.5;
+
+/// The measured noise floor stops the fit where the decrement is below
+/// it, but at most this many units (one standard error): a noise larger
+/// than that says the model cannot fix the estimates to better than
+/// their standard errors, and the fit goes on to the other rules.
+pub const NOISE_CAP: f64 = 1.0;
 
 /// A fit whose misfit per degree of freedom exceeds 1 by more than this
 /// many of its standard deviations √(2/ν) has not reached the data (the
@@ -339,9 +365,21 @@ fn fit_once(
         .map_err(|e| FitError::Start(e.to_string()))?
         .params;
     let before = measured::compare(&before_params, data);
+    if !before.failed_lines.is_empty() {
+        return Err(FitError::Start(no_turn_words(data, &before.failed_lines)));
+    }
     let start_points = before.points.clone();
-    let optimum = optimise(base, data, &vars, &entries, start_points, theta0, observe)?;
-    fit_at_optimum(
+    let curves = measured::curves::curves_of(data);
+    let setup = rounds::Setup {
+        base,
+        data,
+        curves: &curves,
+        vars: &vars,
+        entries: &entries,
+        all_sigma,
+    };
+    let optimum = rounds::optimise(&setup, start_points, theta0, observe)?;
+    rounds::fit_at_optimum(
         optimum,
         &vars,
         entries.len(),
@@ -349,6 +387,42 @@ fn fit_once(
         all_sigma,
         &before,
         data,
+    )
+}
+
+/// "the rows on lines 7, 9 and 12 (K 1.6, outer slip 0.55 to 0.6) have no
+/// steady turn at the starting values …": which rows, in words.
+fn no_turn_words(data: &Measurements, lines: &[usize]) -> String {
+    let rows: Vec<&measured::Row> = data
+        .rows
+        .iter()
+        .filter(|r| lines.contains(&r.line))
+        .collect();
+    let shown: Vec<String> = lines.iter().take(8).map(|l| l.to_string()).collect();
+    let more = if lines.len() > 8 {
+        format!(" and {} more", lines.len() - 8)
+    } else {
+        String::new()
+    };
+    let span = |f: fn(&measured::Row) -> f64| {
+        let lo = rows.iter().map(|r| f(r)).fold(f64::INFINITY, f64::min);
+        let hi = rows.iter().map(|r| f(r)).fold(f64::NEG_INFINITY, f64::max);
+        if lo == hi {
+            format!("{lo}")
+        } else {
+            format!("{lo} to {hi}")
+        }
+    };
+    let given = match data.given {
+        measured::GivenKind::OuterSlip => "outer slip",
+        measured::GivenKind::DrawbarPull => "drawbar pull (N)",
+    };
+    format!(
+        "the model has no steady turn at the starting values for the rows on line{} {}{more} (K {}, {given} {}); start from other values, or leave those rows out",
+        if lines.len() == 1 { "" } else { "s" },
+        shown.join(", "),
+        span(|r| r.steering_ratio),
+        span(|r| r.given),
     )
 }
 
@@ -413,193 +487,4 @@ fn entries_of(
         return Err(FitError::TooFewEntries(entries.len(), parameters));
     }
     Ok((entries, left_out))
-}
-
-/// Where the optimiser's rounds ended: the last round's problem and
-/// report, the best values θ, their evaluation, and the comparison at
-/// them (`None` where the fitted preset does not validate).
-struct Optimum<'a, 'o> {
-    problem: Problem<'a, 'o>,
-    report: MinimizationReport<f64>,
-    theta: DVector<f64>,
-    eval: Evaluation,
-    comparison: Option<Comparison>,
-}
-
-/// Rounds of the optimiser from `theta0`, the rows starting at
-/// `start_points`: after each, the rows are solved at the best values as
-/// `measured::compare` solves them (cold at a row's first K, then warm
-/// along the file), which is what the app and `compare` show for these
-/// constants. Where some row sits on another of the model's roots than
-/// the fit followed it to, the fit goes on from there, on those roots; the
-/// last round's values are the answer, and the standard errors are those
-/// of the compared roots.
-fn optimise<'a, 'o>(
-    base: &'a RawPreset,
-    data: &'a Measurements,
-    vars: &'a [Free],
-    entries: &'a [Entry],
-    start_points: Vec<Option<OperatingPoint>>,
-    theta0: DVector<f64>,
-    observe: &'o mut dyn FnMut(Progress),
-) -> Result<Optimum<'a, 'o>, FitError> {
-    let mut start_points = start_points;
-    let mut theta_start = theta0;
-    let mut evaluations = 0;
-    let mut observe = observe;
-    let mut round = 0;
-    loop {
-        round += 1;
-        let mut problem = Problem {
-            base,
-            data,
-            free: vars,
-            entries,
-            theta: theta_start.clone(),
-            evaluation: None,
-            best: None,
-            start_points,
-            evaluations,
-            observe,
-        };
-        problem.set_params(&theta_start);
-        if problem.evaluation.is_none() {
-            return Err(FitError::Start(
-                "some measured row has no steady turn at the starting values".into(),
-            ));
-        }
-        let (problem, report) = LevenbergMarquardt::new()
-            .with_stepbound(STEP_BOUND)
-            .with_patience(30)
-            .minimize(problem);
-        // The best values that solved.
-        let Some((theta, best, ssr)) = problem.best.clone() else {
-            return Err(FitError::Start(
-                "the fit ended where the model does not solve".into(),
-            ));
-        };
-        let comparison = Preset::try_from(best.raw.clone())
-            .ok()
-            .map(|p| measured::compare(&p.params, data));
-        let compared = comparison
-            .as_ref()
-            .and_then(|c| problem.evaluation_at(best.raw.clone(), c.points.clone()));
-        let Some(compared) = compared else {
-            return Ok(Optimum {
-                problem,
-                report,
-                theta,
-                eval: best,
-                comparison,
-            });
-        };
-        let same_roots = (compared.ssr() - ssr).abs() <= 1e-9 * (1.0 + ssr);
-        if same_roots || round == MAX_ROUNDS {
-            return Ok(Optimum {
-                problem,
-                report,
-                theta,
-                eval: compared,
-                comparison,
-            });
-        }
-        start_points = compared.points.clone();
-        theta_start = theta;
-        evaluations = problem.evaluations;
-        observe = problem.observe;
-    }
-}
-
-/// The fit at the optimum (module doc): the estimates with their standard
-/// errors and correlations, χ²/ν over the `points` entries used, and the
-/// agreement per quantity before and after.
-fn fit_at_optimum(
-    optimum: Optimum<'_, '_>,
-    vars: &[Free],
-    points: usize,
-    left_out: Vec<Output>,
-    all_sigma: bool,
-    before: &Comparison,
-    data: &Measurements,
-) -> Result<Fit, FitError> {
-    let Optimum {
-        problem,
-        report,
-        theta,
-        eval,
-        comparison,
-    } = optimum;
-    let reason = termination_words(&report.termination);
-    let values: Vec<f64> = vars
-        .iter()
-        .zip(theta.iter())
-        .map(|(f, &t)| f.value(t).0)
-        .collect();
-    // The evaluation's preset is `base` at these values.
-    let preset = eval.raw.clone();
-    let jacobian = problem
-        .jacobian_of(&eval)
-        .ok_or_else(|| FitError::Start("the sensitivities at the fitted values failed".into()))?;
-    let (std_errors, correlation, unidentified) =
-        stats::uncertainty(jacobian, &eval.residuals, vars, all_sigma);
-    let dof = points.saturating_sub(vars.len());
-    let reduced_chi2 = if dof > 0 {
-        eval.ssr() / dof as f64
-    } else {
-        f64::NAN
-    };
-    // The agreement after: the last round's comparison (the same solves).
-    let after = match comparison {
-        Some(c) => c,
-        None => {
-            let after_params = Preset::try_from(preset.clone())
-                .map_err(|e| FitError::Start(e.to_string()))?
-                .params;
-            measured::compare(&after_params, data)
-        }
-    };
-    Ok(Fit {
-        converged: report.termination.was_successful(),
-        reason,
-        iterations: problem.evaluations,
-        parameters: vars
-            .iter()
-            .zip(&values)
-            .zip(&std_errors)
-            .map(|((f, &value), &std_error)| Estimate {
-                name: f.name.clone(),
-                initial: f.initial,
-                value,
-                std_error,
-            })
-            .collect(),
-        correlation,
-        quantities: quantity_fits(data, &left_out, before, &after),
-        points,
-        left_out,
-        unidentified,
-        reduced_chi2,
-        all_sigma,
-        starts: 1,
-        preset,
-    })
-}
-
-/// The agreement before and after per measured quantity the fit used.
-fn quantity_fits(
-    data: &Measurements,
-    left_out: &[Output],
-    before: &Comparison,
-    after: &Comparison,
-) -> Vec<QuantityFit> {
-    data.quantities
-        .iter()
-        .enumerate()
-        .filter(|(_, q)| !left_out.contains(q))
-        .map(|(i, q)| QuantityFit {
-            output: *q,
-            before: before.agreement[i],
-            after: after.agreement[i],
-        })
-        .collect()
 }

@@ -90,6 +90,21 @@ fn bench(c: &mut Criterion) {
     fits.bench_function("fit, 3 parameters to 30 rows (90 entries)", |b| {
         b.iter(|| trackturn::fit::fit(black_box(&start), &data, &free).unwrap())
     });
+    // Issue 22: model-made rows (K 1.6 and 2.2, R, i_i and T4 with noise)
+    // fitted from the true constants; 10,000 rows (≈ 10 s a fit) only with
+    // TRACKTURN_BENCH_LARGE=1.
+    let mut sizes = vec![200, 1000];
+    if std::env::var_os("TRACKTURN_BENCH_LARGE").is_some() {
+        sizes.push(10_000);
+    }
+    for rows in sizes {
+        let (raw, made) = trackturn::fit::synthetic::reference_data(rows).unwrap();
+        let free = trackturn::fit::synthetic::REFERENCE_FREE;
+        fits.bench_function(
+            format!("fit, 3 parameters to {rows} model-made rows"),
+            |b| b.iter(|| trackturn::fit::fit(black_box(&raw), &made, &free).unwrap()),
+        );
+    }
     fits.finish();
     let spec = SweepSpec {
         variable: SweepVariable::OuterSlip,
