@@ -295,7 +295,8 @@ fitPass: {
   // The menu is tried up to three times, as for the PNG above (a first
   // click may only focus the canvas again).
   let item = null;
-  for (let attempt = 1; attempt <= 3 && (await attr(page, "measurementRows")) !== "30"; attempt++) {
+  const rows = String(expect.measurement_rows);
+  for (let attempt = 1; attempt <= 3 && (await attr(page, "measurementRows")) !== rows; attempt++) {
     await page.waitForTimeout(500);
     await page.mouse.click(19, 12);
     await page.waitForTimeout(700);
@@ -308,14 +309,14 @@ fitPass: {
         page.mouse.click(item.x, item.y),
       ]);
       await chooser.setFiles(expect.measurements);
-      await page.waitForFunction(() => document.body.dataset.measurementRows === "30", null, { timeout: 20_000 });
+      await page.waitForFunction((n) => document.body.dataset.measurementRows === n, rows, { timeout: 20_000 });
     } catch (e) {
       console.log(`     import attempt ${attempt} failed: ${e.message.split("\n")[0]}`);
       if (shotPath) writeFileSync(shotPath.replace(/\.png$/, `_import_attempt${attempt}.png`), await page.screenshot());
     }
   }
   check(item !== null, "the File menu shows Import measurements");
-  check((await attr(page, "measurementRows")) === "30", `measurements imported by upload (${await attr(page, "measurementRows")} rows)`);
+  check((await attr(page, "measurementRows")) === rows, `measurements imported by upload (${await attr(page, "measurementRows")} rows of ${rows})`);
   await page.waitForTimeout(1000);
   for (const name of FREE) {
     const box = await widget(page, name);

@@ -55,7 +55,7 @@ expect="$(mktemp --suffix=.json)"
 server=""
 cleanup() {
     [[ -n "${server}" ]] && kill "${server}" 2>/dev/null || true
-    rm -f "${expect}"
+    rm -f "${expect}" "$(dirname "${expect}")/trackturn_browser_measurements.csv"
 }
 trap cleanup EXIT
 python3 - "${bin}" "${expect}" <<'PY'
@@ -66,7 +66,12 @@ def solve(*args):
     return json.loads(o.stdout)["turning_radius_cm"]
 link = subprocess.run([bin, "link", "--steering-ratio", "2.2", "--outer-slip", "0.3"], check=True, capture_output=True, text=True).stdout.strip()
 bench = subprocess.run([bin, "bench-curve"], check=True, capture_output=True, text=True).stdout
-measurements = os.path.abspath("tests/data/bulldozer_measurements.csv")
+# Model-made rows enough for the fit to run a second or two in the browser
+# (its progress is seen while it runs; the 30 rows of the worked example fit
+# in 0.2 s there since issue 22).
+measurements = os.path.join(os.path.dirname(out), "trackturn_browser_measurements.csv")
+subprocess.run([bin, "bench-fit", "--rows", "400", "--write-data", measurements], check=True)
+rows = sum(1 for l in open(measurements) if l.strip()) - 1
 fit = json.loads(subprocess.run([bin, "fit", "--data", measurements, "--free",
     "soil.k1,soil.shear_long.friction,soil.shear_lat.friction", "--format", "json"],
     check=True, capture_output=True, text=True).stdout)
@@ -77,6 +82,7 @@ json.dump({
     "link_steering_ratio": 2.2,
     "native_curve_ms": float(re.match(r"([0-9.]+) ms", bench).group(1)),
     "measurements": measurements,
+    "measurement_rows": rows,
     "fit": fit,
 }, open(out, "w"))
 print(open(out).read()[:200], "...")

@@ -86,6 +86,10 @@ enum Command {
         /// Rows of model-made data
         #[arg(long, default_value_t = 1000)]
         rows: usize,
+        /// Write the model-made rows to this CSV instead of fitting them
+        /// (the browser test's measurements)
+        #[arg(long, value_name = "FILE.csv")]
+        write_data: Option<String>,
     },
 }
 
@@ -299,7 +303,9 @@ fn run() -> Result<ExitCode> {
         Some(Command::Presets) => cli::presets::cmd_presets(),
         Some(Command::Link(args)) => cli::link::cmd_link(&args),
         Some(Command::BenchCurve) => cli::bench::cmd_bench_curve(),
-        Some(Command::BenchFit { rows }) => cli::bench::cmd_bench_fit(rows),
+        Some(Command::BenchFit { rows, write_data }) => {
+            cli::bench::cmd_bench_fit(rows, write_data.as_deref())
+        }
         Some(Command::Gui) | None => cli::gui::open_gui(),
     }
 }

@@ -28,7 +28,7 @@ pub struct Data {
     pub measurements: Arc<Measurements>,
     /// The comparison for these parameters, once computed.
     comparison: Option<(Params, Comparison)>,
-    /// The comparison being computed, row by row.
+    /// The comparison being computed, curve by curve.
     comparing: Option<Comparing<Arc<Measurements>>>,
 }
 

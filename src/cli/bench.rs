@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::emit;
 
@@ -21,10 +21,18 @@ pub(crate) fn cmd_bench_curve() -> Result<ExitCode> {
 /// Time the reference fit of `rows` model-made rows (three soil constants
 /// from the true values, `trackturn::fit::synthetic::reference_fit`) and
 /// print the milliseconds, rows and evaluations: the native side of the
-/// browser/native fit ratio.
-pub(crate) fn cmd_bench_fit(rows: usize) -> Result<ExitCode> {
+/// browser/native fit ratio. With `write_data`, write the rows to that CSV
+/// instead (no fit).
+pub(crate) fn cmd_bench_fit(rows: usize, write_data: Option<&str>) -> Result<ExitCode> {
+    use trackturn::fit::synthetic;
+    if let Some(path) = write_data {
+        let (_, data) = synthetic::reference_data(rows).map_err(anyhow::Error::msg)?;
+        std::fs::write(path, synthetic::to_csv(&data))
+            .with_context(|| format!("cannot write {path}"))?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let t = std::time::Instant::now();
-    let fit = trackturn::fit::synthetic::reference_fit(rows).map_err(anyhow::Error::msg)?;
+    let fit = synthetic::reference_fit(rows).map_err(anyhow::Error::msg)?;
     emit(&format!(
         "{:.1} ms ({rows} rows, {} evaluations, {})\n",
         t.elapsed().as_secs_f64() * 1e3,
