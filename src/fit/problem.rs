@@ -127,7 +127,7 @@ pub(super) struct Incumbent<'e> {
 }
 
 /// Row `r` at `params` (its conditions applied) from the incumbent, by
-/// Newton with no cold fall-back: from the first-order predictor
+/// Newton runs first, a cold start last: from the first-order predictor
 /// `u + ∂u/∂x·Δx` where the slopes are known, else (or where that fails)
 /// from the incumbent point itself, else from `neighbour`, the row before
 /// on the same curve already solved at these values. The model can have
