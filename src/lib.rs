@@ -65,6 +65,7 @@ pub mod params;
 pub mod preset;
 pub mod sensitivity;
 pub mod share;
+pub mod soil_tests;
 pub mod solution;
 pub mod solver;
 pub mod units;

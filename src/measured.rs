@@ -125,7 +125,7 @@ pub struct Measurements {
 }
 
 /// Split one CSV line into cells (RFC 4180 quotes: `"a, b"`, `""` inside).
-fn split_line(line: &str) -> Vec<String> {
+pub(crate) fn split_line(line: &str) -> Vec<String> {
     let mut cells = vec![String::new()];
     let mut quoted = false;
     let mut chars = line.chars().peekable();
@@ -248,7 +248,12 @@ fn header(cells: &[String]) -> Result<Header, DataError> {
 }
 
 /// A cell as a number; empty is `None`.
-fn number(cell: &str, line: usize, column: usize, name: &str) -> Result<Option<f64>, DataError> {
+pub(crate) fn number(
+    cell: &str,
+    line: usize,
+    column: usize,
+    name: &str,
+) -> Result<Option<f64>, DataError> {
     let cell = cell.trim();
     if cell.is_empty() {
         return Ok(None);

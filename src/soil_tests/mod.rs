@@ -1,0 +1,14 @@
+//! Soil constants from a lab's own tests (issue 23): plate sinkage (a
+//! bevameter: the pressure on a plate against its sinkage, two or more
+//! plate sizes) and shear (a shear box or ring: the shear stress against
+//! the shear displacement at several normal pressures).
+//!
+//! So far: reading the test files ([`read`], with the units of each
+//! column in its name, [`units`]). The fits (Bekker, Janosi–Hanamoto with
+//! Mohr–Coulomb), the conversion into the model's soil and the uncertainty
+//! bands come next. Pure: the text comes from the caller.
+
+pub mod read;
+pub mod units;
+
+pub use read::{PlateReading, PlateShape, ShearReading, read_plates, read_shear};
