@@ -198,3 +198,180 @@ fn an_empty_file_or_one_without_readings_is_refused() {
         Err(DataError::File(_))
     ));
 }
+
+// ---- The fits (issue 23, item 2) ----
+
+use trackturn::soil_tests::{
+    PlateReading, ShearReading, SoilFitError, Warning, fit_pressure_sinkage, fit_shear,
+};
+
+/// A fixed sequence of standard normal deviates (xorshift, Box–Muller).
+struct Noise(u64);
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+}
+
+/// Plate readings of Bekker's `p = (kc/b + kφ)·z^n` (SI, kPa) at plate
+/// widths `bs_cm`, sinkages 0.5–5 cm, with noise of σ kPa.
+fn plates(kc: f64, kphi: f64, n: f64, bs_cm: &[f64], sigma: f64) -> Vec<PlateReading> {
+    let mut noise = Noise(12345);
+    let mut out = Vec::new();
+    for &b in bs_cm {
+        for i in 1..=10 {
+            let z_cm = 0.5 * i as f64;
+            let p = (kc / (b / 100.0) + kphi) * (z_cm / 100.0).powf(n);
+            out.push(PlateReading {
+                line: out.len() + 2,
+                test: None,
+                shape: trackturn::soil_tests::PlateShape::Rectangular,
+                b_cm: b,
+                sinkage_cm: z_cm,
+                pressure_kpa: p + sigma * noise.normal(),
+            });
+        }
+    }
+    out
+}
+
+/// Shear readings of `τ = (c + σ tan φ)(1 − e^(−j/K))` at normal stresses
+/// `stresses`, displacements 0.25–6 cm, with noise of `sigma` kPa.
+fn shears(c: f64, phi_deg: f64, k_cm: f64, stresses: &[f64], sigma: f64) -> Vec<ShearReading> {
+    let mut noise = Noise(777);
+    let mut out = Vec::new();
+    for &s in stresses {
+        for i in 1..=24 {
+            let j = 0.25 * i as f64;
+            let t = (c + s * phi_deg.to_radians().tan()) * (1.0 - (-j / k_cm).exp());
+            out.push(ShearReading {
+                line: out.len() + 2,
+                test: None,
+                normal_stress_kpa: s,
+                shear_displacement_cm: j,
+                shear_stress_kpa: t + sigma * noise.normal(),
+            });
+        }
+    }
+    out
+}
+
+fn within(c: trackturn::soil_tests::Constant, truth: f64, what: &str) {
+    assert!(
+        c.std_error.is_finite() && (c.value - truth).abs() <= 3.0 * c.std_error,
+        "{what} = {} ± {}, made with {truth}",
+        c.value,
+        c.std_error
+    );
+}
+
+/// LETE sand (Wong, Table 2.3: n 0.79, kc 102 kN/m^(n+1), kφ 5301
+/// kN/m^(n+2)) on plates 5, 10 and 20 cm wide, σ 3 kPa.
+#[test]
+fn bekker_constants_come_back_from_three_plate_sizes() {
+    let r = plates(102.0, 5301.0, 0.79, &[5.0, 10.0, 20.0], 3.0);
+    let (f, warnings) = fit_pressure_sinkage(&r).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    within(f.kc, 102.0, "kc");
+    within(f.kphi, 5301.0, "kφ");
+    within(f.n, 0.79, "n");
+    assert_eq!(f.readings, 30);
+    assert!((f.rmsd_kpa - 3.0).abs() < 1.0, "rmsd {}", f.rmsd_kpa);
+    for a in 0..3 {
+        assert!((f.correlation[a][a] - 1.0).abs() < 1e-9);
+        for b in 0..3 {
+            assert!((f.correlation[a][b] - f.correlation[b][a]).abs() < 1e-9);
+            assert!(f.correlation[a][b].abs() <= 1.0 + 1e-9);
+        }
+    }
+    // n and kφ trade off strongly over one range of sinkage.
+    assert!(f.correlation[1][2] > 0.9, "{:?}", f.correlation);
+}
+
+#[test]
+fn one_plate_size_gives_k_for_that_width_and_says_so() {
+    let r = plates(102.0, 5301.0, 0.79, &[10.0], 3.0);
+    let (f, warnings) = fit_pressure_sinkage(&r).unwrap();
+    assert_eq!(warnings, [Warning::OnePlateSize { b_cm: 10.0 }]);
+    assert!(warnings[0].words().contains("cannot be told apart"));
+    assert_eq!(f.kc.value, 0.0);
+    assert!(f.kc.std_error.is_infinite());
+    within(f.kphi, 102.0 / 0.1 + 5301.0, "k at 10 cm");
+    within(f.n, 0.79, "n");
+}
+
+#[test]
+fn a_negative_kc_is_reported() {
+    let r = plates(-150.0, 8000.0, 0.8, &[5.0, 20.0], 2.0);
+    let (f, warnings) = fit_pressure_sinkage(&r).unwrap();
+    assert!(f.kc.value < 0.0);
+    assert!(warnings.contains(&Warning::NegativeKc), "{warnings:?}");
+    within(f.kc, -150.0, "kc");
+}
+
+/// Dry sand after Wong (c 1.04 kPa, φ 28°), K 1.2 cm, three normal
+/// stresses, σ 0.2 kPa.
+#[test]
+fn shear_constants_come_back_from_three_normal_stresses() {
+    let r = shears(1.04, 28.0, 1.2, &[10.0, 20.0, 40.0], 0.2);
+    let (f, warnings) = fit_shear(&r).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    within(f.cohesion_kpa, 1.04, "c");
+    within(f.friction_angle_deg, 28.0, "φ");
+    within(f.shear_deformation_modulus_cm, 1.2, "K");
+    assert_eq!((f.readings, f.readings_used), (72, 72));
+}
+
+#[test]
+fn a_softening_curve_is_fitted_up_to_its_peak() {
+    let mut r = shears(1.04, 28.0, 1.2, &[10.0, 20.0, 40.0], 0.1);
+    // The 40 kPa curve falls by 20 % over its last six readings after a
+    // peak at j = 4.5 cm.
+    let top = r[17 + 48].shear_stress_kpa;
+    for (k, x) in r[48 + 18..].iter_mut().enumerate() {
+        x.shear_stress_kpa = top * (1.0 - 0.035 * (k + 1) as f64);
+    }
+    let (f, warnings) = fit_shear(&r).unwrap();
+    assert_eq!(
+        warnings,
+        [Warning::Softening {
+            test: "at 40 kPa".into(),
+            dropped: 6
+        }]
+    );
+    assert_eq!(f.readings_used, 72 - 6);
+    within(f.friction_angle_deg, 28.0, "φ");
+}
+
+#[test]
+fn one_normal_stress_fits_phi_alone_with_no_cohesion() {
+    let r = shears(0.0, 30.0, 1.5, &[20.0], 0.1);
+    let (f, warnings) = fit_shear(&r).unwrap();
+    assert_eq!(warnings, [Warning::OneNormalStress]);
+    assert_eq!(f.cohesion_kpa.value, 0.0);
+    assert!(f.cohesion_kpa.std_error.is_infinite());
+    within(f.friction_angle_deg, 30.0, "φ");
+    within(f.shear_deformation_modulus_cm, 1.5, "K");
+}
+
+#[test]
+fn too_few_readings_are_refused() {
+    let r = plates(102.0, 5301.0, 0.79, &[5.0], 3.0);
+    assert_eq!(
+        fit_pressure_sinkage(&r[..2]),
+        Err(SoilFitError::TooFewPlateReadings(2))
+    );
+    let s = shears(1.0, 28.0, 1.2, &[10.0], 0.1);
+    assert_eq!(
+        fit_shear(&s[..2]),
+        Err(SoilFitError::TooFewShearReadings(2))
+    );
+}

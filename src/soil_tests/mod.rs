@@ -4,11 +4,17 @@
 //! the shear displacement at several normal pressures).
 //!
 //! So far: reading the test files ([`read`], with the units of each
-//! column in its name, [`units`]). The fits (Bekker, Janosi–Hanamoto with
-//! Mohr–Coulomb), the conversion into the model's soil and the uncertainty
-//! bands come next. Pure: the text comes from the caller.
+//! column in its name, [`units`]) and the fits with their standard errors
+//! and warnings ([`fit`]: Bekker; Janosi–Hanamoto with Mohr–Coulomb). The
+//! conversion into the model's soil, the CLI and the app, and the
+//! uncertainty bands come next. Pure: the text comes from the caller.
 
+pub mod fit;
+mod lsq;
 pub mod read;
 pub mod units;
 
+pub use fit::{
+    Constant, PressureSinkage, Shear, SoilFitError, Warning, fit_pressure_sinkage, fit_shear,
+};
 pub use read::{PlateReading, PlateShape, ShearReading, read_plates, read_shear};
