@@ -6,6 +6,7 @@
 //! trackturn sweep   ... --speed RANGE --steering-ratio K (--outer-slip I | --drawbar-pull N)
 //! trackturn limit-speed [same options as solve] [--format text|json]
 //! trackturn sensitivity [same options as solve] [--format json|csv]
+//! trackturn soil-fit [--plates FILE] [--shear FILE] [--vehicle ID | --track-width-cm B] [--format text|json] [--write-soil OUT.ron]
 //! trackturn presets
 //! trackturn link    [--preset FILE|NAME] [--steering-ratio K] ... [--base-url URL]
 //! trackturn [gui]       # the interactive app (feature `gui`, the default)
@@ -68,6 +69,8 @@ enum Command {
     Sensitivity(SensitivityArgs),
     /// Fit model constants to measured data (a CSV with the sweep CSV's columns)
     Fit(FitArgs),
+    /// Soil constants from a lab's plate-sinkage and shear tests (CSV), as the model's soil for the vehicle
+    SoilFit(SoilFitArgs),
     /// List the built-in presets.
     Presets,
     /// Open the interactive app (also what `trackturn` alone does).
@@ -238,6 +241,28 @@ struct FitArgs {
     units: Option<trackturn::units::UnitSystem>,
 }
 
+/// Options of `soil-fit`.
+#[derive(Debug, Args)]
+struct SoilFitArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Plate-sinkage readings: a CSV with plate_width_<unit> or plate_diameter_<unit>, sinkage_<unit>, pressure_<unit> (or load_<unit>), optionally test
+    #[arg(long, value_name = "FILE")]
+    plates: Option<String>,
+    /// Shear readings: a CSV with normal_stress_<unit>, shear_displacement_<unit>, shear_stress_<unit>, optionally test
+    #[arg(long, value_name = "FILE")]
+    shear: Option<String>,
+    /// The track width the soil is converted for (Bekker's b) [default: the case's vehicle's]
+    #[arg(long, value_name = "B")]
+    track_width_cm: Option<f64>,
+    /// Write the model's soil (RON, the `soil` part of a preset) to this file
+    #[arg(long, value_name = "OUT.ron")]
+    write_soil: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
+    format: SolveFormat,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum SensitivityFormat {
     Json,
@@ -300,6 +325,7 @@ fn run() -> Result<ExitCode> {
         Some(Command::LimitSpeed(args)) => cli::limit::cmd_limit_speed(&args),
         Some(Command::Sensitivity(args)) => cli::sensitivity::cmd_sensitivity(&args),
         Some(Command::Fit(args)) => cli::fit::cmd_fit(&args),
+        Some(Command::SoilFit(args)) => cli::soil_fit::cmd_soil_fit(&args),
         Some(Command::Presets) => cli::presets::cmd_presets(),
         Some(Command::Link(args)) => cli::link::cmd_link(&args),
         Some(Command::BenchCurve) => cli::bench::cmd_bench_curve(),

@@ -375,3 +375,135 @@ fn too_few_readings_are_refused() {
         Err(SoilFitError::TooFewShearReadings(2))
     );
 }
+
+// ---- Into the model's soil, and `trackturn soil-fit` (issue 23, item 3) ----
+
+use trackturn::soil_tests::{Origin, soil_from_tests};
+
+/// Hand-worked: k = kc/b + kφ = 102/0.1 + 5301 = 6321 kN/m^(n+2) for a
+/// 10 cm track, k1 = 6321·10^(−1−2·0.79) N/cm^(2+n) = 6321·10^(−2.58)
+/// = 16.57; c 1.3 kPa = 0.13 N/cm², tan 31.1° = 0.6032, a = 1/1.2 cm.
+#[test]
+fn the_tests_become_the_models_soil_for_the_track_width() {
+    let plates = plates(102.0, 5301.0, 0.79, &[5.0, 10.0, 20.0], 0.0);
+    let shear = shears(1.3, 31.1, 1.2, &[10.0, 20.0, 40.0], 0.0);
+    let (ps, _) = fit_pressure_sinkage(&plates).unwrap();
+    let (sh, _) = fit_shear(&shear).unwrap();
+    let current = trackturn::preset::load_builtin_raw("model_bulldozer")
+        .unwrap()
+        .soil;
+    let t = soil_from_tests(&current, 10.0, Some(&ps), Some(&sh));
+    assert!(
+        (t.soil.k1 - 6321.0 * 10f64.powf(-2.58)).abs() < 1e-6 * t.soil.k1,
+        "{}",
+        t.soil.k1
+    );
+    assert!((t.soil.n1 - 0.79).abs() < 1e-9);
+    assert!((t.soil.shear_long.cohesion_n_per_cm2 - 0.13).abs() < 1e-9);
+    assert!((t.soil.shear_long.friction - 31.1f64.to_radians().tan()).abs() < 1e-9);
+    assert!((t.soil.shear_long.modulus_per_cm - 1.0 / 1.2).abs() < 1e-9);
+    assert_eq!(t.soil.shear_lat, t.soil.shear_long);
+    assert!((t.soil.friction_angle_deg - 31.1).abs() < 1e-7);
+    assert_eq!((t.soil.k2, t.soil.n2), (current.k2, current.n2));
+    assert_eq!(t.soil.slip_sinkage_long, current.slip_sinkage_long);
+    let origin = |p: &str| t.fields.iter().find(|f| f.path == p).unwrap().origin;
+    assert_eq!(origin("soil.k1"), Origin::Tests);
+    assert_eq!(origin("soil.shear_lat.friction"), Origin::AsLongitudinal);
+    assert_eq!(origin("soil.k2"), Origin::Kept);
+    let words = t.assumptions().join(" ");
+    assert!(
+        words.contains("lateral shear set") && words.contains("k2, n2"),
+        "{words}"
+    );
+    // Plates alone keep the shear sets.
+    let only = soil_from_tests(&current, 10.0, Some(&ps), None);
+    assert_eq!(only.soil.shear_long, current.shear_long);
+    assert_eq!(
+        only.fields
+            .iter()
+            .find(|f| f.path == "soil.shear_lat.friction")
+            .unwrap()
+            .origin,
+        Origin::Kept
+    );
+}
+
+fn soil_fit(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_trackturn"))
+        .arg("soil-fit")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn data(name: &str) -> String {
+    format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The example files (synthetic LETE sand, their comments) give back the
+/// constants that made them within 3σ, and the soil written is the
+/// record's.
+#[test]
+fn the_soil_fit_command_prints_its_record_and_writes_the_soil() {
+    let out = std::env::temp_dir().join(format!("trackturn_soil_{}.ron", std::process::id()));
+    let o = soil_fit(&[
+        "--plates",
+        &data("lete_sand_plates.csv"),
+        "--shear",
+        &data("lete_sand_shear.csv"),
+        "--format",
+        "json",
+        "--write-soil",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for (section, key, truth) in [
+        ("pressure_sinkage", "kc", 102.0),
+        ("pressure_sinkage", "kphi", 5301.0),
+        ("pressure_sinkage", "n", 0.79),
+        ("shear", "cohesion_kpa", 1.3),
+        ("shear", "friction_angle_deg", 31.1),
+        ("shear", "shear_deformation_modulus_cm", 1.2),
+    ] {
+        let c = &v[section][key];
+        let (x, s) = (
+            c["value"].as_f64().unwrap(),
+            c["std_error"].as_f64().unwrap(),
+        );
+        assert!(
+            (x - truth).abs() <= 3.0 * s,
+            "{key} = {x} ± {s}, made with {truth}"
+        );
+    }
+    assert_eq!(v["pressure_sinkage"]["readings"], 30);
+    assert_eq!(v["soil_origin"]["soil.k2"], "kept");
+    assert!(
+        v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("lateral"))
+    );
+    let written: trackturn::preset::RawSoil =
+        ron::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let _ = std::fs::remove_file(&out);
+    assert_eq!(serde_json::to_value(&written).unwrap(), v["soil"]);
+}
+
+#[test]
+fn a_bad_test_file_or_none_is_refused() {
+    let bad = std::env::temp_dir().join(format!("trackturn_bad_plates_{}.csv", std::process::id()));
+    std::fs::write(&bad, "plate_width_cm,sinkage_ft,pressure_kpa\n5,1,1\n").unwrap();
+    let o = soil_fit(&["--plates", bad.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&bad);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("line 1, column 2") && err.contains("unit of sinkage"),
+        "{err}"
+    );
+    let none = soil_fit(&[]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("--plates"));
+}

@@ -7,7 +7,7 @@
 //!   and the options applied onto the operating point and re-validated;
 //! - `values`: comma lists and `START:STOP:STEP` ranges;
 //! - `solve`, `sweep` (its curves on threads), `limit` (`limit-speed`),
-//!   `sensitivity`, `fit`, `link`, `presets`, `gui`, `bench`: the commands, each returning the process's exit code;
+//!   `sensitivity`, `fit`, `soil_fit` (`soil-fit`), `link`, `presets`, `gui`, `bench`: the commands, each returning the process's exit code;
 //! - `progress`: the bar or spinner of a long job on stderr (a terminal
 //!   only) and its Ctrl-C.
 
@@ -20,6 +20,7 @@ pub(crate) mod link;
 pub(crate) mod presets;
 pub(crate) mod progress;
 pub(crate) mod sensitivity;
+pub(crate) mod soil_fit;
 pub(crate) mod solve;
 pub(crate) mod sweep;
 pub(crate) mod values;

@@ -94,6 +94,9 @@ pub enum SoilFitError {
     TooFewShearReadings(usize),
 }
 
+/// A fit's constants with its warnings, or why it could not be made.
+pub type Fitted<T> = Result<(T, Vec<Warning>), SoilFitError>;
+
 fn constant(e: &Estimates, i: usize) -> Constant {
     Constant {
         value: e.values[i],
@@ -159,9 +162,7 @@ fn bekker_start(readings: &[(f64, f64, f64)], sizes: &[f64]) -> [f64; 3] {
 
 /// Bekker's `p = (kc/b + kφ)·z^n` fitted to every plate reading with a
 /// sinkage and a pressure above 0 (module doc), and the warnings.
-pub fn fit_pressure_sinkage(
-    readings: &[PlateReading],
-) -> Result<(PressureSinkage, Vec<Warning>), SoilFitError> {
+pub fn fit_pressure_sinkage(readings: &[PlateReading]) -> Fitted<PressureSinkage> {
     let pts: Vec<(f64, f64, f64)> = readings
         .iter()
         .map(si)
@@ -256,12 +257,17 @@ fn curves(readings: &[ShearReading]) -> Vec<Curve> {
     out
 }
 
-/// A curve that falls after its peak by more than this fraction of the
-/// peak softens ([`Warning::Softening`]); less is scatter.
-pub const SOFTENING: f64 = 0.05;
+/// A curve whose readings after its peak lie below it by more than this
+/// fraction of the peak on average softens ([`Warning::Softening`]); less
+/// is scatter about a plateau (the largest of noisy readings on a plateau
+/// stands about two of their σ above it: at 5 % the example file's lowest
+/// normal stress, 7 kPa with σ 0.2 kPa, was taken for softening). Dense
+/// soils lose 10–30 % after the peak.
+pub const SOFTENING: f64 = 0.10;
 
 /// The readings of a curve up to its peak where it softens after it
-/// (then the number dropped).
+/// (two readings or more after the peak, [`SOFTENING`]), and the number
+/// dropped.
 fn up_to_peak(c: &Curve) -> (Vec<ShearReading>, usize) {
     let (peak, top) =
         c.readings
@@ -274,8 +280,10 @@ fn up_to_peak(c: &Curve) -> (Vec<ShearReading>, usize) {
                     (i, t)
                 }
             });
-    let last = c.readings.last().map_or(top, |r| r.shear_stress_kpa);
-    if top - last > SOFTENING * top {
+    let after = &c.readings[peak + 1..];
+    let mean_after =
+        after.iter().map(|r| r.shear_stress_kpa).sum::<f64>() / after.len().max(1) as f64;
+    if after.len() >= 2 && top - mean_after > SOFTENING * top {
         (c.readings[..=peak].to_vec(), c.readings.len() - peak - 1)
     } else {
         (c.readings.clone(), 0)
@@ -322,7 +330,7 @@ fn shear_start(curves: &[(f64, Vec<ShearReading>)], one_stress: bool) -> [f64; 3
 /// Janosi–Hanamoto's `τ = (c + σ tan φ)(1 − e^(−j/K))` fitted to every
 /// shear curve at once (up to its peak where it softens), and the
 /// warnings.
-pub fn fit_shear(readings: &[ShearReading]) -> Result<(Shear, Vec<Warning>), SoilFitError> {
+pub fn fit_shear(readings: &[ShearReading]) -> Fitted<Shear> {
     if readings.len() < 3 {
         return Err(SoilFitError::TooFewShearReadings(readings.len()));
     }

@@ -5,16 +5,19 @@
 //!
 //! So far: reading the test files ([`read`], with the units of each
 //! column in its name, [`units`]) and the fits with their standard errors
-//! and warnings ([`fit`]: Bekker; Janosi–Hanamoto with Mohr–Coulomb). The
-//! conversion into the model's soil, the CLI and the app, and the
-//! uncertainty bands come next. Pure: the text comes from the caller.
+//! and warnings ([`fit`]: Bekker; Janosi–Hanamoto with Mohr–Coulomb), and
+//! the constants as the model's soil for a vehicle ([`soil`]). The app and
+//! the uncertainty bands come next. Pure: the text comes from the caller.
 
 pub mod fit;
 mod lsq;
 pub mod read;
+pub mod soil;
 pub mod units;
 
 pub use fit::{
-    Constant, PressureSinkage, Shear, SoilFitError, Warning, fit_pressure_sinkage, fit_shear,
+    Constant, Fitted, PressureSinkage, Shear, SoilFitError, Warning, fit_pressure_sinkage,
+    fit_shear,
 };
 pub use read::{PlateReading, PlateShape, ShearReading, read_plates, read_shear};
+pub use soil::{Origin, TestedSoil, soil_from_tests};
