@@ -105,6 +105,23 @@ fn bench(c: &mut Criterion) {
             |b| b.iter(|| trackturn::fit::fit(black_box(&raw), &made, &free).unwrap()),
         );
     }
+    // Issue 23: the soil fits of the example files (30 plate and 72
+    // shear readings), reading included (target ≤ 20 ms for 100 readings).
+    let plates = include_str!("../data/lete_sand_plates.csv");
+    let shear = include_str!("../data/lete_sand_shear.csv");
+    fits.bench_function(
+        "soil fit, 30 plate + 72 shear readings (read and fit)",
+        |b| {
+            b.iter(|| {
+                let p = trackturn::soil_tests::read_plates(black_box(plates)).unwrap();
+                let s = trackturn::soil_tests::read_shear(black_box(shear)).unwrap();
+                (
+                    trackturn::soil_tests::fit_pressure_sinkage(&p).unwrap(),
+                    trackturn::soil_tests::fit_shear(&s).unwrap(),
+                )
+            })
+        },
+    );
     fits.finish();
     let spec = SweepSpec {
         variable: SweepVariable::OuterSlip,
