@@ -68,6 +68,7 @@ pub mod share;
 pub mod soil_tests;
 pub mod solution;
 pub mod solver;
+pub mod uncertainty;
 pub mod units;
 #[cfg(all(feature = "gui", target_arch = "wasm32"))]
 pub mod web;

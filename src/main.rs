@@ -194,6 +194,9 @@ struct SolveArgs {
     /// Include per-node profiles of both tracks (JSON only)
     #[arg(long)]
     profiles: bool,
+    /// ±1σ of the main outputs from the covariance in the JSON of `trackturn fit` or `trackturn soil-fit` (first order: σ² = gᵀΣg)
+    #[arg(long, value_name = "FILE.json")]
+    uncertainty: Option<String>,
     /// Output format
     #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
     format: SolveFormat,
@@ -286,6 +289,9 @@ struct SweepArgs {
     /// Output format
     #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
     format: SweepFormat,
+    /// ±1σ of the main outputs at every point (`sigma_<column>` in CSV, `sigma` in JSON) from the JSON of `trackturn fit` or `trackturn soil-fit`
+    #[arg(long, value_name = "FILE.json")]
+    uncertainty: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -23,6 +23,7 @@ pub(crate) mod sensitivity;
 pub(crate) mod soil_fit;
 pub(crate) mod solve;
 pub(crate) mod sweep;
+pub(crate) mod uncertainty;
 pub(crate) mod values;
 
 use std::io::Write;

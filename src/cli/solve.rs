@@ -9,7 +9,7 @@ use trackturn::output;
 use trackturn::units::UnitSystem;
 
 use super::case::point_case;
-use super::emit;
+use super::{emit, uncertainty};
 use crate::{SolveArgs, SolveFormat};
 
 /// Solve the case's operating point and print it; exit code 1 if it did
@@ -29,9 +29,17 @@ pub(crate) fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
         },
     );
     let given = params.operation.mode;
+    let raw = preset.to_raw();
+    let cov = match &args.uncertainty {
+        Some(path) => Some((path, uncertainty::load(path, &raw)?)),
+        None => None,
+    };
     let text = match args.format {
         SolveFormat::Json => {
-            let v = output::solution_json_given(&sol, given, args.profiles);
+            let mut v = output::solution_json_given(&sol, given, args.profiles);
+            if let (Some((_, cov)), serde_json::Value::Object(m)) = (&cov, &mut v) {
+                m.insert("sigma".into(), uncertainty::sigma_json(&raw, &sol, cov));
+            }
             let mut s = serde_json::to_string_pretty(&v)?;
             s.push('\n');
             s
@@ -40,7 +48,11 @@ pub(crate) fn cmd_solve(args: &SolveArgs) -> Result<ExitCode> {
             let units = args
                 .units
                 .unwrap_or_else(|| UnitSystem::for_vehicle(params.vehicle.weight_n));
-            output::text::solve_text(&preset.name, &params, &sol, units)
+            let mut s = output::text::solve_text(&preset.name, &params, &sol, units);
+            if let Some((path, cov)) = &cov {
+                s += &uncertainty::sigma_text(&raw, &sol, cov, path);
+            }
+            s
         }
     };
     emit(&text)?;

@@ -7,13 +7,13 @@ use std::process::ExitCode;
 use anyhow::{Result, bail};
 
 use trackturn::output;
-use trackturn::preset::RawOperation;
+use trackturn::preset::{RawOperation, RawPreset};
 use trackturn::{Mode, SweepSpec, SweepVariable};
 
 use super::case::{apply_common, apply_common_but_speed, load_case, validate_operation};
-use super::emit;
 use super::progress::{Done, Progress};
 use super::values::Values;
+use super::{emit, uncertainty};
 use crate::{SweepArgs, SweepFormat};
 
 /// [`trackturn::sweep`] with its curves on up to one thread per core (the
@@ -170,12 +170,30 @@ pub(crate) fn cmd_sweep(args: &SweepArgs) -> Result<ExitCode> {
     let curves = sweep_on_threads(&params, &spec, &progress);
     drop(progress);
 
-    let text = match args.format {
-        SweepFormat::Csv => sweep_csv(&curves),
-        SweepFormat::Json => sweep_json(&curves, variable, held)?,
-    };
-    emit(&text)?;
+    let mut raw = preset.to_raw();
+    raw.operation = RawOperation::from(&params.operation);
+    emit(&sweep_text(args, raw, &curves, variable, held)?)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The sweep's output in the format asked, with `--uncertainty`'s σ from
+/// the case `raw` at the sweep's base operation.
+fn sweep_text(
+    args: &SweepArgs,
+    raw: RawPreset,
+    curves: &[trackturn::SweepCurve],
+    variable: SweepVariable,
+    held: Mode,
+) -> Result<String> {
+    let cov = match &args.uncertainty {
+        Some(path) => Some(uncertainty::load(path, &raw)?),
+        None => None,
+    };
+    let sigmas = cov.as_ref().map(|cov| Sigmas { raw, cov, variable });
+    Ok(match args.format {
+        SweepFormat::Csv => sweep_csv(curves, sigmas.as_ref()),
+        SweepFormat::Json => sweep_json(curves, variable, held, sigmas.as_ref())?,
+    })
 }
 
 /// The operating mode of the given variable (outer slip or drawbar pull) at `x`.
@@ -269,9 +287,34 @@ fn validate_sweep(
     increasing(values, option)
 }
 
-/// The curves as the sweep CSV: the header, then one row per point.
-fn sweep_csv(curves: &[trackturn::SweepCurve]) -> String {
+/// What `--uncertainty` needs at each point: the case (its operation at
+/// the sweep's base), the covariance and the swept variable.
+struct Sigmas<'a> {
+    raw: RawPreset,
+    cov: &'a trackturn::uncertainty::Covariance,
+    variable: SweepVariable,
+}
+
+impl Sigmas<'_> {
+    /// The case at a point of the curve of `k` at the swept value `x`.
+    fn raw_at(&self, k: f64, x: f64) -> RawPreset {
+        let mut r = self.raw.clone();
+        r.operation.steering_ratio = k;
+        match self.variable {
+            SweepVariable::Speed => r.operation.outer_track_speed_cm_s = x,
+            v => r.operation.mode = sweep_mode(v, x),
+        }
+        r
+    }
+}
+
+/// The curves as the sweep CSV: the header, then one row per point; with
+/// `sigmas`, each main output's ±1σ after the row (`sigma_<column>`).
+fn sweep_csv(curves: &[trackturn::SweepCurve], sigmas: Option<&Sigmas>) -> String {
     let mut s = output::csv_header();
+    if let Some(sg) = sigmas {
+        s += &uncertainty::sigma_header(sg.raw.operation.mode);
+    }
     s.push('\n');
     for curve in curves {
         for pt in &curve.points {
@@ -280,6 +323,10 @@ fn sweep_csv(curves: &[trackturn::SweepCurve]) -> String {
                 pt.given,
                 &pt.solution,
             ));
+            if let Some(sg) = sigmas {
+                let raw = sg.raw_at(curve.steering_ratio, pt.given);
+                s += &uncertainty::sigma_cells(&raw, &pt.solution, sg.cov);
+            }
             s.push('\n');
         }
     }
@@ -292,6 +339,7 @@ fn sweep_json(
     curves: &[trackturn::SweepCurve],
     variable: SweepVariable,
     held: Mode,
+    sigmas: Option<&Sigmas>,
 ) -> Result<String> {
     let (given_name, held_json) = match variable {
         SweepVariable::Speed => {
@@ -310,7 +358,14 @@ fn sweep_json(
                 "steering_ratio": c.steering_ratio,
                 "given": given_name,
                 "points": c.points.iter()
-                    .map(|p| point_json(p, variable, held))
+                    .map(|p| {
+                        let mut v = point_json(p, variable, held);
+                        if let (Some(sg), serde_json::Value::Object(m)) = (sigmas, &mut v) {
+                            let raw = sg.raw_at(c.steering_ratio, p.given);
+                            m.insert("sigma".into(), uncertainty::sigma_json(&raw, &p.solution, sg.cov));
+                        }
+                        v
+                    })
                     .collect::<Vec<_>>(),
             });
             if !held_json.is_null() {

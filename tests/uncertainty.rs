@@ -1,0 +1,145 @@
+//! Uncertainty carried to the outputs (issue 23, item 5, its library and
+//! CLI part): σ_y² = gᵀΣg from the covariance of a fit's or a soil fit's
+//! record, against the sensitivities written out by hand.
+
+use serde_json::json;
+use trackturn::preset::{Preset, load_builtin_raw};
+use trackturn::sensitivity::sensitivities_of;
+use trackturn::uncertainty::{Covariance, output_sigmas};
+
+/// A fit's record of two parameters, σ 0.01 and 0.002, correlation 0.5.
+fn fit_record() -> serde_json::Value {
+    json!({
+        "parameters": {
+            "soil.k1": {"value": 0.278, "std_error": 0.01, "initial": 0.278},
+            "soil.shear_lat.friction": {"value": 0.438, "std_error": 0.002, "initial": 0.438}
+        },
+        "correlation": [[1.0, 0.5], [0.5, 1.0]]
+    })
+}
+
+#[test]
+fn sigma_is_the_square_root_of_g_sigma_g() {
+    let raw = load_builtin_raw("model_bulldozer").unwrap();
+    let params = Preset::try_from(raw.clone()).unwrap().params;
+    let pt = trackturn::solve(&params).converged_point().unwrap().clone();
+    let cov = Covariance::from_fit_json(&fit_record()).unwrap();
+    assert_eq!(cov.inputs, ["soil.k1", "soil.shear_lat.friction"]);
+    assert!((cov.matrix[0][1] - 0.5 * 0.01 * 0.002).abs() < 1e-15);
+    let got = output_sigmas(&raw, &pt, &cov).unwrap();
+    let s = sensitivities_of(&raw, &pt, |p| cov.inputs.iter().any(|i| i == p)).unwrap();
+    let g = |name: &str, k: usize| {
+        s.parameters
+            .iter()
+            .find(|p| p.parameter.name == name)
+            .unwrap()
+            .derivatives[k]
+    };
+    for (k, sigma) in got.iter().enumerate() {
+        let (a, b) = (g("soil.k1", k), g("soil.shear_lat.friction", k));
+        let var = a * a * 1e-4 + b * b * 4e-6 + 2.0 * a * b * 0.5 * 0.01 * 0.002;
+        assert!(
+            (sigma - var.sqrt()).abs() <= 1e-12 * (1.0 + var.sqrt()),
+            "output {k}: {sigma} vs {}",
+            var.sqrt()
+        );
+    }
+    // R's σ is not zero: both inputs move it.
+    assert!(got[2] > 1e-3, "{got:?}");
+}
+
+#[test]
+fn an_unidentified_parameter_is_left_out_with_a_note() {
+    let mut r = fit_record();
+    r["parameters"]["soil.k1"]["std_error"] = serde_json::Value::Null;
+    let cov = Covariance::from_fit_json(&r).unwrap();
+    assert_eq!(cov.inputs, ["soil.shear_lat.friction"]);
+    assert!(cov.notes[0].contains("soil.k1"));
+}
+
+/// A soil fit's covariance carried into k1 by hand: k1 = (kc/b + kφ)·10^(−1−2n)
+/// (b the track width in m), so ∂k1/∂kc = 10^(−1−2n)/b, ∂k1/∂kφ =
+/// 10^(−1−2n), ∂k1/∂n = −2 ln 10 · k1.
+#[test]
+fn a_soil_fits_covariance_is_carried_into_k1() {
+    let (kc, kphi, n) = (102.0, 5301.0, 0.79);
+    let (sc, sp, sn) = (3.0, 60.0, 0.004);
+    let rho = [[1.0, -0.3, 0.2], [-0.3, 1.0, 0.9], [0.2, 0.9, 1.0]];
+    let rec = json!({
+        "pressure_sinkage": {
+            "kc": {"value": kc, "std_error": sc, "unit": ""},
+            "kphi": {"value": kphi, "std_error": sp, "unit": ""},
+            "n": {"value": n, "std_error": sn, "unit": ""}
+        },
+        "correlation": {"pressure_sinkage": rho}
+    });
+    let soil = load_builtin_raw("model_bulldozer").unwrap().soil;
+    let cov = Covariance::from_soil_fit_json(&rec, &soil, 10.0).unwrap();
+    assert_eq!(cov.inputs, ["soil.k1", "soil.n1"]);
+    let f = 10f64.powf(-1.0 - 2.0 * n);
+    let k1 = (kc / 0.1 + kphi) * f;
+    let a = [f / 0.1, f, -2.0 * 10f64.ln() * k1];
+    let s = [sc, sp, sn];
+    let mut var = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            var += a[i] * rho[i][j] * s[i] * s[j] * a[j];
+        }
+    }
+    assert!(
+        (cov.matrix[0][0] - var).abs() <= 1e-6 * var,
+        "{} vs {var}",
+        cov.matrix[0][0]
+    );
+    // n1 = n: its variance is n's, its covariance with k1 a's row with n.
+    assert!((cov.matrix[1][1] - sn * sn).abs() <= 1e-9 * sn * sn);
+}
+
+/// `sweep --uncertainty` writes each main output's σ, the library's at the
+/// sweep's own points.
+#[test]
+fn the_sweep_writes_sigma_columns() {
+    let path = std::env::temp_dir().join(format!("trackturn_unc_{}.json", std::process::id()));
+    std::fs::write(&path, fit_record().to_string()).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_trackturn"))
+        .args([
+            "sweep",
+            "--steering-ratio",
+            "1.6",
+            "--outer-slip",
+            "0.1:0.3:0.1",
+            "--uncertainty",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "sigma_turning_radius_cm")
+        .unwrap();
+    let raw = load_builtin_raw("model_bulldozer").unwrap();
+    let cov = Covariance::from_fit_json(&fit_record()).unwrap();
+    let mut rows = 0;
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        let slip: f64 = cells[1].parse().unwrap();
+        let sigma: f64 = cells[col].parse().unwrap();
+        let mut r = raw.clone();
+        r.operation.steering_ratio = 1.6;
+        r.operation.mode = trackturn::Mode::OuterSlip(slip);
+        let params = Preset::try_from(r.clone()).unwrap().params;
+        let pt = trackturn::solve(&params).converged_point().unwrap().clone();
+        let want = output_sigmas(&r, &pt, &cov).unwrap()[2];
+        assert!(
+            (sigma - want).abs() <= 1e-6 * want,
+            "i_o {slip}: {sigma} vs {want}"
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 3);
+}
