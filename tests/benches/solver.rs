@@ -140,6 +140,45 @@ fn bench(c: &mut Criterion) {
     g.bench_function("figure set (K=1.6,2.2,3.2 × 45 points)", |b| {
         b.iter(|| trackturn::sweep(black_box(&p), &full))
     });
+    // Issue 23, item 7: ±1σ of every main output at every converged point
+    // of the figure set, six uncertain soil inputs (target: no more than
+    // the figure set itself).
+    let set = trackturn::sweep(&p, &full);
+    let soil_raw = load_builtin("model_bulldozer").unwrap().to_raw();
+    let six = [
+        "soil.k1",
+        "soil.n1",
+        "soil.shear_long.friction",
+        "soil.shear_long.modulus_per_cm",
+        "soil.shear_lat.friction",
+        "soil.shear_lat.modulus_per_cm",
+    ];
+    let cov = trackturn::uncertainty::Covariance {
+        inputs: six.iter().map(|s| s.to_string()).collect(),
+        matrix: (0..6)
+            .map(|i| (0..6).map(|j| if i == j { 1e-4 } else { 0.0 }).collect())
+            .collect(),
+        notes: vec![],
+    };
+    g.bench_function("σ of the figure set's points, 6 uncertain inputs", |b| {
+        b.iter(|| {
+            let mut n = 0;
+            for c in &set {
+                for pt in &c.points {
+                    let Some(op) = pt.solution.converged_point() else {
+                        continue;
+                    };
+                    let mut r = soil_raw.clone();
+                    r.operation.steering_ratio = c.steering_ratio;
+                    r.operation.mode = trackturn::Mode::OuterSlip(pt.given);
+                    if trackturn::uncertainty::output_sigmas(&r, op, black_box(&cov)).is_ok() {
+                        n += 1;
+                    }
+                }
+            }
+            n
+        })
+    });
     // The app's re-trace after a soil number moved by 1 %: each curve of
     // the set from its curve before the change (`Tracer::with_seed`).
     let before = trackturn::sweep(&p, &full);
