@@ -398,42 +398,33 @@ impl Problem<'_, '_> {
             .collect()
     }
 
-    /// The length `‖J·Δx‖` of the step from the best values to `values`,
-    /// in standard errors (`J` the best evaluation's Jacobian, weighted);
-    /// `None` before it is known.
-    fn step_in_errors(&self, values: &[f64]) -> Option<f64> {
+    /// The best evaluation's linearised step to `values`: `J·Δx` per entry
+    /// (`J` its weighted Jacobian), with the best's residuals; `None`
+    /// before the best has a Jacobian.
+    fn linear_step(&self, values: &[f64]) -> Option<(Vec<f64>, &[f64])> {
         let (_, best, _) = self.best.as_ref()?;
         let j = &best.jacobian.get()?.as_ref()?.jacobian;
-        let n = self.free.len();
         let dx: Vec<f64> = values
             .iter()
             .zip(&best.values)
             .map(|(a, b)| a - b)
             .collect();
-        let s2: f64 = j
-            .chunks(n)
-            .map(|row| row.iter().zip(&dx).map(|(a, b)| a * b).sum::<f64>().powi(2))
-            .sum();
-        Some(s2.sqrt())
+        let jdx = j
+            .chunks(self.free.len())
+            .map(|row| row.iter().zip(&dx).map(|(a, b)| a * b).sum())
+            .collect();
+        Some((jdx, &best.residuals))
     }
 
-    /// The sum of squares the best evaluation's linearisation predicts at
-    /// `values`, `‖r + J·Δx‖²`; `None` before the best has a Jacobian.
-    fn predicted_ssr(&self, values: &[f64]) -> Option<f64> {
-        let (_, best, _) = self.best.as_ref()?;
-        let j = &best.jacobian.get()?.as_ref()?.jacobian;
-        let n = self.free.len();
-        let dx: Vec<f64> = values
-            .iter()
-            .zip(&best.values)
-            .map(|(a, b)| a - b)
-            .collect();
-        Some(
-            j.chunks(n)
-                .zip(&best.residuals)
-                .map(|(row, r)| (r + row.iter().zip(&dx).map(|(a, b)| a * b).sum::<f64>()).powi(2))
-                .sum(),
-        )
+    /// The length `‖J·Δx‖` of the step from the best values to `values`,
+    /// in standard errors, and the sum of squares the best's linearisation
+    /// predicts there, `‖r + J·Δx‖²`; `None` before the best has a
+    /// Jacobian.
+    fn step_and_prediction(&self, values: &[f64]) -> Option<(f64, f64)> {
+        let (jdx, r) = self.linear_step(values)?;
+        let step = jdx.iter().map(|d| d * d).sum::<f64>().sqrt();
+        let predicted = jdx.iter().zip(r).map(|(d, r)| (r + d).powi(2)).sum();
+        Some((step, predicted))
     }
 
     /// The Jacobian of the weighted residuals in θ at an evaluation.
@@ -461,8 +452,8 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, '_> {
     fn set_params(&mut self, theta: &DVector<f64>) {
         self.theta = theta.clone();
         let trial_values = self.values_of(theta);
-        let step = self.step_in_errors(&trial_values);
-        let predicted = self.predicted_ssr(&trial_values);
+        let linear = self.step_and_prediction(&trial_values);
+        let (step, predicted) = (linear.map(|l| l.0), linear.map(|l| l.1));
         let best_before = self.best.as_ref().map(|b| b.2);
         // The optimiser can try the same values twice in a row (a step it
         // computes again after a rejection): the rows are not solved again.
