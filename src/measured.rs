@@ -283,15 +283,31 @@ struct Cells {
     sigma_drawbar_pull: Option<f64>,
 }
 
-fn cells(h: &Header, names: &[String], raw: &[String], line: usize) -> Result<Cells, DataError> {
-    if raw.len() != h.columns.len() {
-        return Err(DataError::Cell {
-            line,
-            column: raw.len().min(h.columns.len()) + 1,
-            name: String::new(),
-            message: format!("{} cells, the header has {}", raw.len(), h.columns.len()),
-        });
+/// A data line of `cells` cells under a header of `columns`: the error
+/// naming the first missing or extra cell where they differ.
+pub(crate) fn row_width(line: usize, cells: usize, columns: usize) -> Result<(), DataError> {
+    if cells == columns {
+        return Ok(());
     }
+    Err(DataError::Cell {
+        line,
+        column: cells.min(columns) + 1,
+        name: String::new(),
+        message: format!("{cells} cells, the header has {columns}"),
+    })
+}
+
+/// The lines of a CSV text that hold a header or data, with their 1-based
+/// numbers: blank lines and `#` comments skipped.
+pub(crate) fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+}
+
+fn cells(h: &Header, names: &[String], raw: &[String], line: usize) -> Result<Cells, DataError> {
+    row_width(line, raw.len(), h.columns.len())?;
     let n = h.quantities.len();
     let mut c = Cells {
         values: vec![None; n],
@@ -347,11 +363,7 @@ fn given_kind(h: &Header, first: &Cells) -> GivenKind {
 /// Read a measurement CSV (see the module doc). Blank lines and lines
 /// starting with `#` are skipped; rows that measure nothing are dropped.
 pub fn parse_csv(text: &str) -> Result<Measurements, DataError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let mut lines = data_lines(text);
     let (_, head) = lines
         .next()
         .ok_or_else(|| DataError::File("the file is empty".into()))?;

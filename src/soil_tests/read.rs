@@ -13,7 +13,7 @@
 //!   `shear_displacement_<len>`, `shear_stress_<p>`.
 
 use super::units::{self, Dimension};
-use crate::measured::{DataError, number, split_line};
+use crate::measured::{DataError, data_lines, number, row_width, split_line};
 
 /// A plate's shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -170,25 +170,10 @@ fn header(cells: &[String], specs: &[Spec], kind: &str) -> Result<Header, DataEr
     Ok(Header { names, found })
 }
 
-/// The non-comment, non-blank lines of `text`, with their 1-based numbers.
-fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-}
-
 /// The cells of one data line, as many as the header has.
 fn row_cells(h: &Header, line: usize, l: &str) -> Result<Vec<String>, DataError> {
     let cells = split_line(l);
-    if cells.len() != h.names.len() {
-        return Err(DataError::Cell {
-            line,
-            column: cells.len().min(h.names.len()) + 1,
-            name: String::new(),
-            message: format!("{} cells, the header has {}", cells.len(), h.names.len()),
-        });
-    }
+    row_width(line, cells.len(), h.names.len())?;
     Ok(cells)
 }
 
@@ -234,7 +219,7 @@ type Lines<'t> = Vec<(usize, &'t str)>;
 
 /// The header and data lines of a `kind` test file.
 fn parse<'t>(text: &'t str, specs: &[Spec], kind: &str) -> Result<(Header, Lines<'t>), DataError> {
-    let mut ls = lines(text);
+    let mut ls = data_lines(text);
     let (_, head) = ls
         .next()
         .ok_or_else(|| DataError::File("the file is empty".into()))?;
