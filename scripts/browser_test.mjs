@@ -25,6 +25,7 @@
 
 import { chromium } from "playwright-core";
 import { readFileSync, writeFileSync, mkdtempSync } from "node:fs";
+import { execFileSync } from "node:child_process";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 
@@ -240,6 +241,48 @@ const broken = await open(url + "#p=this-is-not-a-preset");
 check((await attr(broken.page, "shareError")) !== "", `malformed link reported: ${await attr(broken.page, "shareError")}`);
 check(Math.abs((await radius(broken.page)) - expect.default_radius_cm) < 0.01, "malformed link falls back to the default preset");
 
+// 4b. No steady turn: the status says so in words, with what to try.
+{
+  const failing = await open(url + expect.failing_link);
+  await failing.page.bringToFront();
+  const words = () => attr(failing.page, "statusWords");
+  await failing.page
+    .waitForFunction(() => (document.body.dataset.statusWords ?? "").startsWith("No steady turn"), null, { timeout: 60_000 })
+    .catch(() => {});
+  const said = await words();
+  check(
+    said.startsWith("No steady turn found at K = 1.6 and 20 % outer slip") && said.includes("Try"),
+    `a case with no steady turn says so in words: "${said}"`,
+  );
+  await failing.page.close();
+}
+
+// 4c. File ▸ Open an example ▸ the bulldozer's measurements: a fit to try
+// with no file of one's own (the model bulldozer's preset, 30 rows).
+{
+  const example = await open(url + expect.link);
+  const p = example.page;
+  await p.bringToFront();
+  await p.waitForTimeout(1000);
+  for (let attempt = 1; attempt <= 4 && (await attr(p, "measurementRows")) !== "30"; attempt++) {
+    await p.mouse.click(19, 12);
+    await p.waitForTimeout(700);
+    const menu = await widget(p, "open-an-example");
+    if (!menu) continue;
+    await p.mouse.move(menu.x, menu.y);
+    await p.waitForTimeout(700);
+    const item = await widget(p, "example-measurements");
+    if (!item) continue;
+    await p.mouse.click(item.x, item.y);
+    await p.waitForFunction(() => document.body.dataset.measurementRows === "30", null, { timeout: 10_000 }).catch(() => {});
+  }
+  check((await attr(p, "measurementRows")) === "30", `File ▸ Open an example opens the bulldozer's measurements (${await attr(p, "measurementRows")} rows of 30)`);
+  check(Number(await attr(p, "steeringRatio")) === 1.6, "… with the model bulldozer's preset (K back to 1.6 from the link's 2.2)");
+  if (shotPath) writeFileSync(shotPath.replace(/\.png$/, "_example.png"), await p.screenshot());
+  await p.close();
+  await first.page.bringToFront();
+}
+
 // 5. CSV export downloads (File ▸ Export curves (CSV)…, then rfd's download link).
 const page = first.page;
 await page.mouse.click(19, 12);
@@ -414,12 +457,55 @@ soilPass: {
   const apply = await widget(page, "soil-apply");
   check(apply !== null, "the Soil from tests window shows Apply");
   if (!apply) break soilPass;
+  // The figure set after this soil change, traced on the page's Web
+  // Workers, timed from the click to the last curve while the page is
+  // polled every 20 ms (each poll's answer time recorded); then the same
+  // case's figure set natively on one thread (bench-curve --link, the best
+  // of three).
+  const workers = Number(await attr(page, "curveWorkers"));
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+  check(workers >= 1 && workers <= Math.max(1, cores), `the curves are traced on Web Workers (${workers}, the device has ${cores} cores)`);
+  const tApply = Date.now();
   await page.mouse.click(apply.x, apply.y);
-  await page
-    .waitForFunction((r) => (document.body.dataset.turningRadiusCm ?? "") !== "" && Number(document.body.dataset.turningRadiusCm) !== r, r0, { timeout: 30_000 })
-    .catch(() => {});
+  let slowestPoll = 0, polls = 0, settled = false, lastSeen = "";
+  const timeline = [];
+  while (Date.now() - tApply < TIMEOUT) {
+    const t = Date.now();
+    settled = await page.evaluate((r) => {
+      const d = document.body.dataset;
+      return (d.turningRadiusCm ?? "") !== "" && Number(d.turningRadiusCm) !== r && d.curvesDone === d.curvesWanted;
+    }, r0);
+    slowestPoll = Math.max(slowestPoll, Date.now() - t);
+    polls++;
+    const seen = `${await attr(page, "curvesDone")}/${await attr(page, "curvesWanted")} R=${await attr(page, "turningRadiusCm")}`;
+    if (seen !== lastSeen) {
+      timeline.push(`${Date.now() - tApply} ms: ${seen}`);
+      lastSeen = seen;
+    }
+    if (settled) break;
+    await page.waitForTimeout(20);
+  }
+  const setMs = Date.now() - tApply;
   const r1 = await radius(page);
   check(Number.isFinite(r1) && r1 !== r0, `Apply re-solves with the soil from the tests (R ${r0} → ${r1} cm)`);
+  check(settled, `the figure set of the tests' soil is complete (${await attr(page, "curvesDone")} of ${await attr(page, "curvesWanted")} curves)`);
+  if (settled) {
+    const fragment = new URL(page.url()).hash;
+    const nativeMs = Math.min(
+      ...[0, 1, 2].map(() => {
+        const out = execFileSync(expect.bin, ["bench-curve", "--link", fragment], { encoding: "utf8" });
+        return Number(out.match(/([0-9.]+) ms/)[1]);
+      }),
+    );
+    console.log(
+      `     figure set after the soil change: browser ${setMs} ms on ${workers} Web Workers (click to last curve), ` +
+        `native ${nativeMs.toFixed(0)} ms on one thread, ratio ${(setMs / nativeMs).toFixed(2)} (target ≤ 1.5); ` +
+        `${polls} polls, the slowest answered in ${slowestPoll} ms (target ≤ 50); ` +
+        `the app's own count from the request: ${await attr(page, "curveSetMs")} ms`,
+    );
+    console.log(`     curves done over time: ${timeline.join("; ")}`);
+    check(slowestPoll < 2000, `the page answered every poll while the curves were traced (slowest ${slowestPoll} ms)`);
+  }
   await page.waitForTimeout(500);
   const bands = await widget(page, "soil-bands");
   if (bands) await page.mouse.click(bands.x, bands.y);

@@ -98,7 +98,7 @@ before=$(stat -c %s dist/trackturn_bg.wasm)
 "${wasm_opt}" dist/trackturn_bg.wasm -O2 --fast-math -o dist/trackturn_bg.wasm
 after=$(stat -c %s dist/trackturn_bg.wasm)
 
-cp assets/index.html assets/fit_worker.js dist/
+cp assets/index.html assets/worker.js dist/
 cp assets/manifest.json assets/icon-192.png assets/icon-256.png assets/favicon.png dist/assets/
 
 gz=$(gzip -9 -c dist/trackturn_bg.wasm | wc -c)

@@ -68,6 +68,9 @@ def solve(*args):
     o = subprocess.run([bin, "solve", "--format", "json", *args], check=True, capture_output=True, text=True)
     return json.loads(o.stdout)["turning_radius_cm"]
 link = subprocess.run([bin, "link", "--steering-ratio", "2.2", "--outer-slip", "0.3"], check=True, capture_output=True, text=True).stdout.strip()
+# A case with no steady turn (the paper's bulldozer on a clayey soil): the
+# app says so in words.
+failing = subprocess.run([bin, "link", "--vehicle", "model_bulldozer", "--soil", "clayey_soil_38"], check=True, capture_output=True, text=True).stdout.strip()
 bench = subprocess.run([bin, "bench-curve"], check=True, capture_output=True, text=True).stdout
 # Model-made rows enough for the fit to run a second or two in the browser
 # (its progress is seen while it runs; the 30 rows of the worked example fit
@@ -87,6 +90,7 @@ soil = json.loads(subprocess.run([bin, "soil-fit", "--plates", plates, "--shear"
     check=True, capture_output=True, text=True).stdout)
 readings = lambda f: sum(1 for l in open(f) if l.strip() and not l.startswith("#")) - 1
 json.dump({
+    "bin": os.path.abspath(bin),
     "soil_plates": plates,
     "soil_shear": shear,
     "soil_plate_readings": readings(plates),
@@ -96,6 +100,7 @@ json.dump({
     "link": link,
     "link_radius_cm": solve("--steering-ratio", "2.2", "--outer-slip", "0.3"),
     "link_steering_ratio": 2.2,
+    "failing_link": failing,
     "native_curve_ms": float(re.match(r"([0-9.]+) ms", bench).group(1)),
     "measurements": measurements,
     "measurement_rows": rows,

@@ -80,9 +80,18 @@ enum Command {
     /// Print a link that opens this case in the browser build.
     Link(LinkArgs),
     /// Time the reference curve (model bulldozer, K = 1.6, 45 points), ms:
-    /// the native side of the browser/native solver ratio.
+    /// the native side of the browser/native solver ratio. With `--link`,
+    /// the figure set of that case instead, on one thread.
     #[command(hide = true)]
-    BenchCurve,
+    BenchCurve {
+        /// The case of a share link (`#p=…`): time its figure set (the
+        /// operating point, then the curve of its K and of each `--set` K)
+        #[arg(long, value_name = "FRAGMENT")]
+        link: Option<String>,
+        /// The figure set's steering ratios besides the case's own
+        #[arg(long, value_delimiter = ',', default_values_t = [1.6, 2.2, 3.2])]
+        set: Vec<f64>,
+    },
     /// Time the reference fit of model-made rows (three soil constants
     /// from the true values), ms: the native side of the browser/native
     /// fit ratio.
@@ -346,7 +355,10 @@ fn run() -> Result<ExitCode> {
         Some(Command::SoilFit(args)) => cli::soil_fit::cmd_soil_fit(&args),
         Some(Command::Presets) => cli::presets::cmd_presets(),
         Some(Command::Link(args)) => cli::link::cmd_link(&args),
-        Some(Command::BenchCurve) => cli::bench::cmd_bench_curve(),
+        Some(Command::BenchCurve { link, set }) => match link {
+            Some(link) => cli::bench::cmd_bench_figure_set(&link, &set),
+            None => cli::bench::cmd_bench_curve(),
+        },
         Some(Command::BenchFit { rows, write_data }) => {
             cli::bench::cmd_bench_fit(rows, write_data.as_deref())
         }

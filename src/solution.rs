@@ -7,10 +7,10 @@
 //! were a result.
 
 use crate::params::Closure;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Why the solver stopped (after argmin's termination reasons).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Termination {
     /// Scaled residual max-norm below tolerance.
     Converged,
@@ -140,7 +140,7 @@ pub fn given_words(mode: crate::params::Mode, pull: impl Fn(f64) -> String) -> S
 }
 
 /// The solver's account of one solve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SolveReport {
     pub termination: Termination,
     /// Newton iterations taken.
@@ -181,7 +181,7 @@ impl SolveReport {
 }
 
 /// Per-node profiles along one track, front (x = +D/2) to rear.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Profile {
     pub x_cm: Vec<f64>,
     /// Total sinkage `S(x)` of the track bottom (G3/G4).
@@ -196,7 +196,7 @@ pub struct Profile {
 }
 
 /// Resultants of one track (MODEL.md R1–R4).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrackResult {
     pub slip: f64,
     pub sinkage_front_cm: f64,
@@ -217,7 +217,7 @@ pub struct TrackResult {
 }
 
 /// A converged operating point (MODEL.md §10, "Outputs").
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OperatingPoint {
     pub outer_slip: f64,
     pub inner_slip: f64,
@@ -248,7 +248,7 @@ pub struct OperatingPoint {
 }
 
 /// The result of one solve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
     pub closure: Closure,
     pub steering_ratio: f64,

@@ -7,7 +7,13 @@
 
 use crate::app::TrackturnApp;
 use crate::app::page::Page;
+use crate::app::tracers::{SlicedTrace, TraceRequest, encode_points};
+use crate::app::web_workers::WebWorkers;
 use wasm_bindgen::prelude::*;
+
+/// The curves the figure set traces at most (the current K and the set's):
+/// no more workers than that.
+const CURVES: usize = 3;
 
 /// The handle `index.html` creates and starts.
 #[wasm_bindgen]
@@ -34,8 +40,15 @@ impl WebHandle {
                 canvas,
                 eframe::WebOptions::default(),
                 Box::new(move |cc| {
-                    let app = TrackturnApp::new_with_link(cc.storage, fragment.as_deref());
-                    Ok(Box::new(app.with_page(Box::new(BrowserPage))))
+                    let app = TrackturnApp::new_with_link(cc.storage, fragment.as_deref())
+                        .with_page(Box::new(BrowserPage));
+                    // The curves on Web Workers, one a curve up to the
+                    // device's cores; where the browser has none, in frames.
+                    let app = match WebWorkers::for_device(CURVES) {
+                        Ok(workers) => app.with_curve_tracers(Box::new(workers)),
+                        Err(_) => app,
+                    };
+                    Ok(Box::new(app))
                 }),
             )
             .await
@@ -79,7 +92,41 @@ pub fn bench_fit_ms(rows: usize) -> f64 {
     }
 }
 
-/// The fit, run in the page's Web Worker (`fit_worker.js`; the page's half
+/// A curve traced in a Web Worker (`worker.js`; the page's half is
+/// [`crate::app::web_workers`]): made from a [`TraceRequest`] in RON,
+/// stepped a slice at a time.
+#[wasm_bindgen]
+pub struct TraceJob {
+    trace: SlicedTrace,
+}
+
+#[wasm_bindgen]
+impl TraceJob {
+    #[wasm_bindgen(constructor)]
+    pub fn new(request: &str) -> Result<TraceJob, JsValue> {
+        let request = TraceRequest::decode(request).map_err(|e| JsValue::from_str(&e))?;
+        Ok(TraceJob {
+            trace: SlicedTrace::new(&request),
+        })
+    }
+
+    /// Step the tracer for about `ms` milliseconds (at least one step);
+    /// the points that came, in RON.
+    pub fn run_for(&mut self, ms: f64) -> String {
+        let t = web_time::Instant::now();
+        let points = self
+            .trace
+            .run_for(&mut || t.elapsed().as_secs_f64() * 1e3 >= ms);
+        encode_points(&points)
+    }
+
+    /// Whether the curve is finished.
+    pub fn done(&self) -> bool {
+        self.trace.done()
+    }
+}
+
+/// The fit, run in the page's Web Worker (`worker.js`; the page's half
 /// is [`crate::app::fit_job`]): `request` is a [`FitRequest`] in RON, the
 /// answer a `Result<Fit, String>` in RON; `progress(evaluations,
 /// best_ssr, rows_solved, rows)` is called as the evaluations go on.

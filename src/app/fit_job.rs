@@ -1,5 +1,5 @@
 //! A fit running apart from the UI, so that no frame waits for it: natively
-//! on a thread of its own, in the browser in a Web Worker (`fit_worker.js`,
+//! on a thread of its own, in the browser in a Web Worker (`worker.js`,
 //! which loads the same module and calls [`crate::web::fit_in_worker`]: a
 //! page has no threads, and the optimiser of [`crate::fit`] runs to its end
 //! in one call). Either way the job reports [`Progress`] after each model
@@ -206,18 +206,27 @@ impl Running {
 }
 
 /// The page's half of the browser's fit: a module Web Worker running
-/// `fit_worker.js`, its messages collected for [`FitJob::poll`].
+/// `worker.js` (the curves' script, [`super::web_workers`]), its messages
+/// collected for [`FitJob::poll`]. A worker whose fit ended is kept for the
+/// next fit (its module is loaded once); a cancelled one is terminated.
 #[cfg(target_arch = "wasm32")]
 mod browser {
     use super::{FitMessage, decode_answer};
     use crate::fit::Progress;
-    use std::cell::RefCell;
+    use std::cell::{Cell, RefCell};
     use std::rc::Rc;
     use wasm_bindgen::JsCast;
     use wasm_bindgen::prelude::*;
 
+    thread_local! {
+        /// The worker of the last fit that ended, for the next one.
+        static SPARE: RefCell<Option<web_sys::Worker>> = const { RefCell::new(None) };
+    }
+
     pub struct FitWorker {
         worker: web_sys::Worker,
+        /// The fit's answer came: the worker is idle.
+        finished: Rc<Cell<bool>>,
         inbox: Rc<RefCell<Vec<FitMessage>>>,
         _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
         _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
@@ -231,12 +240,14 @@ mod browser {
 
     impl FitWorker {
         pub fn start(request: &str) -> Result<FitWorker, String> {
-            let opts = web_sys::WorkerOptions::new();
-            opts.set_type(web_sys::WorkerType::Module);
-            let worker = web_sys::Worker::new_with_options("./fit_worker.js", &opts)
-                .map_err(|e| format!("the browser could not start the fit's worker ({e:?})"))?;
+            let worker = match SPARE.with(|s| s.borrow_mut().take()) {
+                Some(w) => w,
+                None => super::super::web_workers::start_worker()?,
+            };
             let inbox = Rc::new(RefCell::new(Vec::new()));
+            let finished = Rc::new(Cell::new(false));
             let messages = Rc::clone(&inbox);
+            let answered = Rc::clone(&finished);
             let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
                 move |e: web_sys::MessageEvent| {
                     let data = e.data();
@@ -244,7 +255,10 @@ mod browser {
                         .ok()
                         .and_then(|r| r.as_string());
                     let message = match result {
-                        Some(text) => FitMessage::Done(Box::new(decode_answer(&text))),
+                        Some(text) => {
+                            answered.set(true);
+                            FitMessage::Done(Box::new(decode_answer(&text)))
+                        }
                         None => FitMessage::Progress(Progress {
                             evaluations: number(&data, "evaluations").unwrap_or(0.0) as usize,
                             best_ssr: number(&data, "best_ssr").unwrap_or(f64::NAN),
@@ -267,11 +281,15 @@ mod browser {
                 });
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+            let message = js_sys::Object::new();
+            let _ = js_sys::Reflect::set(&message, &"kind".into(), &"fit".into());
+            let _ = js_sys::Reflect::set(&message, &"request".into(), &JsValue::from_str(request));
             worker
-                .post_message(&JsValue::from_str(request))
+                .post_message(&message)
                 .map_err(|e| format!("the fit could not be sent to its worker ({e:?})"))?;
             Ok(FitWorker {
                 worker,
+                finished,
                 inbox,
                 _on_message: on_message,
                 _on_error: on_error,
@@ -284,10 +302,21 @@ mod browser {
     }
 
     /// A job dropped while running (Cancel, new data, a new fit) ends its
-    /// worker.
+    /// worker; one whose fit ended leaves it for the next fit.
     impl Drop for FitWorker {
         fn drop(&mut self) {
-            self.worker.terminate();
+            if self.finished.get() {
+                self.worker.set_onmessage(None);
+                self.worker.set_onerror(None);
+                let spare = self.worker.clone();
+                SPARE.with(|s| {
+                    if let Some(old) = s.borrow_mut().replace(spare) {
+                        old.terminate();
+                    }
+                });
+            } else {
+                self.worker.terminate();
+            }
         }
     }
 }

@@ -147,15 +147,19 @@ impl TrackturnApp {
 
     /// *File → Open an example*: each example of [`super::windows::Example`].
     fn examples_menu_ui(&mut self, ui: &mut egui::Ui) {
-        ui.menu_button("Open an example", |ui| {
+        let menu = ui.menu_button("Open an example", |ui| {
             for e in super::windows::Example::ALL {
                 let (name, tip) = e.words();
-                if ui.button(name).on_hover_text(tip).clicked() {
+                if page::mark(e.mark(), ui.button(name))
+                    .on_hover_text(tip)
+                    .clicked()
+                {
                     self.open_example(e);
                     ui.close();
                 }
             }
         });
+        page::mark("open-an-example", menu.response);
     }
 
     /// *Edit*: undo, redo, reset all.

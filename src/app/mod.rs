@@ -24,6 +24,7 @@
 
 pub mod bands;
 pub mod compute;
+pub mod curve_set;
 pub mod data;
 pub mod data_window;
 pub mod fields;
@@ -38,7 +39,10 @@ pub mod session;
 pub mod soil_window;
 pub mod speed;
 pub mod tabs;
+pub mod tracers;
 pub mod uncertainty_window;
+#[cfg(target_arch = "wasm32")]
+pub mod web_workers;
 pub mod windows;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod worker;
@@ -262,6 +266,13 @@ impl Default for TrackturnApp {
     }
 }
 
+/// How often the app looks for what its workers sent while only they work
+/// (the curves on threads or Web Workers, the slow path on its thread):
+/// 25 looks a second show the curves grow, and the frames not drawn leave
+/// the cores to the workers (a browser drawing in software took a core's
+/// worth from two Web Workers at 60 frames a second).
+pub const WAITING_REPAINT: std::time::Duration = std::time::Duration::from_millis(40);
+
 impl TrackturnApp {
     /// Trace the curves on `threads` worker threads and run the slow path
     /// of the operating point on its own thread ([`Session::with_worker_threads`],
@@ -270,6 +281,13 @@ impl TrackturnApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn with_worker_threads(mut self, threads: usize) -> Self {
         self.session = std::mem::take(&mut self.session).with_worker_threads(threads);
+        self
+    }
+
+    /// Trace the curves on `tracers` ([`Session::with_curve_tracers`]: the
+    /// browser's Web Workers).
+    pub fn with_curve_tracers(mut self, tracers: Box<dyn tracers::Tracers>) -> Self {
+        self.session = std::mem::take(&mut self.session).with_curve_tracers(tracers);
         self
     }
 
@@ -910,10 +928,9 @@ impl TrackturnApp {
                 let (smean, smax) = self.perf.solver_mean_max();
                 ui.label(format!(
                     "of it the solver: mean {smean:.1} ms, max {smax:.1} ms{}",
-                    if self.session.curve_set().is_threaded() {
-                        " (curves on worker threads)"
-                    } else {
-                        ""
+                    match self.session.curve_set().workers() {
+                        Some((kind, n)) => format!(" (curves on {n} {kind})"),
+                        None => String::new(),
                     }
                 ));
                 ui.label(format!(
@@ -982,8 +999,10 @@ impl TrackturnApp {
         self.data_window_ui(&ctx);
         self.soil_window_ui(&ctx);
         self.uncertainty_window_ui(&ctx);
-        if self.session.busy() {
+        if self.session.works_in_frame() {
             ctx.request_repaint();
+        } else if self.session.busy() {
+            ctx.request_repaint_after(WAITING_REPAINT);
         }
         self.sync_page(&ctx);
         self.perf
@@ -1079,6 +1098,8 @@ impl TrackturnApp {
                 "data-solver-status",
                 sol.report.termination.code().to_string(),
             ));
+            // The status line's words (a failure in plain words).
+            attrs.push(("data-status-words", numbers::status_text(op, self.units())));
             attrs.push((
                 "data-steering-ratio",
                 format!("{}", op.params.operation.steering_ratio),
@@ -1094,6 +1115,15 @@ impl TrackturnApp {
         let (n, pending) = self.curve_progress();
         attrs.push(("data-curves-done", format!("{}", n - pending)));
         attrs.push(("data-curves-wanted", format!("{n}")));
+        // How many workers trace the curves (0: within the frames).
+        let workers = self.session.curve_set().workers().map_or(0, |w| w.1);
+        attrs.push(("data-curve-workers", format!("{workers}")));
+        // The last complete figure set's time, from its request (ms).
+        let set_ms = self
+            .perf
+            .last_curve_set_ms
+            .map_or(String::new(), |ms| format!("{ms:.0}"));
+        attrs.push(("data-curve-set-ms", set_ms));
         attrs.push((
             "data-share-error",
             self.share_error.clone().unwrap_or_default(),

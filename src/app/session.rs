@@ -135,6 +135,16 @@ impl Session {
         self
     }
 
+    /// Trace the curves on `tracers` (the browser's Web Workers; natively
+    /// [`Session::with_worker_threads`] also moves the slow path). Forgets
+    /// the result, so the next [`Session::refresh`] solves again.
+    pub fn with_curve_tracers(mut self, tracers: Box<dyn super::tracers::Tracers>) -> Self {
+        self.curves = CurveSet::on(tracers);
+        self.curves_for = None;
+        self.op = None;
+        self
+    }
+
     /// The raw preset of the result shown (the last inputs that validated).
     pub fn shown_raw(&self) -> Option<&RawPreset> {
         self.shown_raw.as_ref()
@@ -198,6 +208,17 @@ impl Session {
     /// Whether anything is left to compute (another frame is wanted).
     pub fn busy(&self) -> bool {
         self.curves.pending() > 0 || self.speed.pending() || self.searching()
+    }
+
+    /// Whether the next frame has work of its own: curves traced within
+    /// the frames, the rescue, or the turn against speed (after the
+    /// curves). Work on workers alone needs only a look now and then
+    /// ([`super::WAITING_REPAINT`]).
+    pub fn works_in_frame(&self) -> bool {
+        let pending = self.curves.pending() > 0;
+        (pending && !self.curves.is_threaded())
+            || self.rescue.is_some()
+            || (!pending && self.speed.pending())
     }
 
     /// Whether a search for a sane operating point is running (over frames
@@ -337,9 +358,13 @@ impl Session {
         {
             self.last_curve_set_ms = Some(t.elapsed().as_secs_f64() * 1e3);
         }
-        // The turn against speed after the curves (on threads, beside
-        // them); its points are not the curves' (the count is of these).
-        if (self.curves.pending() == 0 || self.curves.is_threaded()) && !out_of_time() {
+        // The turn against speed after the curves, in the frame (its
+        // points are not the curves' and not in the count). Not beside the
+        // curves' workers: it took the frame's budget (frames of 18 ms
+        // natively during a drag, 40 ms in the browser) and a core from the
+        // workers while the figure set, what a change is looked at for, was
+        // still being traced.
+        if self.curves.pending() == 0 && !out_of_time() {
             self.speed.work(&mut out_of_time);
         }
         points
@@ -492,5 +517,39 @@ mod tests {
         assert!(s.pin().is_err());
         s.clear_pins();
         assert!(s.pins().is_empty());
+    }
+
+    /// With the curves on workers, the frame leaves the turn against speed
+    /// until the figure set is complete (it took the frame's budget and a
+    /// core from the workers), and only looks in on the workers meanwhile.
+    #[test]
+    fn the_turn_against_speed_waits_for_the_curves_on_workers() {
+        let mut s = Session::new().with_worker_threads(2);
+        s.refresh(&raw(), &[1.6, 2.2, 3.2]);
+        let mut looks = 0;
+        while s.curve_progress().1 > 0 {
+            assert!(
+                !s.works_in_frame() || s.searching(),
+                "only the workers work"
+            );
+            s.work(16.0);
+            if s.curve_progress().1 > 0 {
+                assert!(
+                    s.speed().limit().is_none(),
+                    "no speed work beside the curves"
+                );
+            }
+            looks += 1;
+            assert!(looks < 100_000);
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        assert!(
+            s.works_in_frame(),
+            "then the turn against speed, in the frames"
+        );
+        while s.busy() {
+            s.work(16.0);
+        }
+        assert!(s.speed().limit().is_some());
     }
 }

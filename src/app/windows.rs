@@ -318,6 +318,14 @@ pub enum Example {
 impl Example {
     pub const ALL: [Example; 2] = [Example::BulldozerMeasurements, Example::SandSoilTests];
 
+    /// The page's name of its menu item (`data-widgets`).
+    pub fn mark(self) -> &'static str {
+        match self {
+            Example::BulldozerMeasurements => "example-measurements",
+            Example::SandSoilTests => "example-soil-tests",
+        }
+    }
+
     /// The menu's words and its hover.
     pub fn words(self) -> (&'static str, &'static str) {
         match self {

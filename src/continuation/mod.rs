@@ -48,7 +48,7 @@ use crate::params::{Mode, Operation, Params};
 use crate::solution::Solution;
 
 /// The swept (given) quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SweepVariable {
     /// Sweep `i_o`; `T4` is solved at each point.
     OuterSlip,
@@ -95,8 +95,9 @@ pub struct SweepSpec {
     pub steering_ratios: Vec<f64>,
 }
 
-/// One point of a curve, in the order the continuation traced it.
-#[derive(Debug, Clone, PartialEq)]
+/// One point of a curve, in the order the continuation traced it (serde:
+/// the browser's curve workers send points to the page).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepPoint {
     /// The value of the swept quantity at this point.
     pub given: f64,
