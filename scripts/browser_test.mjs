@@ -465,19 +465,21 @@ soilPass: {
   const workers = Number(await attr(page, "curveWorkers"));
   const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   check(workers >= 1 && workers <= Math.max(1, cores), `the curves are traced on Web Workers (${workers}, the device has ${cores} cores)`);
+  const framesBefore = Number(await attr(page, "frames"));
   const tApply = Date.now();
   await page.mouse.click(apply.x, apply.y);
   let slowestPoll = 0, polls = 0, settled = false, lastSeen = "";
   const timeline = [];
   while (Date.now() - tApply < TIMEOUT) {
     const t = Date.now();
-    settled = await page.evaluate((r) => {
+    let seen;
+    [settled, seen] = await page.evaluate((r) => {
       const d = document.body.dataset;
-      return (d.turningRadiusCm ?? "") !== "" && Number(d.turningRadiusCm) !== r && d.curvesDone === d.curvesWanted;
+      const done = (d.turningRadiusCm ?? "") !== "" && Number(d.turningRadiusCm) !== r && d.curvesDone === d.curvesWanted;
+      return [done, `${d.curvesDone}/${d.curvesWanted} curves, R = ${d.turningRadiusCm} cm`];
     }, r0);
     slowestPoll = Math.max(slowestPoll, Date.now() - t);
     polls++;
-    const seen = `${await attr(page, "curvesDone")}/${await attr(page, "curvesWanted")} R=${await attr(page, "turningRadiusCm")}`;
     if (seen !== lastSeen) {
       timeline.push(`${Date.now() - tApply} ms: ${seen}`);
       lastSeen = seen;
@@ -486,6 +488,7 @@ soilPass: {
     await page.waitForTimeout(20);
   }
   const setMs = Date.now() - tApply;
+  const framesDrawn = Number(await attr(page, "frames")) - framesBefore;
   const r1 = await radius(page);
   check(Number.isFinite(r1) && r1 !== r0, `Apply re-solves with the soil from the tests (R ${r0} → ${r1} cm)`);
   check(settled, `the figure set of the tests' soil is complete (${await attr(page, "curvesDone")} of ${await attr(page, "curvesWanted")} curves)`);
@@ -497,13 +500,18 @@ soilPass: {
         return Number(out.match(/([0-9.]+) ms/)[1]);
       }),
     );
+    // The same figure set on the page's own thread (the module's speed
+    // against native, workers aside).
+    const pageMs = await page.evaluate((f) => window.trackturn_bench_figure_set_ms(f), fragment);
+    const appMs = Number(await attr(page, "curveSetMs"));
     console.log(
-      `     figure set after the soil change: browser ${setMs} ms on ${workers} Web Workers (click to last curve), ` +
-        `native ${nativeMs.toFixed(0)} ms on one thread, ratio ${(setMs / nativeMs).toFixed(2)} (target ≤ 1.5); ` +
-        `${polls} polls, the slowest answered in ${slowestPoll} ms (target ≤ 50); ` +
-        `the app's own count from the request: ${await attr(page, "curveSetMs")} ms`,
+      `     figure set after the soil change, native ${nativeMs.toFixed(0)} ms on one thread: on ${workers} Web Workers ` +
+        `${appMs} ms from the request (the app's count, ${(appMs / nativeMs).toFixed(2)} × native; target ≤ 1.5), ` +
+        `${setMs} ms from the click to the last curve seen (${(setMs / nativeMs).toFixed(2)} ×), ${framesDrawn} frames drawn meanwhile; ` +
+        `on the page's thread alone ${pageMs.toFixed(0)} ms (${(pageMs / nativeMs).toFixed(2)} ×); ` +
+        `${polls} polls, the slowest answered in ${slowestPoll} ms (target ≤ 50)`,
     );
-    console.log(`     curves done over time: ${timeline.join("; ")}`);
+    console.log(`     after the click: ${timeline.join("; ")}`);
     check(slowestPoll < 2000, `the page answered every poll while the curves were traced (slowest ${slowestPoll} ms)`);
   }
   await page.waitForTimeout(500);

@@ -42,6 +42,29 @@ pub fn solve_warm(params: &Params, previous: &OperatingPoint, opts: &SolveOption
     machine::run_to_end(&mut Solve::warm(params, previous, opts), |_| {})
 }
 
+/// A fixed workload for comparing environments (native and browser, one
+/// thread): the figure set of `params` as the app traces it after a change
+/// far from the last case (no near curve to re-trace from): the operating
+/// point ([`solve`]), then the curve of its K from it and the curve of each
+/// other K of `set`. Returns the number of points (so the work cannot be
+/// optimised away).
+pub fn figure_set_points(params: &Params, set: &[f64]) -> usize {
+    use crate::continuation::{SweepVariable, Tracer, slip_grid};
+    let op = solve(params);
+    let current = params.operation.steering_ratio;
+    let mut ks = vec![current];
+    ks.extend(set.iter().filter(|&&k| (k - current).abs() >= 1e-9));
+    let mut points = 0;
+    for &k in &ks {
+        let mut tracer = Tracer::new(params, k, SweepVariable::OuterSlip, &slip_grid());
+        if let Some(pt) = op.point.as_ref().filter(|_| k == current) {
+            tracer = tracer.with_hint(pt);
+        }
+        machine::run_to_end(&mut tracer, |_| points += 1);
+    }
+    points
+}
+
 /// Newton from `previous` only, with no cold fall-back: the point on the
 /// same branch as `previous` for parameters near its own, or `None` if
 /// Newton does not converge there. No sanity test: a branch that leaves

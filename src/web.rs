@@ -79,6 +79,21 @@ pub fn bench_curve_ms() -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
+/// Time, in ms, of the figure set of the case in the share link
+/// `fragment` on the calling thread ([`crate::driver::figure_set_points`],
+/// K 1.6, 2.2, 3.2 besides the case's); NaN for a bad link. The browser
+/// side of `trackturn bench-curve --link`.
+#[wasm_bindgen]
+pub fn bench_figure_set_ms(fragment: &str) -> f64 {
+    let Ok(preset) = crate::share::decode(fragment) else {
+        return f64::NAN;
+    };
+    let t = web_time::Instant::now();
+    let n = crate::driver::figure_set_points(&preset.params, &[1.6, 2.2, 3.2]);
+    assert!(n > 0);
+    t.elapsed().as_secs_f64() * 1e3
+}
+
 /// Time the reference fit of `rows` model-made rows in milliseconds
 /// (`trackturn::fit::synthetic::reference_fit`; the native side is
 /// `trackturn bench-fit --rows N`); NaN where it fails. Called in a Web

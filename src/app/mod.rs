@@ -33,6 +33,7 @@ pub mod fit_job;
 pub mod inputs;
 pub mod menu;
 pub mod numbers;
+pub mod pace;
 pub mod page;
 pub mod plots;
 pub mod session;
@@ -167,6 +168,8 @@ pub struct Perf {
     pub curve_points_last_frame: usize,
     /// How long the last complete curve set took to appear, ms.
     pub last_curve_set_ms: Option<f64>,
+    /// Frames drawn so far.
+    pub frames: u64,
 }
 
 /// Frames kept by [`Perf`].
@@ -174,6 +177,7 @@ const PERF_FRAMES: usize = 30;
 
 impl Perf {
     fn record(&mut self, frame_ms: f64, solver_ms: f64) {
+        self.frames += 1;
         for (q, v) in [
             (&mut self.frame_ms, frame_ms),
             (&mut self.solver_ms, solver_ms),
@@ -265,13 +269,6 @@ impl Default for TrackturnApp {
         Self::with_inputs(default_inputs(), View::default())
     }
 }
-
-/// How often the app looks for what its workers sent while only they work
-/// (the curves on threads or Web Workers, the slow path on its thread):
-/// 25 looks a second show the curves grow, and the frames not drawn leave
-/// the cores to the workers (a browser drawing in software took a core's
-/// worth from two Web Workers at 60 frames a second).
-pub const WAITING_REPAINT: std::time::Duration = std::time::Duration::from_millis(40);
 
 impl TrackturnApp {
     /// Trace the curves on `threads` worker threads and run the slow path
@@ -778,7 +775,7 @@ impl TrackturnApp {
             ui.separator();
             let (n, pending) = self.curve_progress();
             if pending > 0 {
-                ui.spinner();
+                pace::waiting_spinner_ui(ui);
                 ui.label(format!("curves: {} of {n} done, computing…", n - pending));
             } else {
                 ui.label(format!("curves: {n} of {n} done"));
@@ -1002,7 +999,7 @@ impl TrackturnApp {
         if self.session.works_in_frame() {
             ctx.request_repaint();
         } else if self.session.busy() {
-            ctx.request_repaint_after(WAITING_REPAINT);
+            ctx.request_repaint_after(pace::WAITING_REPAINT);
         }
         self.sync_page(&ctx);
         self.perf
@@ -1124,6 +1121,7 @@ impl TrackturnApp {
             .last_curve_set_ms
             .map_or(String::new(), |ms| format!("{ms:.0}"));
         attrs.push(("data-curve-set-ms", set_ms));
+        attrs.push(("data-frames", self.perf.frames.to_string()));
         attrs.push((
             "data-share-error",
             self.share_error.clone().unwrap_or_default(),

@@ -213,7 +213,7 @@ impl Session {
     /// Whether the next frame has work of its own: curves traced within
     /// the frames, the rescue, or the turn against speed (after the
     /// curves). Work on workers alone needs only a look now and then
-    /// ([`super::WAITING_REPAINT`]).
+    /// ([`super::pace::WAITING_REPAINT`]).
     pub fn works_in_frame(&self) -> bool {
         let pending = self.curves.pending() > 0;
         (pending && !self.curves.is_threaded())

@@ -18,34 +18,19 @@ pub(crate) fn cmd_bench_curve() -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Time the figure set of the case in a share link, as the app traces it
-/// after a change far from the last case (no curve near to re-trace from),
-/// on one thread: the operating point (the driver's solve), then the curve
-/// of the case's K from it and the curves of the other Ks of `set`; print
-/// the milliseconds, points and curves. The native side of the browser
-/// test's figure set on Web Workers.
+/// Time the figure set of the case in a share link on one thread
+/// (`trackturn::driver::figure_set_points`) and print the milliseconds and
+/// points: the native side of the browser test's figure set (on Web
+/// Workers, and on the page's thread by `bench_figure_set_ms`).
 pub(crate) fn cmd_bench_figure_set(link: &str, set: &[f64]) -> Result<ExitCode> {
-    use trackturn::continuation::{SweepVariable, Tracer, slip_grid};
     let params = trackturn::share::decode(link)
         .map_err(|e| anyhow::anyhow!("--link: {e}"))?
         .params;
     let t = std::time::Instant::now();
-    let op = trackturn::driver::solve(&params);
-    let current = params.operation.steering_ratio;
-    let mut ks = vec![current];
-    ks.extend(set.iter().filter(|&&k| (k - current).abs() >= 1e-9));
-    let mut points = 0;
-    for &k in &ks {
-        let mut tracer = Tracer::new(&params, k, SweepVariable::OuterSlip, &slip_grid());
-        if let Some(pt) = op.point.as_ref().filter(|_| k == current) {
-            tracer = tracer.with_hint(pt);
-        }
-        trackturn::machine::run_to_end(&mut tracer, |_| points += 1);
-    }
+    let points = trackturn::driver::figure_set_points(&params, set);
     emit(&format!(
-        "{:.1} ms ({points} points, {} curves)\n",
-        t.elapsed().as_secs_f64() * 1e3,
-        ks.len()
+        "{:.1} ms ({points} points)\n",
+        t.elapsed().as_secs_f64() * 1e3
     ))?;
     Ok(ExitCode::SUCCESS)
 }
