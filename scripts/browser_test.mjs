@@ -2,26 +2,32 @@
 //
 //   node scripts/browser_test.mjs URL EXPECT.json [SCREENSHOT.png]
 //
-// URL: where dist/ is served. EXPECT.json (written by .ci/run from the
-// native CLI): { "default_radius_cm": R0, "link": "#p=…", "link_radius_cm": R1,
-// "native_curve_ms": T }.
+// URL: where dist/ is served. EXPECT.json (written by scripts/test_web.sh
+// from the native CLI): { "bin": the CLI, "default_radius_cm": R0, "link":
+// "#p=…", "link_radius_cm": R1, "failing_link": "#p=…", "native_curve_ms": T,
+// … }.
 //
 // Drives Debian's chromium (headless) with playwright-core and fails on a
 // panic, a console error or a page error; checks that the app starts, the
 // canvas is not blank, a solve happened (data-turning-radius-cm), the curves
 // finish without freezing the tab, the app writes a share link that opens
 // the same case in a new tab, a given link opens its case, a malformed link
-// falls back to the default preset with an error, and a CSV export
-// downloads, measurements upload and a fit runs in a Web Worker while the
-// page keeps drawing and agrees with the native fit, the soil tests upload
-// into Soil from tests, give the native soil-fit's soil, Apply re-solves and
-// the uncertainty bands fill in; then, at phone size
+// falls back to the default preset with an error, a case with no steady turn
+// says so in words (data-status-words), File ▸ Open an example opens the
+// bulldozer's measurements, and a CSV export downloads, measurements upload
+// and a fit runs in a Web Worker while the page keeps drawing and agrees
+// with the native fit, the soil tests upload into Soil from tests, give the
+// native soil-fit's soil, the curves are traced on Web Workers
+// (data-curve-workers), Apply re-solves and its figure set completes (timed
+// beside the same case natively, EXPECT.bin bench-curve --link, and on the
+// page's own thread), and the uncertainty bands fill in; then, at phone size
 // with touch (390x844, devicePixelRatio 2),
 // that the app fits the screen, a tap opens the Inputs panel to its content
 // and a touch drag on the K slider re-solves. Prints the load time and the
-// browser/native solver ratio. Screenshots (if a path is given): PATH,
-// PATH_dragged.png, PATH_menu.png, PATH_data.png, PATH_fit.png,
-// PATH_soil.png, PATH_bands.png, PATH_phone.png, PATH_phone_inputs.png.
+// browser/native solver ratios. Screenshots (if a path is given): PATH,
+// PATH_dragged.png, PATH_menu.png, PATH_example.png, PATH_data.png,
+// PATH_fit.png, PATH_soil.png, PATH_bands.png, PATH_phone.png,
+// PATH_phone_inputs.png.
 
 import { chromium } from "playwright-core";
 import { readFileSync, writeFileSync, mkdtempSync } from "node:fs";
