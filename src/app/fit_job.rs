@@ -211,6 +211,7 @@ impl Running {
 /// next fit (its module is loaded once); a cancelled one is terminated.
 #[cfg(target_arch = "wasm32")]
 mod browser {
+    use super::super::web_workers::{field, message, start_worker};
     use super::{FitMessage, decode_answer};
     use crate::fit::Progress;
     use std::cell::{Cell, RefCell};
@@ -233,16 +234,14 @@ mod browser {
     }
 
     fn number(obj: &JsValue, key: &str) -> Option<f64> {
-        js_sys::Reflect::get(obj, &JsValue::from_str(key))
-            .ok()?
-            .as_f64()
+        field(obj, key).as_f64()
     }
 
     impl FitWorker {
         pub fn start(request: &str) -> Result<FitWorker, String> {
             let worker = match SPARE.with(|s| s.borrow_mut().take()) {
                 Some(w) => w,
-                None => super::super::web_workers::start_worker()?,
+                None => start_worker()?,
             };
             let inbox = Rc::new(RefCell::new(Vec::new()));
             let finished = Rc::new(Cell::new(false));
@@ -251,9 +250,7 @@ mod browser {
             let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(
                 move |e: web_sys::MessageEvent| {
                     let data = e.data();
-                    let result = js_sys::Reflect::get(&data, &JsValue::from_str("result"))
-                        .ok()
-                        .and_then(|r| r.as_string());
+                    let result = field(&data, "result").as_string();
                     let message = match result {
                         Some(text) => {
                             answered.set(true);
@@ -281,9 +278,10 @@ mod browser {
                 });
             worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
-            let message = js_sys::Object::new();
-            let _ = js_sys::Reflect::set(&message, &"kind".into(), &"fit".into());
-            let _ = js_sys::Reflect::set(&message, &"request".into(), &JsValue::from_str(request));
+            let message = message(&[
+                ("kind", "fit".into()),
+                ("request", JsValue::from_str(request)),
+            ]);
             worker
                 .post_message(&message)
                 .map_err(|e| format!("the fit could not be sent to its worker ({e:?})"))?;

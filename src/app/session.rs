@@ -122,17 +122,15 @@ impl Session {
         }
     }
 
-    /// Trace the curves on `threads` worker threads ([`CurveSet::threaded`])
+    /// Trace the curves on `threads` worker threads ([`super::tracers::Threads`])
     /// and run the operating point's slow path on a thread of its own
     /// (native only): frames then carry no curve work at all. Forgets the
     /// result, so the next [`Session::refresh`] solves again.
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn with_worker_threads(mut self, threads: usize) -> Self {
-        self.curves = CurveSet::threaded(threads);
-        self.curves_for = None;
-        self.slow = Some((super::worker::Worker::new(1), 0, None));
-        self.op = None;
-        self
+    pub fn with_worker_threads(self, threads: usize) -> Self {
+        let mut s = self.with_curve_tracers(Box::new(super::tracers::Threads::new(threads)));
+        s.slow = Some((super::worker::Worker::new(1), 0, None));
+        s
     }
 
     /// Trace the curves on `tracers` (the browser's Web Workers; natively

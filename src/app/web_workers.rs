@@ -29,6 +29,15 @@ pub fn start_worker() -> Result<web_sys::Worker, String> {
         .map_err(|e| format!("the browser could not start a worker ({e:?})"))
 }
 
+/// A message to a worker: an object of these fields.
+pub fn message(fields: &[(&str, JsValue)]) -> js_sys::Object {
+    let message = js_sys::Object::new();
+    for (key, value) in fields {
+        let _ = js_sys::Reflect::set(&message, &JsValue::from_str(key), value);
+    }
+    message
+}
+
 /// A field of a message's data.
 pub fn field(data: &JsValue, key: &str) -> JsValue {
     js_sys::Reflect::get(data, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
@@ -61,13 +70,11 @@ impl Pool {
                 return;
             };
             let (id, request) = self.waiting.swap_remove(i);
-            let message = js_sys::Object::new();
-            let set = |k: &str, v: &JsValue| {
-                let _ = js_sys::Reflect::set(&message, &JsValue::from_str(k), v);
-            };
-            set("kind", &JsValue::from_str("trace"));
-            set("id", &JsValue::from_f64(id as f64));
-            set("request", &JsValue::from_str(&request));
+            let message = message(&[
+                ("kind", "trace".into()),
+                ("id", JsValue::from_f64(id as f64)),
+                ("request", JsValue::from_str(&request)),
+            ]);
             match self.workers[w].post_message(&message) {
                 Ok(()) => self.running[w] = Some(id),
                 Err(e) => self.inbox.push(TracerReport::Failed(format!(
@@ -78,10 +85,11 @@ impl Pool {
     }
 
     fn stop(&mut self, w: usize, id: u64) {
-        let message = js_sys::Object::new();
-        let _ = js_sys::Reflect::set(&message, &"kind".into(), &"stop".into());
-        let _ = js_sys::Reflect::set(&message, &"id".into(), &JsValue::from_f64(id as f64));
-        let _ = self.workers[w].post_message(&message);
+        let stop = message(&[
+            ("kind", "stop".into()),
+            ("id", JsValue::from_f64(id as f64)),
+        ]);
+        let _ = self.workers[w].post_message(&stop);
         self.running[w] = None;
     }
 
